@@ -1,0 +1,36 @@
+//! The controller trait: observation in, command out; controllers never touch rapier.
+
+use rand_chacha::ChaCha8Rng;
+
+use crate::control::twist::Command;
+use crate::mission::Mailbox;
+use crate::sensing::Observation;
+
+/// What a controller may use besides its observation: the run's single RNG
+/// stream, what it knows of the map, and its radio.
+pub struct DecisionContext<'a> {
+    pub rng: &'a mut ChaCha8Rng,
+    pub map: &'a MapKnowledge,
+    pub mailbox: &'a mut Mailbox,
+}
+
+/// Prior knowledge every robot has: the platform's size (the paper's hunters
+/// know the platform has borders) and its own body.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MapKnowledge {
+    pub width_cm: f64,
+    pub height_cm: f64,
+    pub robot_radius_cm: f64,
+    pub max_speed_cm_s: f64,
+    pub max_omega_rad_s: f64,
+}
+
+/// Maps one robot's observation to a drive command once per control period.
+pub trait Controller: Send {
+    fn name(&self) -> &'static str;
+    fn decide(&mut self, observation: &Observation, context: &mut DecisionContext<'_>) -> Command;
+    /// Role and phase, for logs and summaries ("patrolling", "leader", ...).
+    fn role(&self) -> &'static str {
+        "driving"
+    }
+}

@@ -1,0 +1,20 @@
+//! corral: a physics-based multi-robot encirclement simulator on rapier2d.
+//!
+//! Hunters patrol an arena, detect targets, and close an adaptive (or rigid)
+//! formation around them; every robot is a rapier rigid body driven by a
+//! force-limited differential drive. Modules follow the step's stages:
+//! [`world`] loading, [`physics`] and actuation, [`sensing`], [`mission`]
+//! logic, [`control`], [`metrics`], and (in later modules) logging and experiments.
+
+pub mod control;
+pub mod error;
+pub mod metrics;
+pub mod mission;
+pub mod physics;
+pub mod sensing;
+pub mod simulation;
+pub mod world;
+
+pub use error::{CorralError, Result};
+pub use simulation::Simulation;
+pub use world::WorldSpec;

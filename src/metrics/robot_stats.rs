@@ -1,0 +1,47 @@
+//! Per-robot running totals: energy drawn, distance, top speed.
+
+use nalgebra::Point2;
+
+/// Accumulated per step in the simulation's measure stage.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RobotStats {
+    /// Energy drawn by the motors, internal units (kg*cm^2/s^2).
+    pub energy_drawn: f64,
+    pub distance_cm: f64,
+    pub max_speed_cm_s: f64,
+    pub last_position_cm: Point2<f64>,
+    /// When the robot ran out of energy, if it did.
+    pub exhausted_at_s: Option<f64>,
+}
+
+impl RobotStats {
+    pub fn new(position_cm: Point2<f64>) -> Self {
+        Self {
+            energy_drawn: 0.0,
+            distance_cm: 0.0,
+            max_speed_cm_s: 0.0,
+            last_position_cm: position_cm,
+            exhausted_at_s: None,
+        }
+    }
+
+    /// Fold one step in; returns true when this step exhausted the budget.
+    pub fn record(
+        &mut self,
+        position_cm: Point2<f64>,
+        speed_cm_s: f64,
+        energy: f64,
+        budget: f64,
+        time_s: f64,
+    ) -> bool {
+        self.distance_cm += (position_cm - self.last_position_cm).norm();
+        self.last_position_cm = position_cm;
+        self.max_speed_cm_s = self.max_speed_cm_s.max(speed_cm_s);
+        self.energy_drawn += energy;
+        if self.exhausted_at_s.is_none() && self.energy_drawn >= budget {
+            self.exhausted_at_s = Some(time_s);
+            return true;
+        }
+        false
+    }
+}

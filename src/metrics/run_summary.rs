@@ -1,0 +1,97 @@
+//! The run's summary: what `corral run` prints and writes as JSON.
+
+use serde::{Deserialize, Serialize};
+
+use crate::metrics::outcome::Outcome;
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RunSummary {
+    pub world: String,
+    pub seed: u64,
+    pub algorithm: String,
+    pub outcome: Outcome,
+    pub capture_time_s: Option<f64>,
+    pub sim_time_s: f64,
+    pub wall_time_s: f64,
+    pub steps: u64,
+    pub collisions: CollisionSummary,
+    /// Mean energy used by hunters, as a fraction of the budget.
+    pub hunter_energy_used_mean: f64,
+    pub targets: Vec<TargetSummary>,
+    pub robots: Vec<RobotSummary>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub struct CollisionSummary {
+    pub robot_robot: u64,
+    pub robot_wall: u64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TargetSummary {
+    pub id: usize,
+    pub captured: bool,
+    pub capture_time_s: Option<f64>,
+    pub leader: Option<usize>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RobotSummary {
+    pub id: usize,
+    pub kind: String,
+    /// Fraction of the energy budget drawn (may exceed 1 by the last step's draw).
+    pub energy_used: f64,
+    pub distance: f64,
+    pub max_speed_seen: f64,
+    pub energy_exhausted_at_s: Option<f64>,
+    pub role: String,
+}
+
+impl RunSummary {
+    /// A short human-readable report.
+    pub fn to_text(&self) -> String {
+        let mut text = format!(
+            "world {}  seed {}  algorithm {}\noutcome {}{}\nsimulated {:.2} s in {} steps, wall {:.3} s ({:.0}x real time)\ncollisions: robot-robot {}, robot-wall {}\nhunter energy used (mean): {:.1}% of budget\n",
+            self.world,
+            self.seed,
+            self.algorithm,
+            self.outcome.name(),
+            self.capture_time_s
+                .map(|t| format!(" at {t:.2} s"))
+                .unwrap_or_default(),
+            self.sim_time_s,
+            self.steps,
+            self.wall_time_s,
+            if self.wall_time_s > 0.0 {
+                self.sim_time_s / self.wall_time_s
+            } else {
+                f64::INFINITY
+            },
+            self.collisions.robot_robot,
+            self.collisions.robot_wall,
+            100.0 * self.hunter_energy_used_mean,
+        );
+        for target in &self.targets {
+            text.push_str(&format!(
+                "target {}: {}{}\n",
+                target.id,
+                if target.captured { "captured" } else { "free" },
+                target
+                    .capture_time_s
+                    .map(|t| format!(" at {t:.2} s"))
+                    .unwrap_or_default()
+            ));
+        }
+        let exhausted = self
+            .robots
+            .iter()
+            .filter(|r| r.energy_exhausted_at_s.is_some())
+            .count();
+        if exhausted > 0 {
+            text.push_str(&format!(
+                "{exhausted} robot(s) exhausted their energy budget\n"
+            ));
+        }
+        text
+    }
+}

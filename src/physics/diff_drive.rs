@@ -1,0 +1,225 @@
+//! Differential-drive actuator: twist -> limited wheel speeds -> bounded wheel forces on a rigid body.
+
+use rapier2d::prelude::*;
+
+use crate::control::Twist;
+use crate::physics::units::{FORCE_PER_NEWTON, GRAVITY_CM_S2};
+use crate::world::RobotModelFile;
+
+/// The physical limits of one robot's drive, in internal units.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DriveLimits {
+    pub radius_cm: f32,
+    pub mass_kg: f32,
+    pub wheel_base_cm: f32,
+    pub max_wheel_speed_cm_s: f32,
+    pub max_wheel_accel_cm_s2: f32,
+    /// Per wheel, internal force units.
+    pub max_force: f32,
+    pub lateral_grip: f32,
+    pub rolling_resistance: f32,
+    pub drive_efficiency: f32,
+}
+
+impl DriveLimits {
+    pub fn from_model(model: &RobotModelFile) -> Self {
+        Self {
+            radius_cm: model.radius_cm as f32,
+            mass_kg: model.mass_kg as f32,
+            wheel_base_cm: model.wheel_base_cm as f32,
+            max_wheel_speed_cm_s: model.max_wheel_speed_cm_s as f32,
+            max_wheel_accel_cm_s2: model.max_wheel_accel_cm_s2 as f32,
+            max_force: model.max_drive_force_n as f32 * FORCE_PER_NEWTON,
+            lateral_grip: model.lateral_grip as f32,
+            rolling_resistance: model.rolling_resistance as f32,
+            drive_efficiency: model.drive_efficiency as f32,
+        }
+    }
+
+    /// Yaw inertia of a uniform disc, kg*cm^2.
+    pub fn inertia(&self) -> f32 {
+        0.5 * self.mass_kg * self.radius_cm * self.radius_cm
+    }
+
+    /// Wheel speeds (left, right) for a twist, scaled together so the faster
+    /// wheel respects the speed limit and the path's curvature is kept.
+    pub fn wheel_speeds_for(&self, twist: Twist) -> [f32; 2] {
+        let half_base = 0.5 * self.wheel_base_cm;
+        let v = twist.v_cm_s as f32;
+        let omega = twist.omega_rad_s as f32;
+        let (left, right) = (v - omega * half_base, v + omega * half_base);
+        let fastest = left.abs().max(right.abs());
+        if fastest > self.max_wheel_speed_cm_s {
+            let scale = self.max_wheel_speed_cm_s / fastest;
+            [left * scale, right * scale]
+        } else {
+            [left, right]
+        }
+    }
+}
+
+/// What the actuator did during one physics step, kept to meter its work afterwards.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct DriveStep {
+    /// Traction force of each wheel along the heading (internal units).
+    pub force: [f32; 2],
+    /// Each wheel's ground speed just before the traction impulse.
+    pub ground_speed_before_cm_s: [f32; 2],
+}
+
+/// The drive state of one robot: wheel-speed setpoints ramped by the acceleration limit.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DiffDrive {
+    pub limits: DriveLimits,
+    /// Current wheel speed setpoints (left, right), cm/s.
+    pub wheel_speed_cm_s: [f32; 2],
+    pub last_step: DriveStep,
+}
+
+/// Heading unit vector and its left normal for a body.
+fn body_axes(body: &RigidBody) -> (Vector, Vector) {
+    let rotation = body.rotation();
+    let heading = Vector::new(rotation.cos(), rotation.sin());
+    (heading, Vector::new(-heading.y, heading.x))
+}
+
+/// Ground speeds (left, right) of the wheel contacts along the heading.
+pub fn wheel_ground_speeds(body: &RigidBody, wheel_base_cm: f32) -> [f32; 2] {
+    let (heading, _) = body_axes(body);
+    let forward = body.linvel().dot(heading);
+    let spin = body.angvel() * 0.5 * wheel_base_cm;
+    [forward - spin, forward + spin]
+}
+
+impl DiffDrive {
+    pub fn new(limits: DriveLimits) -> Self {
+        Self {
+            limits,
+            wheel_speed_cm_s: [0.0; 2],
+            last_step: DriveStep::default(),
+        }
+    }
+
+    /// Apply one step of ground contact and traction to `body` as impulses.
+    ///
+    /// `command` is `None` when the motors are off: the wheels roll freely and
+    /// only rolling resistance and lateral grip act. Otherwise the wheel
+    /// setpoints move towards the twist's wheel speeds by at most the
+    /// acceleration limit, and each wheel pushes with the force that would
+    /// make its ground speed meet its setpoint this step, capped by the force limit.
+    pub fn actuate(
+        &mut self,
+        body: &mut RigidBody,
+        command: Option<Twist>,
+        dt_s: f32,
+    ) -> DriveStep {
+        let limits = self.limits;
+        let mass = limits.mass_kg;
+        let inertia = limits.inertia();
+        let half_base = 0.5 * limits.wheel_base_cm;
+        let (heading, left_normal) = body_axes(body);
+        let velocity = body.linvel();
+        let angular = body.angvel();
+        let forward = velocity.dot(heading);
+        let sideways = velocity.dot(left_normal);
+
+        // Rolling resistance: opposes forward motion and spin, never reverses it.
+        let rolling_impulse = limits.rolling_resistance * mass * GRAVITY_CM_S2 * dt_s;
+        let forward_rolling = -forward.signum() * rolling_impulse.min(mass * forward.abs());
+        let spin_rolling =
+            -angular.signum() * (rolling_impulse * half_base).min(inertia * angular.abs());
+        let forward_after_rolling = forward + forward_rolling / mass;
+        let angular_after_rolling = angular + spin_rolling / inertia;
+        let ground_speed_before_cm_s = [
+            forward_after_rolling - angular_after_rolling * half_base,
+            forward_after_rolling + angular_after_rolling * half_base,
+        ];
+
+        let force = match command {
+            None => {
+                // Free-rolling wheels follow the body.
+                self.wheel_speed_cm_s = ground_speed_before_cm_s;
+                [0.0, 0.0]
+            }
+            Some(twist) => {
+                let wanted = limits.wheel_speeds_for(twist);
+                let max_change = limits.max_wheel_accel_cm_s2 * dt_s;
+                for (setpoint, wanted) in self.wheel_speed_cm_s.iter_mut().zip(wanted) {
+                    *setpoint += (wanted - *setpoint).clamp(-max_change, max_change);
+                }
+                let [left_set, right_set] = self.wheel_speed_cm_s;
+                let forward_set = 0.5 * (left_set + right_set);
+                let angular_set = (right_set - left_set) / limits.wheel_base_cm;
+                let force_sum = mass * (forward_set - forward_after_rolling) / dt_s;
+                let torque = inertia * (angular_set - angular_after_rolling) / dt_s;
+                let force_difference = torque / half_base;
+                let max_force = limits.max_force;
+                [
+                    (0.5 * (force_sum - force_difference)).clamp(-max_force, max_force),
+                    (0.5 * (force_sum + force_difference)).clamp(-max_force, max_force),
+                ]
+            }
+        };
+
+        // Lateral grip: the tyres resist sideways slip up to Coulomb friction.
+        let grip_limit = limits.lateral_grip * mass * GRAVITY_CM_S2 * dt_s;
+        let lateral_impulse = (-mass * sideways).clamp(-grip_limit, grip_limit);
+
+        let traction_impulse = (force[0] + force[1]) * dt_s;
+        let impulse =
+            heading * (forward_rolling + traction_impulse) + left_normal * lateral_impulse;
+        let torque_impulse = spin_rolling + (force[1] - force[0]) * half_base * dt_s;
+        body.apply_impulse(impulse, true);
+        body.apply_torque_impulse(torque_impulse, true);
+        self.last_step = DriveStep {
+            force,
+            ground_speed_before_cm_s,
+        };
+        self.last_step
+    }
+
+    /// Energy drawn by the motors in the last step (internal units), from the
+    /// wheel forces and the wheels' mean ground speed over the step:
+    /// `sum |F_i * (u_i,before + u_i,after) / 2| * dt / efficiency`.
+    pub fn drawn_energy(&self, body_after: &RigidBody, dt_s: f32) -> f64 {
+        let after = wheel_ground_speeds(body_after, self.limits.wheel_base_cm);
+        let step = &self.last_step;
+        let work: f32 = (0..2)
+            .map(|i| {
+                (step.force[i] * 0.5 * (step.ground_speed_before_cm_s[i] + after[i])).abs() * dt_s
+            })
+            .sum();
+        f64::from(work / self.limits.drive_efficiency)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn limits() -> DriveLimits {
+        DriveLimits::from_model(&RobotModelFile::default())
+    }
+
+    #[test]
+    fn wheel_speeds_keep_curvature_when_clamped() {
+        let limits = limits();
+        let twist = Twist {
+            v_cm_s: 100.0,
+            omega_rad_s: 2.0,
+        };
+        let [left, right] = limits.wheel_speeds_for(twist);
+        assert!((right - limits.max_wheel_speed_cm_s).abs() < 1e-4);
+        let curvature = (right - left) / limits.wheel_base_cm / (0.5 * (left + right));
+        assert!((curvature - 0.02).abs() < 1e-5, "{curvature}");
+    }
+
+    #[test]
+    fn spin_in_place_uses_opposite_wheels() {
+        let [left, right] = limits().wheel_speeds_for(Twist {
+            v_cm_s: 0.0,
+            omega_rad_s: 1.0,
+        });
+        assert!((left + right).abs() < 1e-6 && right > 0.0);
+    }
+}

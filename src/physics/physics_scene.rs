@@ -1,0 +1,218 @@
+//! The rapier world of one run: boundary walls, obstacles and one dynamic disc per robot.
+
+use std::sync::Mutex;
+
+use rapier2d::prelude::*;
+
+use crate::physics::diff_drive::{DiffDrive, DriveLimits};
+use crate::world::{RobotModelFile, SpawnPlan, SpawnPose, WorldSpec, obstacle_shape};
+
+/// What a robot is in the hunt.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum RobotKind {
+    Hunter,
+    Target,
+}
+
+impl RobotKind {
+    pub fn name(self) -> &'static str {
+        match self {
+            RobotKind::Hunter => "hunter",
+            RobotKind::Target => "target",
+        }
+    }
+}
+
+/// What a collider stands for, stored in its `user_data`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ColliderRole {
+    Wall,
+    Obstacle,
+    Robot(usize),
+}
+
+impl ColliderRole {
+    fn encode(self) -> u128 {
+        match self {
+            ColliderRole::Wall => 0,
+            ColliderRole::Obstacle => 1,
+            ColliderRole::Robot(index) => index as u128 + 2,
+        }
+    }
+
+    pub fn decode(user_data: u128) -> Self {
+        match user_data {
+            0 => ColliderRole::Wall,
+            1 => ColliderRole::Obstacle,
+            n => ColliderRole::Robot((n - 2) as usize),
+        }
+    }
+}
+
+/// One robot's handles into the rapier sets, and its drive.
+#[derive(Debug, Clone)]
+pub struct RobotBody {
+    pub kind: RobotKind,
+    pub body: RigidBodyHandle,
+    pub collider: ColliderHandle,
+    pub drive: DiffDrive,
+}
+
+/// Contact starts counted during one physics step.
+#[derive(Debug, Default, Clone, Copy, PartialEq, Eq)]
+pub struct CollisionCounts {
+    pub robot_robot: u64,
+    pub robot_wall: u64,
+}
+
+/// Collects contact starts from rapier's event callback.
+#[derive(Default)]
+struct ContactCounter {
+    counts: Mutex<CollisionCounts>,
+}
+
+impl EventHandler for ContactCounter {
+    fn handle_collision_event(
+        &self,
+        _bodies: &RigidBodySet,
+        colliders: &ColliderSet,
+        event: CollisionEvent,
+        _contact_pair: Option<&ContactPair>,
+    ) {
+        let CollisionEvent::Started(a, b, _) = event else {
+            return;
+        };
+        let role = |h: ColliderHandle| colliders.get(h).map(|c| ColliderRole::decode(c.user_data));
+        let mut counts = self.counts.lock().expect("contact counter lock");
+        match (role(a), role(b)) {
+            (Some(ColliderRole::Robot(_)), Some(ColliderRole::Robot(_))) => counts.robot_robot += 1,
+            (Some(ColliderRole::Robot(_)), Some(_)) | (Some(_), Some(ColliderRole::Robot(_))) => {
+                counts.robot_wall += 1
+            }
+            _ => {}
+        }
+    }
+
+    fn handle_contact_force_event(
+        &self,
+        _dt: Real,
+        _bodies: &RigidBodySet,
+        _colliders: &ColliderSet,
+        _contact_pair: &ContactPair,
+        _total_force_magnitude: Real,
+    ) {
+    }
+
+    fn handle_soft_body_tear_event(&self, _soft_bodies: &SoftBodySet, _event: &SoftBodyTearEvent) {}
+}
+
+/// The physics state of a run. Robots are indexed hunters first, then targets.
+pub struct PhysicsScene {
+    pub world: PhysicsWorld,
+    pub robots: Vec<RobotBody>,
+    counter: ContactCounter,
+}
+
+impl PhysicsScene {
+    /// Build walls, obstacles and robots at their spawn poses.
+    pub fn build(spec: &WorldSpec, spawn: &SpawnPlan) -> Self {
+        let file = &spec.file;
+        let mut world = PhysicsWorld::default();
+        world.gravity = Vector::ZERO;
+        world.integration_parameters.dt = spec.dt_s() as f32;
+        world.integration_parameters.length_unit = (2.0 * file.hunters.model.radius_cm) as f32;
+
+        let (w, h) = (file.arena.width_cm as f32, file.arena.height_cm as f32);
+        let t = file.arena.wall_thickness_cm as f32;
+        let walls = [
+            (Vector::new(0.5 * w, -0.5 * t), 0.5 * w + t, 0.5 * t),
+            (Vector::new(0.5 * w, h + 0.5 * t), 0.5 * w + t, 0.5 * t),
+            (Vector::new(-0.5 * t, 0.5 * h), 0.5 * t, 0.5 * h + t),
+            (Vector::new(w + 0.5 * t, 0.5 * h), 0.5 * t, 0.5 * h + t),
+        ];
+        for (center, hx, hy) in walls {
+            world.insert_collider(
+                ColliderBuilder::cuboid(hx, hy)
+                    .translation(center)
+                    .friction(0.3)
+                    .user_data(ColliderRole::Wall.encode()),
+                None,
+            );
+        }
+        for obstacle in &file.obstacles {
+            let (pose, shape) = obstacle_shape(obstacle);
+            world.insert_collider(
+                ColliderBuilder::new(shape)
+                    .position(pose)
+                    .friction(0.3)
+                    .user_data(ColliderRole::Obstacle.encode()),
+                None,
+            );
+        }
+
+        let mut scene = Self {
+            world,
+            robots: Vec::with_capacity(spawn.hunters.len() + spawn.targets.len()),
+            counter: ContactCounter::default(),
+        };
+        for pose in &spawn.hunters {
+            scene.add_robot(RobotKind::Hunter, &file.hunters.model, pose);
+        }
+        for pose in &spawn.targets {
+            scene.add_robot(RobotKind::Target, &file.targets.model, pose);
+        }
+        scene
+    }
+
+    fn add_robot(&mut self, kind: RobotKind, model: &RobotModelFile, pose: &SpawnPose) {
+        let index = self.robots.len();
+        let body = self.world.insert_body(
+            RigidBodyBuilder::dynamic()
+                .translation(Vector::new(pose.x_cm as f32, pose.y_cm as f32))
+                .rotation(pose.heading_rad as f32)
+                .ccd_enabled(true),
+        );
+        let collider = self.world.insert_collider(
+            ColliderBuilder::ball(model.radius_cm as f32)
+                .mass(model.mass_kg as f32)
+                .restitution(model.restitution as f32)
+                .friction(0.2)
+                .active_events(ActiveEvents::COLLISION_EVENTS)
+                .user_data(ColliderRole::Robot(index).encode()),
+            Some(body),
+        );
+        self.robots.push(RobotBody {
+            kind,
+            body,
+            collider,
+            drive: DiffDrive::new(DriveLimits::from_model(model)),
+        });
+    }
+
+    pub fn body(&self, index: usize) -> &RigidBody {
+        &self.world.bodies[self.robots[index].body]
+    }
+
+    /// Apply one robot's drive for this step (`None`: motors off).
+    pub fn actuate(&mut self, index: usize, command: Option<crate::control::Twist>) {
+        let dt = self.world.integration_parameters.dt;
+        let robot = &mut self.robots[index];
+        let body = &mut self.world.bodies[robot.body];
+        robot.drive.actuate(body, command, dt);
+    }
+
+    /// Advance rapier by one step and return the contacts that started in it.
+    pub fn step_physics(&mut self) -> CollisionCounts {
+        self.world.step_with_events(&(), &self.counter);
+        std::mem::take(&mut *self.counter.counts.lock().expect("contact counter lock"))
+    }
+
+    /// Energy the robot's motors drew in the last step (internal units).
+    pub fn drawn_energy(&self, index: usize) -> f64 {
+        let robot = &self.robots[index];
+        robot.drive.drawn_energy(
+            &self.world.bodies[robot.body],
+            self.world.integration_parameters.dt,
+        )
+    }
+}

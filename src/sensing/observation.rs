@@ -1,0 +1,65 @@
+//! What one robot knows about itself and its surroundings at a control tick.
+
+use nalgebra::{Point2, Vector2};
+
+use crate::physics::RobotKind;
+
+/// A pose in the world frame: position in cm, heading in radians from +x.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PoseInWorld {
+    pub position_cm: Point2<f64>,
+    pub heading_rad: f64,
+}
+
+/// Another robot seen by the sensor (position possibly noisy).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SensedRobot {
+    /// Robot index in the run (hunters first, then targets).
+    pub index: usize,
+    pub kind: RobotKind,
+    pub position_cm: Point2<f64>,
+    pub velocity_cm_s: Vector2<f64>,
+}
+
+/// The nearest point of a wall or obstacle within sensing range.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SensedSurface {
+    pub is_boundary_wall: bool,
+    pub closest_point_cm: Point2<f64>,
+}
+
+/// One robot's observation. Built read-only from the physics state by
+/// [`crate::sensing::Sensor`]; controllers see nothing else of the world.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Observation {
+    pub time_s: f64,
+    pub index: usize,
+    pub kind: RobotKind,
+    pub pose_in_world: PoseInWorld,
+    pub velocity_in_world_cm_s: Vector2<f64>,
+    /// Hunters within the sensing radius (not including itself).
+    pub hunters: Vec<SensedRobot>,
+    /// Targets within the sensing radius and in line of sight.
+    pub targets: Vec<SensedRobot>,
+    /// Walls and obstacles within the sensing radius.
+    pub surfaces: Vec<SensedSurface>,
+}
+
+impl Observation {
+    pub fn position_cm(&self) -> Point2<f64> {
+        self.pose_in_world.position_cm
+    }
+
+    /// The nearest wall or obstacle point, if any is in range.
+    pub fn nearest_surface(&self) -> Option<(Point2<f64>, f64)> {
+        self.surfaces
+            .iter()
+            .map(|s| {
+                (
+                    s.closest_point_cm,
+                    (s.closest_point_cm - self.position_cm()).norm(),
+                )
+            })
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+    }
+}

@@ -1,0 +1,122 @@
+//! Range sensing through rapier's query pipeline: a disc shape query, then a line-of-sight ray.
+
+use nalgebra::{Point2, Vector2};
+use rand::Rng;
+use rand_distr::{Distribution, Normal};
+use rapier2d::parry::shape::Ball;
+use rapier2d::prelude::*;
+
+use crate::physics::{ColliderRole, PhysicsScene, RobotKind};
+use crate::sensing::observation::{Observation, PoseInWorld, SensedRobot, SensedSurface};
+
+/// Sensor settings shared by all robots of a kind.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sensor {
+    pub radius_cm: f64,
+    /// Standard deviation of Gaussian noise on sensed positions (0: exact).
+    pub position_noise_cm: f64,
+}
+
+fn to_point(v: Vector) -> Point2<f64> {
+    Point2::new(f64::from(v.x), f64::from(v.y))
+}
+
+fn to_vector(v: Vector) -> Vector2<f64> {
+    Vector2::new(f64::from(v.x), f64::from(v.y))
+}
+
+impl Sensor {
+    /// Observe the world around robot `index`. Borrows the physics read-only;
+    /// the RNG is only drawn from when noise is on.
+    pub fn observe(
+        &self,
+        scene: &PhysicsScene,
+        index: usize,
+        time_s: f64,
+        rng: &mut impl Rng,
+    ) -> Observation {
+        let me = &scene.robots[index];
+        let body = &scene.world.bodies[me.body];
+        let position = body.translation();
+        let mut observation = Observation {
+            time_s,
+            index,
+            kind: me.kind,
+            pose_in_world: PoseInWorld {
+                position_cm: to_point(position),
+                heading_rad: f64::from(body.rotation().angle()),
+            },
+            velocity_in_world_cm_s: to_vector(body.linvel()),
+            hunters: Vec::new(),
+            targets: Vec::new(),
+            surfaces: Vec::new(),
+        };
+        let range = Ball::new(self.radius_cm as f32);
+        let query = scene
+            .world
+            .query_pipeline_with_filter(QueryFilter::default().exclude_rigid_body(me.body));
+        for (_, collider) in query.intersect_shape(Pose::from_translation(position), &range) {
+            match ColliderRole::decode(collider.user_data) {
+                ColliderRole::Robot(other) => {
+                    let other_body = &scene.world.bodies[scene.robots[other].body];
+                    let sensed = SensedRobot {
+                        index: other,
+                        kind: scene.robots[other].kind,
+                        position_cm: to_point(other_body.translation()),
+                        velocity_cm_s: to_vector(other_body.linvel()),
+                    };
+                    match sensed.kind {
+                        RobotKind::Hunter => observation.hunters.push(sensed),
+                        RobotKind::Target => observation.targets.push(sensed),
+                    }
+                }
+                role => {
+                    let projection =
+                        collider
+                            .shape()
+                            .project_point(collider.position(), position, true);
+                    observation.surfaces.push(SensedSurface {
+                        is_boundary_wall: role == ColliderRole::Wall,
+                        closest_point_cm: to_point(projection.point),
+                    });
+                }
+            }
+        }
+        // Line of sight: a target hidden behind a wall or obstacle is not seen.
+        if !observation.targets.is_empty() {
+            let fixed_only = scene
+                .world
+                .query_pipeline_with_filter(QueryFilter::exclude_dynamic());
+            observation.targets.retain(|target| {
+                let to_target = target.position_cm - observation.pose_in_world.position_cm;
+                let distance = to_target.norm() as f32;
+                if distance <= f32::EPSILON {
+                    return true;
+                }
+                let direction = Vector::new(to_target.x as f32, to_target.y as f32) / distance;
+                let ray = Ray::new(position, direction);
+                fixed_only.cast_ray(&ray, distance, true).is_none()
+            });
+        }
+        // Deterministic order whatever the BVH's traversal order.
+        observation.hunters.sort_by_key(|r| r.index);
+        observation.targets.sort_by_key(|r| r.index);
+        observation.surfaces.sort_by(|a, b| {
+            let da = (a.closest_point_cm - observation.pose_in_world.position_cm).norm_squared();
+            let db = (b.closest_point_cm - observation.pose_in_world.position_cm).norm_squared();
+            da.total_cmp(&db)
+        });
+        if self.position_noise_cm > 0.0 {
+            let normal = Normal::new(0.0, self.position_noise_cm).expect("validated noise");
+            for robot in observation
+                .hunters
+                .iter_mut()
+                .chain(observation.targets.iter_mut())
+            {
+                robot.position_cm.x += normal.sample(rng);
+                robot.position_cm.y += normal.sample(rng);
+            }
+        }
+        observation
+    }
+}

@@ -1,0 +1,334 @@
+//! One run: the world, its robots and their controllers, advanced one physics step at a time.
+
+use std::time::Instant;
+
+use nalgebra::Point2;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+
+use crate::control::{Command, Controller, DecisionContext, MapKnowledge, Patrol, Scripted};
+use crate::error::Result;
+use crate::metrics::{
+    CollisionSummary, Outcome, RobotStats, RobotSummary, RunSummary, TargetSummary,
+};
+use crate::mission::Mailbox;
+use crate::physics::units::JOULES_PER_INTERNAL_ENERGY;
+use crate::physics::{PhysicsScene, RobotKind};
+use crate::sensing::{Observation, Sensor};
+use crate::world::{Algorithm, RobotModelFile, TargetPolicy, WorldSpec, plan_spawn};
+
+/// Fraction of the wheel speed limit hunters patrol at.
+const PATROL_SPEED_FRACTION: f64 = 0.8;
+
+/// A whole run. All state is here and passed explicitly; nothing is global.
+pub struct Simulation {
+    pub spec: WorldSpec,
+    pub seed: u64,
+    pub algorithm: Algorithm,
+    pub scene: PhysicsScene,
+    controllers: Vec<Box<dyn Controller>>,
+    commands: Vec<Command>,
+    mailboxes: Vec<Mailbox>,
+    stats: Vec<RobotStats>,
+    hunter_sensor: Sensor,
+    target_sensor: Sensor,
+    hunter_map: MapKnowledge,
+    target_map: MapKnowledge,
+    /// The run's one RNG stream: spawn, then controllers, noise and radio in a fixed order.
+    rng: ChaCha8Rng,
+    step_index: u64,
+    steps_per_control: u64,
+    collisions: CollisionSummary,
+    energy_budget: f64,
+    outcome: Option<(Outcome, f64)>,
+}
+
+fn map_for(spec: &WorldSpec, model: &RobotModelFile, speed_cap_cm_s: f64) -> MapKnowledge {
+    let max_speed = model.max_wheel_speed_cm_s.min(speed_cap_cm_s);
+    MapKnowledge {
+        width_cm: spec.file.arena.width_cm,
+        height_cm: spec.file.arena.height_cm,
+        robot_radius_cm: model.radius_cm,
+        max_speed_cm_s: max_speed,
+        max_omega_rad_s: 2.0 * model.max_wheel_speed_cm_s / model.wheel_base_cm,
+    }
+}
+
+impl Simulation {
+    /// Build a run of `spec` with `seed` (the world's own seed when `None`)
+    /// and `algorithm` (the world's own when `None`).
+    pub fn new(spec: &WorldSpec, seed: Option<u64>, algorithm: Option<Algorithm>) -> Result<Self> {
+        let file = &spec.file;
+        let seed = seed.unwrap_or(file.seed);
+        let algorithm = algorithm.unwrap_or(file.algorithm);
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let spawn = plan_spawn(spec, &mut rng)?;
+        let scene = PhysicsScene::build(spec, &spawn);
+        let hunter_map = map_for(spec, &file.hunters.model, f64::INFINITY);
+        let target_map = map_for(spec, &file.targets.model, file.targets.max_speed_cm_s);
+
+        let mut controllers: Vec<Box<dyn Controller>> = Vec::with_capacity(scene.robots.len());
+        for robot in &scene.robots {
+            controllers.push(match robot.kind {
+                RobotKind::Hunter => hunter_controller(spec, algorithm, &hunter_map),
+                RobotKind::Target => target_controller(spec, &target_map),
+            });
+        }
+        let stats = (0..scene.robots.len())
+            .map(|i| {
+                let p = scene.body(i).translation();
+                RobotStats::new(Point2::new(f64::from(p.x), f64::from(p.y)))
+            })
+            .collect();
+        let count = scene.robots.len();
+        Ok(Self {
+            spec: spec.clone(),
+            seed,
+            algorithm,
+            controllers,
+            commands: vec![Command::STOP; count],
+            mailboxes: vec![Mailbox::default(); count],
+            stats,
+            hunter_sensor: Sensor {
+                radius_cm: file.sensing.detection_radius_cm,
+                position_noise_cm: file.sensing.position_noise_cm,
+            },
+            target_sensor: Sensor {
+                radius_cm: spec.target_sensing_radius_cm(),
+                position_noise_cm: file.sensing.position_noise_cm,
+            },
+            hunter_map,
+            target_map,
+            rng,
+            step_index: 0,
+            steps_per_control: spec.steps_per_control(),
+            collisions: CollisionSummary::default(),
+            energy_budget: file.energy.budget * file.energy.unit_j / JOULES_PER_INTERNAL_ENERGY,
+            scene,
+            outcome: None,
+        })
+    }
+
+    pub fn time_s(&self) -> f64 {
+        self.step_index as f64 * self.spec.dt_s()
+    }
+
+    pub fn steps(&self) -> u64 {
+        self.step_index
+    }
+
+    pub fn outcome(&self) -> Option<(Outcome, f64)> {
+        self.outcome
+    }
+
+    pub fn robot_count(&self) -> usize {
+        self.scene.robots.len()
+    }
+
+    pub fn stats(&self, index: usize) -> &RobotStats {
+        &self.stats[index]
+    }
+
+    pub fn command(&self, index: usize) -> Command {
+        self.commands[index]
+    }
+
+    /// Energy used by robot `index` as a fraction of the budget.
+    pub fn energy_used(&self, index: usize) -> f64 {
+        self.stats[index].energy_drawn / self.energy_budget
+    }
+
+    pub fn collisions(&self) -> CollisionSummary {
+        self.collisions
+    }
+
+    /// One physics step: sense, decide, actuate, physics, measure.
+    /// Returns the outcome once the run has ended.
+    pub fn step(&mut self) -> Option<Outcome> {
+        if let Some((outcome, _)) = self.outcome {
+            return Some(outcome);
+        }
+        let time_s = self.time_s();
+        if self.step_index.is_multiple_of(self.steps_per_control) {
+            // Sense: every robot observes the same, read-only physics state.
+            let observations: Vec<Observation> = (0..self.scene.robots.len())
+                .map(|i| {
+                    let sensor = match self.scene.robots[i].kind {
+                        RobotKind::Hunter => &self.hunter_sensor,
+                        RobotKind::Target => &self.target_sensor,
+                    };
+                    sensor.observe(&self.scene, i, time_s, &mut self.rng)
+                })
+                .collect();
+            // Decide: controllers map observations to commands, in index order.
+            for (i, observation) in observations.iter().enumerate() {
+                self.commands[i] = if self.stats[i].exhausted_at_s.is_some() {
+                    Command::Coast
+                } else {
+                    let map = match observation.kind {
+                        RobotKind::Hunter => &self.hunter_map,
+                        RobotKind::Target => &self.target_map,
+                    };
+                    let mut context = DecisionContext {
+                        rng: &mut self.rng,
+                        map,
+                        mailbox: &mut self.mailboxes[i],
+                    };
+                    self.controllers[i].decide(observation, &mut context)
+                };
+            }
+        }
+        // Actuate: the drive turns commands into bounded wheel impulses.
+        for i in 0..self.scene.robots.len() {
+            let command = if self.stats[i].exhausted_at_s.is_some() {
+                None
+            } else {
+                self.commands[i].twist()
+            };
+            self.scene.actuate(i, command);
+        }
+        // Physics.
+        let contacts = self.scene.step_physics();
+        self.collisions.robot_robot += contacts.robot_robot;
+        self.collisions.robot_wall += contacts.robot_wall;
+        self.step_index += 1;
+        // Measure.
+        let time_after_s = self.time_s();
+        for i in 0..self.scene.robots.len() {
+            let energy = self.scene.drawn_energy(i);
+            let body = self.scene.body(i);
+            let p = body.translation();
+            let speed = f64::from(body.linvel().length());
+            self.stats[i].record(
+                Point2::new(f64::from(p.x), f64::from(p.y)),
+                speed,
+                energy,
+                self.energy_budget,
+                time_after_s,
+            );
+        }
+        self.outcome = self.judge(time_after_s);
+        self.outcome.map(|(outcome, _)| outcome)
+    }
+
+    fn judge(&self, time_s: f64) -> Option<(Outcome, f64)> {
+        let mut hunters = self
+            .scene
+            .robots
+            .iter()
+            .zip(&self.stats)
+            .filter(|(robot, _)| robot.kind == RobotKind::Hunter)
+            .peekable();
+        if hunters.peek().is_some() && hunters.all(|(_, stats)| stats.exhausted_at_s.is_some()) {
+            return Some((Outcome::Escaped, time_s));
+        }
+        if time_s >= self.spec.file.timing.max_time_s - 1e-9 {
+            return Some((Outcome::Timeout, time_s));
+        }
+        None
+    }
+
+    /// Step until the run ends or `duration_s` of simulated time has passed.
+    pub fn run_for(&mut self, duration_s: f64) -> Option<Outcome> {
+        let end_step =
+            ((duration_s / self.spec.dt_s()).round() as u64).saturating_add(self.step_index);
+        while self.step_index < end_step {
+            if let Some(outcome) = self.step() {
+                return Some(outcome);
+            }
+        }
+        None
+    }
+
+    /// Everything the JSON summary reports. `wall_time_s` is passed in by the caller who timed it.
+    pub fn summary(&self, wall_time_s: f64) -> RunSummary {
+        let (outcome, capture_time_s) = match self.outcome {
+            Some((Outcome::Captured, t)) => (Outcome::Captured, Some(t)),
+            Some((outcome, _)) => (outcome, None),
+            None => (Outcome::Timeout, None),
+        };
+        let robots: Vec<RobotSummary> = self
+            .scene
+            .robots
+            .iter()
+            .enumerate()
+            .map(|(i, robot)| RobotSummary {
+                id: i,
+                kind: robot.kind.name().to_owned(),
+                energy_used: self.energy_used(i),
+                distance: self.stats[i].distance_cm,
+                max_speed_seen: self.stats[i].max_speed_cm_s,
+                energy_exhausted_at_s: self.stats[i].exhausted_at_s,
+                role: self.controllers[i].role().to_owned(),
+            })
+            .collect();
+        let hunter_energy: Vec<f64> = robots
+            .iter()
+            .filter(|r| r.kind == "hunter")
+            .map(|r| r.energy_used)
+            .collect();
+        let targets = self
+            .scene
+            .robots
+            .iter()
+            .enumerate()
+            .filter(|(_, robot)| robot.kind == RobotKind::Target)
+            .map(|(i, _)| TargetSummary {
+                id: i,
+                captured: false,
+                capture_time_s: None,
+                leader: None,
+            })
+            .collect();
+        RunSummary {
+            world: self.spec.path.display().to_string(),
+            seed: self.seed,
+            algorithm: self.algorithm.name().to_owned(),
+            outcome,
+            capture_time_s,
+            sim_time_s: self.time_s(),
+            wall_time_s,
+            steps: self.step_index,
+            collisions: self.collisions,
+            hunter_energy_used_mean: if hunter_energy.is_empty() {
+                0.0
+            } else {
+                hunter_energy.iter().sum::<f64>() / hunter_energy.len() as f64
+            },
+            targets,
+            robots,
+        }
+    }
+
+    /// Run to the end (outcome or the world's time limit, or `duration_s` if
+    /// given) and summarise, timing the wall clock.
+    pub fn run_to_end(&mut self, duration_s: Option<f64>) -> RunSummary {
+        let started = Instant::now();
+        let duration = duration_s.unwrap_or(self.spec.file.timing.max_time_s);
+        self.run_for(duration);
+        self.summary(started.elapsed().as_secs_f64())
+    }
+}
+
+fn hunter_controller(
+    spec: &WorldSpec,
+    algorithm: Algorithm,
+    map: &MapKnowledge,
+) -> Box<dyn Controller> {
+    let patrol_speed = PATROL_SPEED_FRACTION * map.max_speed_cm_s;
+    match algorithm {
+        Algorithm::Scripted => Box::new(Scripted::new(spec.file.scripted.segments.clone())),
+        Algorithm::Patrol | Algorithm::Adaptive | Algorithm::Rigid => {
+            Box::new(Patrol::new(patrol_speed, true))
+        }
+    }
+}
+
+fn target_controller(spec: &WorldSpec, map: &MapKnowledge) -> Box<dyn Controller> {
+    match spec.file.targets.policy {
+        TargetPolicy::Still => Box::new(Scripted::new(Vec::new())),
+        TargetPolicy::Wander | TargetPolicy::Escape => {
+            Box::new(Patrol::new(map.max_speed_cm_s, false))
+        }
+    }
+}

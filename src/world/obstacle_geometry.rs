@@ -1,0 +1,31 @@
+//! Turns an obstacle entry of the world file into a parry shape at its pose.
+
+use rapier2d::prelude::*;
+
+use crate::world::world_file::{ObstacleFile, ObstacleShape};
+
+/// The obstacle's shape and its pose in the world. The world file was
+/// validated, so the size keys the shape needs are present and sane.
+pub fn obstacle_shape(obstacle: &ObstacleFile) -> (Pose, SharedShape) {
+    let pose_in_world = Pose::new(
+        Vector::new(obstacle.x_cm as f32, obstacle.y_cm as f32),
+        (obstacle.angle_deg as f32).to_radians(),
+    );
+    let shape = match obstacle.shape {
+        ObstacleShape::Box => SharedShape::cuboid(
+            obstacle.half_width_cm.unwrap_or(1.0) as f32,
+            obstacle.half_height_cm.unwrap_or(1.0) as f32,
+        ),
+        ObstacleShape::Disc => SharedShape::ball(obstacle.radius_cm.unwrap_or(1.0) as f32),
+        ObstacleShape::Polygon => {
+            let points: Vec<Vector> = obstacle
+                .points_cm
+                .iter()
+                .flatten()
+                .map(|[x, y]| Vector::new(*x as f32, *y as f32))
+                .collect();
+            SharedShape::convex_hull(&points).expect("validated convex polygon has a hull")
+        }
+    };
+    (pose_in_world, shape)
+}

@@ -1,0 +1,192 @@
+//! Initial placement of hunters and targets: explicit poses, or random without overlap.
+
+use rand::Rng;
+use rapier2d::prelude::*;
+
+use crate::error::{CorralError, Result};
+use crate::world::obstacle_geometry::obstacle_shape;
+use crate::world::world_file::SpawnFile;
+use crate::world::world_spec::WorldSpec;
+
+/// Where one robot starts: position (cm) and heading (rad) in the world frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SpawnPose {
+    pub x_cm: f64,
+    pub y_cm: f64,
+    pub heading_rad: f64,
+}
+
+/// Start poses of every robot: targets first are placed, then hunters.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SpawnPlan {
+    pub hunters: Vec<SpawnPose>,
+    pub targets: Vec<SpawnPose>,
+}
+
+/// Extra gap kept between randomly placed bodies and between bodies and walls.
+const SPAWN_CLEARANCE_CM: f64 = 1.0;
+/// Random tries per robot before giving up on a region.
+const TRIES_PER_ROBOT: usize = 2_000;
+
+/// Place all robots. Explicit poses are taken as given; random ones avoid
+/// walls, obstacles and every robot placed before them.
+pub fn plan_spawn(spec: &WorldSpec, rng: &mut impl Rng) -> Result<SpawnPlan> {
+    let file = &spec.file;
+    let obstacles: Vec<(Pose, SharedShape)> = file.obstacles.iter().map(obstacle_shape).collect();
+    let mut placed: Vec<(f64, f64, f64)> = Vec::new();
+    let mut grid = OccupancyGrid::new(
+        file.arena.width_cm,
+        file.arena.height_cm,
+        2.0 * file
+            .hunters
+            .model
+            .radius_cm
+            .max(file.targets.model.radius_cm)
+            + SPAWN_CLEARANCE_CM,
+    );
+    let targets = place_group(
+        spec,
+        "targets",
+        &file.targets.spawn,
+        file.targets.count,
+        file.targets.model.radius_cm,
+        &obstacles,
+        &mut placed,
+        &mut grid,
+        rng,
+    )?;
+    let hunters = place_group(
+        spec,
+        "hunters",
+        &file.hunters.spawn,
+        file.hunters.count,
+        file.hunters.model.radius_cm,
+        &obstacles,
+        &mut placed,
+        &mut grid,
+        rng,
+    )?;
+    Ok(SpawnPlan { hunters, targets })
+}
+
+#[allow(clippy::too_many_arguments)]
+fn place_group(
+    spec: &WorldSpec,
+    prefix: &str,
+    spawn: &SpawnFile,
+    count: usize,
+    radius_cm: f64,
+    obstacles: &[(Pose, SharedShape)],
+    placed: &mut Vec<(f64, f64, f64)>,
+    grid: &mut OccupancyGrid,
+    rng: &mut impl Rng,
+) -> Result<Vec<SpawnPose>> {
+    if let Some(poses) = &spawn.poses {
+        let poses: Vec<SpawnPose> = poses
+            .iter()
+            .map(|[x, y, heading_deg]| SpawnPose {
+                x_cm: *x,
+                y_cm: *y,
+                heading_rad: heading_deg.to_radians(),
+            })
+            .collect();
+        for pose in &poses {
+            grid.insert(placed.len(), pose.x_cm, pose.y_cm);
+            placed.push((pose.x_cm, pose.y_cm, radius_cm));
+        }
+        return Ok(poses);
+    }
+    let arena = &spec.file.arena;
+    let [x0, y0, x1, y1] = spawn
+        .region_cm
+        .unwrap_or([0.0, 0.0, arena.width_cm, arena.height_cm]);
+    let margin = radius_cm + SPAWN_CLEARANCE_CM;
+    let (lo_x, hi_x, lo_y, hi_y) = (x0 + margin, x1 - margin, y0 + margin, y1 - margin);
+    let too_many = |placed_count: usize| CorralError::Spawn {
+        path: spec.path.clone(),
+        key: format!("{prefix}.count"),
+        problem: format!(
+            "cannot place {count} robots of radius {radius_cm} cm without overlap in region [{x0}, {y0}, {x1}, {y1}] (placed {placed_count})"
+        ),
+    };
+    if count > 0 && (lo_x >= hi_x || lo_y >= hi_y) {
+        return Err(too_many(0));
+    }
+    // Random discs cannot pack denser than about 55% (random sequential adsorption).
+    let disc_area = count as f64 * std::f64::consts::PI * margin * margin;
+    if disc_area > 0.55 * (x1 - x0) * (y1 - y0) {
+        return Err(too_many(0));
+    }
+    let mut poses = Vec::with_capacity(count);
+    for placed_count in 0..count {
+        let mut found = None;
+        for _ in 0..TRIES_PER_ROBOT {
+            let x = rng.random_range(lo_x..hi_x);
+            let y = rng.random_range(lo_y..hi_y);
+            let heading_rad = rng.random_range(-std::f64::consts::PI..std::f64::consts::PI);
+            let clear_of_robots = grid.near(x, y).all(|j| {
+                let (px, py, pr) = placed[j];
+                (px - x).hypot(py - y) >= pr + radius_cm + SPAWN_CLEARANCE_CM
+            });
+            let point = Vector::new(x as f32, y as f32);
+            let clear_of_obstacles = obstacles.iter().all(|(pose, shape)| {
+                f64::from(shape.distance_to_point(pose, point, true)) >= margin
+            });
+            if clear_of_robots && clear_of_obstacles {
+                found = Some(SpawnPose {
+                    x_cm: x,
+                    y_cm: y,
+                    heading_rad,
+                });
+                break;
+            }
+        }
+        let pose = found.ok_or_else(|| too_many(placed_count))?;
+        grid.insert(placed.len(), pose.x_cm, pose.y_cm);
+        placed.push((pose.x_cm, pose.y_cm, radius_cm));
+        poses.push(pose);
+    }
+    Ok(poses)
+}
+
+/// Uniform grid of placed robot indices, so random placement stays linear in count.
+struct OccupancyGrid {
+    cell_cm: f64,
+    columns: usize,
+    rows: usize,
+    cells: Vec<Vec<usize>>,
+}
+
+impl OccupancyGrid {
+    fn new(width_cm: f64, height_cm: f64, cell_cm: f64) -> Self {
+        let columns = (width_cm / cell_cm).ceil().max(1.0) as usize;
+        let rows = (height_cm / cell_cm).ceil().max(1.0) as usize;
+        Self {
+            cell_cm,
+            columns,
+            rows,
+            cells: vec![Vec::new(); columns * rows],
+        }
+    }
+
+    fn cell_of(&self, x: f64, y: f64) -> (usize, usize) {
+        let c = ((x / self.cell_cm).floor().max(0.0) as usize).min(self.columns - 1);
+        let r = ((y / self.cell_cm).floor().max(0.0) as usize).min(self.rows - 1);
+        (c, r)
+    }
+
+    fn insert(&mut self, index: usize, x: f64, y: f64) {
+        let (c, r) = self.cell_of(x, y);
+        self.cells[r * self.columns + c].push(index);
+    }
+
+    /// Indices in the 3 x 3 block of cells around (x, y).
+    fn near(&self, x: f64, y: f64) -> impl Iterator<Item = usize> + '_ {
+        let (c, r) = self.cell_of(x, y);
+        let (c0, c1) = (c.saturating_sub(1), (c + 1).min(self.columns - 1));
+        let (r0, r1) = (r.saturating_sub(1), (r + 1).min(self.rows - 1));
+        (r0..=r1)
+            .flat_map(move |row| (c0..=c1).map(move |col| row * self.columns + col))
+            .flat_map(move |cell| self.cells[cell].iter().copied())
+    }
+}

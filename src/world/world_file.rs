@@ -1,0 +1,391 @@
+//! The world file as written on disk: strict TOML structures with documented defaults.
+//!
+//! Units throughout: length in centimetres (1 unit = 1 cm, so the paper's
+//! 600 x 280 platform is 6 m x 2.8 m), time in seconds, mass in kilograms,
+//! force in newtons, angles in degrees in the file and radians inside.
+
+use serde::{Deserialize, Serialize};
+
+/// The whole world file. Every table is optional and has the defaults of the
+/// paper's Table 1 set-up.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WorldFile {
+    /// Seed of the run's single RNG stream (spawn, patrol, noise, message loss).
+    #[serde(default)]
+    pub seed: u64,
+    /// Which hunter controller drives the hunters.
+    #[serde(default)]
+    pub algorithm: Algorithm,
+    #[serde(default)]
+    pub arena: ArenaFile,
+    #[serde(default)]
+    pub obstacles: Vec<ObstacleFile>,
+    #[serde(default)]
+    pub hunters: HuntersFile,
+    #[serde(default)]
+    pub targets: TargetsFile,
+    #[serde(default)]
+    pub sensing: SensingFile,
+    #[serde(default)]
+    pub communication: CommunicationFile,
+    #[serde(default)]
+    pub formation: FormationFile,
+    #[serde(default)]
+    pub capture: CaptureFile,
+    #[serde(default)]
+    pub energy: EnergyFile,
+    #[serde(default)]
+    pub timing: TimingFile,
+    #[serde(default)]
+    pub logging: LoggingFile,
+    /// Only read when `algorithm = "scripted"`.
+    #[serde(default)]
+    pub scripted: ScriptedFile,
+}
+
+/// Hunter controllers.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Algorithm {
+    /// The paper's adaptive rigid formation (virtual slots at walls).
+    #[default]
+    Adaptive,
+    /// The traditional rigid formation baseline (regular polygon).
+    Rigid,
+    /// Patrol only (random walk that spreads hunters out); never hunts.
+    Patrol,
+    /// A fixed piecewise-constant twist from `[scripted]` (physics tests).
+    Scripted,
+}
+
+impl Algorithm {
+    pub fn name(self) -> &'static str {
+        match self {
+            Algorithm::Adaptive => "adaptive",
+            Algorithm::Rigid => "rigid",
+            Algorithm::Patrol => "patrol",
+            Algorithm::Scripted => "scripted",
+        }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ArenaFile {
+    pub width_cm: f64,
+    pub height_cm: f64,
+    /// Thickness of the four boundary walls, outside the arena.
+    pub wall_thickness_cm: f64,
+}
+
+impl Default for ArenaFile {
+    fn default() -> Self {
+        Self {
+            width_cm: 600.0,
+            height_cm: 280.0,
+            wall_thickness_cm: 20.0,
+        }
+    }
+}
+
+/// A fixed obstacle. `shape` selects which of the size keys apply.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ObstacleFile {
+    pub shape: ObstacleShape,
+    /// Centre of the obstacle (its local origin for polygons).
+    pub x_cm: f64,
+    pub y_cm: f64,
+    #[serde(default)]
+    pub angle_deg: f64,
+    /// box: half extents.
+    pub half_width_cm: Option<f64>,
+    pub half_height_cm: Option<f64>,
+    /// disc: radius.
+    pub radius_cm: Option<f64>,
+    /// polygon: vertices in the obstacle's frame, convex, counter-clockwise or not.
+    pub points_cm: Option<Vec<[f64; 2]>>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ObstacleShape {
+    Box,
+    Disc,
+    Polygon,
+}
+
+/// Physical model of one kind of robot: a disc on two driven wheels.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct RobotModelFile {
+    /// Body radius (paper: robot size 10, so radius 5).
+    pub radius_cm: f64,
+    pub mass_kg: f64,
+    /// Distance between the two wheels' ground contacts.
+    pub wheel_base_cm: f64,
+    pub max_wheel_speed_cm_s: f64,
+    pub max_wheel_accel_cm_s2: f64,
+    /// Largest traction force one wheel can exert.
+    pub max_drive_force_n: f64,
+    /// Coulomb friction coefficient resisting sideways slip.
+    pub lateral_grip: f64,
+    /// Bounciness in collisions (0 = plastic, 1 = elastic).
+    pub restitution: f64,
+    /// Rolling-resistance coefficient: a force of `rolling_resistance * m * g`
+    /// opposes forward motion.
+    pub rolling_resistance: f64,
+    /// Fraction of drawn energy that becomes wheel work (motor and gearbox losses).
+    pub drive_efficiency: f64,
+}
+
+impl Default for RobotModelFile {
+    fn default() -> Self {
+        Self {
+            radius_cm: 5.0,
+            mass_kg: 0.3,
+            wheel_base_cm: 8.0,
+            max_wheel_speed_cm_s: 30.0,
+            max_wheel_accel_cm_s2: 60.0,
+            max_drive_force_n: 1.0,
+            lateral_grip: 0.8,
+            restitution: 0.3,
+            rolling_resistance: 0.02,
+            drive_efficiency: 0.8,
+        }
+    }
+}
+
+/// Where robots start: a random non-overlapping placement inside `region_cm`
+/// (`[x_min, y_min, x_max, y_max]`, default the whole arena), or explicit
+/// `poses` (`[x_cm, y_cm, heading_deg]` each, count must match).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SpawnFile {
+    pub region_cm: Option<[f64; 4]>,
+    pub poses: Option<Vec<[f64; 3]>>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct HuntersFile {
+    pub count: usize,
+    pub spawn: SpawnFile,
+    pub model: RobotModelFile,
+}
+
+impl Default for HuntersFile {
+    fn default() -> Self {
+        Self {
+            count: 10,
+            spawn: SpawnFile::default(),
+            model: RobotModelFile::default(),
+        }
+    }
+}
+
+/// How targets move.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum TargetPolicy {
+    /// Flee the hunters it senses, avoid walls, head for the widest gap.
+    #[default]
+    Escape,
+    /// Random walk, ignoring hunters.
+    Wander,
+    /// Stand still (drive holds zero speed).
+    Still,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct TargetsFile {
+    pub count: usize,
+    pub spawn: SpawnFile,
+    /// V_T: the target never commands more than this forward speed.
+    pub max_speed_cm_s: f64,
+    /// How far the target senses hunters (default: the hunters' detection radius).
+    pub sensing_radius_cm: Option<f64>,
+    pub policy: TargetPolicy,
+    /// Targets flee together (an escape alliance) instead of separately.
+    pub alliance: bool,
+    pub model: RobotModelFile,
+}
+
+impl Default for TargetsFile {
+    fn default() -> Self {
+        Self {
+            count: 1,
+            spawn: SpawnFile::default(),
+            max_speed_cm_s: 20.0,
+            sensing_radius_cm: None,
+            policy: TargetPolicy::Escape,
+            alliance: false,
+            model: RobotModelFile::default(),
+        }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SensingFile {
+    /// r: a hunter sees a target whose body lies within this distance.
+    pub detection_radius_cm: f64,
+    /// Standard deviation of Gaussian noise added to sensed positions.
+    pub position_noise_cm: f64,
+}
+
+impl Default for SensingFile {
+    fn default() -> Self {
+        Self {
+            detection_radius_cm: 33.0,
+            position_noise_cm: 0.0,
+        }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct CommunicationFile {
+    /// R: messages reach hunters within this distance (the paper needs R >= 2r).
+    pub range_cm: f64,
+    /// Delay between sending and delivery.
+    pub latency_s: f64,
+    /// Probability that one message is lost.
+    pub drop_probability: f64,
+    /// The leader re-sends an unacknowledged assignment after this long.
+    pub resend_period_s: f64,
+}
+
+impl Default for CommunicationFile {
+    fn default() -> Self {
+        Self {
+            range_cm: 100.0,
+            latency_s: 0.05,
+            drop_probability: 0.0,
+            resend_period_s: 0.3,
+        }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct FormationFile {
+    /// rho: the preset formation radius.
+    pub radius_cm: f64,
+    /// k: the radius factor; slots lie on a circle of radius k * rho.
+    pub radius_factor: f64,
+    /// Minimum team for a target in the Center, at a Border, in a Corner.
+    pub min_hunters_center: usize,
+    pub min_hunters_border: usize,
+    pub min_hunters_corner: usize,
+    /// Targets closer than this to each other are hunted as one group.
+    pub group_distance_cm: f64,
+}
+
+impl Default for FormationFile {
+    fn default() -> Self {
+        Self {
+            radius_cm: 20.0,
+            radius_factor: 1.0,
+            min_hunters_center: 8,
+            min_hunters_border: 5,
+            min_hunters_corner: 3,
+            group_distance_cm: 25.0,
+        }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct CaptureFile {
+    /// A hunter blocks a direction when its body is within this distance of the target's.
+    pub distance_cm: f64,
+    /// The enclosure must hold this long.
+    pub hold_s: f64,
+}
+
+impl Default for CaptureFile {
+    fn default() -> Self {
+        Self {
+            distance_cm: 30.0,
+            hold_s: 1.0,
+        }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct EnergyFile {
+    /// Energy each robot may draw, in energy units (paper: 100).
+    pub budget: f64,
+    /// How many joules one energy unit is.
+    pub unit_j: f64,
+}
+
+impl Default for EnergyFile {
+    fn default() -> Self {
+        Self {
+            budget: 100.0,
+            unit_j: 0.1,
+        }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct TimingFile {
+    pub physics_dt_s: f64,
+    /// Sensing and controllers run once per control period (a multiple of dt).
+    pub control_period_s: f64,
+    pub max_time_s: f64,
+}
+
+impl Default for TimingFile {
+    fn default() -> Self {
+        Self {
+            physics_dt_s: 1.0 / 60.0,
+            control_period_s: 0.1,
+            max_time_s: 300.0,
+        }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct LoggingFile {
+    /// Frames per simulated second written to the MCAP log.
+    pub rate_hz: f64,
+}
+
+impl Default for LoggingFile {
+    fn default() -> Self {
+        Self { rate_hz: 30.0 }
+    }
+}
+
+/// A piecewise-constant twist, applied to every hunter (and to targets whose
+/// policy is overridden by `apply_to_targets`).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ScriptedFile {
+    pub segments: Vec<ScriptSegmentFile>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ScriptSegmentFile {
+    pub duration_s: f64,
+    #[serde(default)]
+    pub v_cm_s: f64,
+    #[serde(default)]
+    pub omega_rad_s: f64,
+    /// false: motors off, the robot coasts (no drive force, no energy).
+    #[serde(default = "default_true")]
+    pub drive: bool,
+}
+
+fn default_true() -> bool {
+    true
+}

@@ -1,0 +1,444 @@
+//! A world file that has been read, parsed and validated: the only way into a simulation.
+
+use std::path::{Path, PathBuf};
+
+use crate::error::{CorralError, Result};
+use crate::world::world_file::{Algorithm, ObstacleShape, RobotModelFile, SpawnFile, WorldFile};
+
+/// A validated world. Construct it with [`WorldSpec::load`] or [`WorldSpec::from_toml`];
+/// both parse, then validate, so every later stage may trust the numbers.
+#[derive(Debug, Clone)]
+pub struct WorldSpec {
+    pub path: PathBuf,
+    /// The file's text, kept so a log can embed exactly what was run.
+    pub source: String,
+    pub file: WorldFile,
+}
+
+impl WorldSpec {
+    pub fn load(path: &Path) -> Result<Self> {
+        let source = std::fs::read_to_string(path).map_err(|source| CorralError::Read {
+            path: path.to_owned(),
+            source,
+        })?;
+        Self::from_toml(path, &source)
+    }
+
+    /// Parse `source` as if it had been read from `path`, then validate it.
+    pub fn from_toml(path: &Path, source: &str) -> Result<Self> {
+        let file = parse(path, source)?;
+        let spec = Self {
+            path: path.to_owned(),
+            source: source.to_owned(),
+            file,
+        };
+        spec.validate()?;
+        Ok(spec)
+    }
+
+    /// Build from an in-memory structure (tests, sweeps), validating it.
+    pub fn from_file(path: &Path, file: WorldFile) -> Result<Self> {
+        let source = toml::to_string(&file).map_err(|error| CorralError::Parse {
+            path: path.to_owned(),
+            message: error.to_string(),
+        })?;
+        let spec = Self {
+            path: path.to_owned(),
+            source,
+            file,
+        };
+        spec.validate()?;
+        Ok(spec)
+    }
+
+    fn invalid(&self, key: impl Into<String>, problem: impl Into<String>) -> CorralError {
+        CorralError::Invalid {
+            path: self.path.clone(),
+            key: key.into(),
+            problem: problem.into(),
+        }
+    }
+
+    fn positive(&self, key: &str, value: f64) -> Result<()> {
+        if value.is_finite() && value > 0.0 {
+            Ok(())
+        } else {
+            Err(self.invalid(key, format!("must be a positive number, got {value}")))
+        }
+    }
+
+    fn in_range(&self, key: &str, value: f64, low: f64, high: f64) -> Result<()> {
+        if value.is_finite() && (low..=high).contains(&value) {
+            Ok(())
+        } else {
+            Err(self.invalid(key, format!("must lie in [{low}, {high}], got {value}")))
+        }
+    }
+
+    fn validate(&self) -> Result<()> {
+        let w = &self.file;
+        self.positive("arena.width_cm", w.arena.width_cm)?;
+        self.positive("arena.height_cm", w.arena.height_cm)?;
+        self.positive("arena.wall_thickness_cm", w.arena.wall_thickness_cm)?;
+        for (i, obstacle) in w.obstacles.iter().enumerate() {
+            let key = |k: &str| format!("obstacles[{i}].{k}");
+            if !(obstacle.x_cm.is_finite() && obstacle.y_cm.is_finite()) {
+                return Err(self.invalid(key("x_cm"), "position must be finite"));
+            }
+            match obstacle.shape {
+                ObstacleShape::Box => {
+                    for (name, value) in [
+                        ("half_width_cm", obstacle.half_width_cm),
+                        ("half_height_cm", obstacle.half_height_cm),
+                    ] {
+                        let value = value.ok_or_else(|| {
+                            self.invalid(key(name), "required for shape = \"box\"")
+                        })?;
+                        self.positive(&key(name), value)?;
+                    }
+                }
+                ObstacleShape::Disc => {
+                    let radius = obstacle.radius_cm.ok_or_else(|| {
+                        self.invalid(key("radius_cm"), "required for shape = \"disc\"")
+                    })?;
+                    self.positive(&key("radius_cm"), radius)?;
+                }
+                ObstacleShape::Polygon => {
+                    let points = obstacle.points_cm.as_ref().ok_or_else(|| {
+                        self.invalid(key("points_cm"), "required for shape = \"polygon\"")
+                    })?;
+                    if points.len() < 3 {
+                        return Err(self.invalid(key("points_cm"), "needs at least 3 points"));
+                    }
+                    if !is_convex(points) {
+                        return Err(self.invalid(
+                            key("points_cm"),
+                            "polygon must be convex with distinct vertices",
+                        ));
+                    }
+                }
+            }
+        }
+        self.validate_model("hunters.model", &w.hunters.model)?;
+        self.validate_model("targets.model", &w.targets.model)?;
+        self.validate_spawn("hunters", &w.hunters.spawn, w.hunters.count)?;
+        self.validate_spawn("targets", &w.targets.spawn, w.targets.count)?;
+        self.positive("targets.max_speed_cm_s", w.targets.max_speed_cm_s)?;
+        if let Some(radius) = w.targets.sensing_radius_cm {
+            self.positive("targets.sensing_radius_cm", radius)?;
+        }
+        let r = w.sensing.detection_radius_cm;
+        self.positive("sensing.detection_radius_cm", r)?;
+        self.in_range(
+            "sensing.position_noise_cm",
+            w.sensing.position_noise_cm,
+            0.0,
+            1e6,
+        )?;
+        let big_r = w.communication.range_cm;
+        self.positive("communication.range_cm", big_r)?;
+        if big_r < 2.0 * r {
+            return Err(self.invalid(
+                "communication.range_cm",
+                format!(
+                    "the paper requires R >= 2r: R = {big_r} but r = sensing.detection_radius_cm = {r}"
+                ),
+            ));
+        }
+        self.in_range(
+            "communication.latency_s",
+            w.communication.latency_s,
+            0.0,
+            1e6,
+        )?;
+        self.in_range(
+            "communication.drop_probability",
+            w.communication.drop_probability,
+            0.0,
+            1.0,
+        )?;
+        self.positive(
+            "communication.resend_period_s",
+            w.communication.resend_period_s,
+        )?;
+        self.positive("formation.radius_cm", w.formation.radius_cm)?;
+        self.positive("formation.radius_factor", w.formation.radius_factor)?;
+        for (key, value) in [
+            (
+                "formation.min_hunters_center",
+                w.formation.min_hunters_center,
+            ),
+            (
+                "formation.min_hunters_border",
+                w.formation.min_hunters_border,
+            ),
+            (
+                "formation.min_hunters_corner",
+                w.formation.min_hunters_corner,
+            ),
+        ] {
+            if value == 0 {
+                return Err(self.invalid(key, "must be at least 1"));
+            }
+        }
+        self.in_range(
+            "formation.group_distance_cm",
+            w.formation.group_distance_cm,
+            0.0,
+            1e9,
+        )?;
+        self.positive("capture.distance_cm", w.capture.distance_cm)?;
+        self.in_range("capture.hold_s", w.capture.hold_s, 0.0, 1e9)?;
+        self.positive("energy.budget", w.energy.budget)?;
+        self.positive("energy.unit_j", w.energy.unit_j)?;
+        let dt = w.timing.physics_dt_s;
+        self.in_range("timing.physics_dt_s", dt, 1e-5, 0.1)?;
+        if dt <= 0.0 {
+            return Err(self.invalid("timing.physics_dt_s", "must be positive"));
+        }
+        if !(w.timing.control_period_s.is_finite() && w.timing.control_period_s >= dt * 0.999) {
+            return Err(self.invalid(
+                "timing.control_period_s",
+                format!(
+                    "must be at least one physics step ({dt} s), got {}",
+                    w.timing.control_period_s
+                ),
+            ));
+        }
+        self.positive("timing.max_time_s", w.timing.max_time_s)?;
+        self.positive("logging.rate_hz", w.logging.rate_hz)?;
+        if w.algorithm == Algorithm::Scripted && w.scripted.segments.is_empty() {
+            return Err(self.invalid(
+                "scripted.segments",
+                "algorithm = \"scripted\" needs at least one segment",
+            ));
+        }
+        for (i, segment) in w.scripted.segments.iter().enumerate() {
+            self.positive(
+                &format!("scripted.segments[{i}].duration_s"),
+                segment.duration_s,
+            )?;
+            if !(segment.v_cm_s.is_finite() && segment.omega_rad_s.is_finite()) {
+                return Err(self.invalid(format!("scripted.segments[{i}]"), "twist must be finite"));
+            }
+        }
+        Ok(())
+    }
+
+    fn validate_model(&self, prefix: &str, model: &RobotModelFile) -> Result<()> {
+        let key = |k: &str| format!("{prefix}.{k}");
+        self.positive(&key("radius_cm"), model.radius_cm)?;
+        self.positive(&key("mass_kg"), model.mass_kg)?;
+        self.positive(&key("wheel_base_cm"), model.wheel_base_cm)?;
+        if model.wheel_base_cm > 2.0 * model.radius_cm {
+            return Err(self.invalid(
+                key("wheel_base_cm"),
+                format!(
+                    "wheels must sit under the body: wheel base {} > diameter {}",
+                    model.wheel_base_cm,
+                    2.0 * model.radius_cm
+                ),
+            ));
+        }
+        self.positive(&key("max_wheel_speed_cm_s"), model.max_wheel_speed_cm_s)?;
+        self.positive(&key("max_wheel_accel_cm_s2"), model.max_wheel_accel_cm_s2)?;
+        self.positive(&key("max_drive_force_n"), model.max_drive_force_n)?;
+        self.in_range(&key("lateral_grip"), model.lateral_grip, 0.0, 10.0)?;
+        self.in_range(&key("restitution"), model.restitution, 0.0, 1.0)?;
+        self.in_range(
+            &key("rolling_resistance"),
+            model.rolling_resistance,
+            0.0,
+            1.0,
+        )?;
+        if !(model.drive_efficiency > 0.0 && model.drive_efficiency <= 1.0) {
+            return Err(self.invalid(
+                key("drive_efficiency"),
+                format!("must lie in (0, 1], got {}", model.drive_efficiency),
+            ));
+        }
+        Ok(())
+    }
+
+    fn validate_spawn(&self, prefix: &str, spawn: &SpawnFile, count: usize) -> Result<()> {
+        let arena = &self.file.arena;
+        if spawn.region_cm.is_some() && spawn.poses.is_some() {
+            return Err(self.invalid(
+                format!("{prefix}.spawn"),
+                "give either region_cm or poses, not both",
+            ));
+        }
+        if let Some([x0, y0, x1, y1]) = spawn.region_cm {
+            let inside = x0.is_finite()
+                && y0.is_finite()
+                && x1.is_finite()
+                && y1.is_finite()
+                && x0 < x1
+                && y0 < y1
+                && x0 >= 0.0
+                && y0 >= 0.0
+                && x1 <= arena.width_cm
+                && y1 <= arena.height_cm;
+            if !inside {
+                return Err(self.invalid(
+                    format!("{prefix}.spawn.region_cm"),
+                    format!(
+                        "[{x0}, {y0}, {x1}, {y1}] must be a non-empty [x_min, y_min, x_max, y_max] inside the {} x {} arena",
+                        arena.width_cm, arena.height_cm
+                    ),
+                ));
+            }
+        }
+        if let Some(poses) = &spawn.poses {
+            if poses.len() != count {
+                return Err(self.invalid(
+                    format!("{prefix}.spawn.poses"),
+                    format!("{} poses given but {prefix}.count = {count}", poses.len()),
+                ));
+            }
+            for (i, [x, y, heading]) in poses.iter().enumerate() {
+                let inside = x.is_finite()
+                    && y.is_finite()
+                    && heading.is_finite()
+                    && *x > 0.0
+                    && *y > 0.0
+                    && *x < arena.width_cm
+                    && *y < arena.height_cm;
+                if !inside {
+                    return Err(self.invalid(
+                        format!("{prefix}.spawn.poses[{i}]"),
+                        format!("[{x}, {y}, {heading}] is not inside the arena"),
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+
+    pub fn dt_s(&self) -> f64 {
+        self.file.timing.physics_dt_s
+    }
+
+    /// Physics steps per control period (at least 1).
+    pub fn steps_per_control(&self) -> u64 {
+        ((self.file.timing.control_period_s / self.dt_s()).round() as u64).max(1)
+    }
+
+    pub fn target_sensing_radius_cm(&self) -> f64 {
+        self.file
+            .targets
+            .sensing_radius_cm
+            .unwrap_or(self.file.sensing.detection_radius_cm)
+    }
+}
+
+/// Parse TOML strictly, naming the key path and the line of any problem.
+fn parse(path: &Path, source: &str) -> Result<WorldFile> {
+    let to_error = |message: String, span: Option<std::ops::Range<usize>>| {
+        let location = span
+            .map(|span| {
+                let before = &source[..span.start.min(source.len())];
+                let line = before.matches('\n').count() + 1;
+                let column = before.len() - before.rfind('\n').map_or(0, |i| i + 1) + 1;
+                format!("line {line}, column {column}: ")
+            })
+            .unwrap_or_default();
+        CorralError::Parse {
+            path: path.to_owned(),
+            message: format!("{location}{}", one_line(&message)),
+        }
+    };
+    let deserializer = toml::Deserializer::parse(source)
+        .map_err(|error| to_error(error.message().to_owned(), error.span()))?;
+    serde_path_to_error::deserialize(deserializer).map_err(|error| {
+        let key = error.path().to_string();
+        let inner = error.into_inner();
+        let message = if key.is_empty() || key == "." {
+            inner.message().to_owned()
+        } else {
+            format!("key `{key}`: {}", inner.message())
+        };
+        to_error(message, inner.span())
+    })
+}
+
+fn one_line(text: &str) -> String {
+    text.split_whitespace().collect::<Vec<_>>().join(" ")
+}
+
+/// True when the points form a strictly convex polygon (either winding).
+fn is_convex(points: &[[f64; 2]]) -> bool {
+    let n = points.len();
+    let mut sign = 0.0_f64;
+    for i in 0..n {
+        let [ax, ay] = points[i];
+        let [bx, by] = points[(i + 1) % n];
+        let [cx, cy] = points[(i + 2) % n];
+        if !(ax.is_finite() && ay.is_finite()) {
+            return false;
+        }
+        let cross = (bx - ax) * (cy - by) - (by - ay) * (cx - bx);
+        if cross.abs() < 1e-9 {
+            return false;
+        }
+        if sign == 0.0 {
+            sign = cross.signum();
+        } else if cross.signum() != sign {
+            return false;
+        }
+    }
+    true
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn load(text: &str) -> Result<WorldSpec> {
+        WorldSpec::from_toml(Path::new("test.toml"), text)
+    }
+
+    #[test]
+    fn empty_file_gives_paper_defaults() {
+        let spec = load("").unwrap();
+        assert_eq!(spec.file.arena.width_cm, 600.0);
+        assert_eq!(spec.file.sensing.detection_radius_cm, 33.0);
+        assert_eq!(spec.steps_per_control(), 6);
+    }
+
+    #[test]
+    fn unknown_key_names_key_and_line() {
+        let error = load("[arena]\nwidth_cm = 100.0\nwidht = 3\n")
+            .unwrap_err()
+            .to_string();
+        assert!(error.contains("widht"), "{error}");
+        assert!(error.contains("line 3"), "{error}");
+    }
+
+    #[test]
+    fn type_error_names_key_path() {
+        let error = load("[hunters.model]\nradius_cm = \"five\"\n")
+            .unwrap_err()
+            .to_string();
+        assert!(error.contains("hunters.model.radius_cm"), "{error}");
+    }
+
+    #[test]
+    fn convexity() {
+        assert!(is_convex(&[[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]]));
+        assert!(!is_convex(&[
+            [0.0, 0.0],
+            [2.0, 0.0],
+            [1.0, 0.2],
+            [1.0, 2.0]
+        ]));
+    }
+
+    #[test]
+    fn small_comm_range_is_rejected() {
+        let error = load("[communication]\nrange_cm = 40.0\n")
+            .unwrap_err()
+            .to_string();
+        assert!(error.contains("communication.range_cm"), "{error}");
+    }
+}
