@@ -327,6 +327,7 @@ fn hunter_controller(
 fn target_controller(spec: &WorldSpec, map: &MapKnowledge) -> Box<dyn Controller> {
     match spec.file.targets.policy {
         TargetPolicy::Still => Box::new(Scripted::new(Vec::new())),
+        TargetPolicy::Scripted => Box::new(Scripted::new(spec.file.scripted.segments.clone())),
         TargetPolicy::Wander | TargetPolicy::Escape => {
             Box::new(Patrol::new(map.max_speed_cm_s, false))
         }

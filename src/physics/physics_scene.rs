@@ -166,11 +166,17 @@ impl PhysicsScene {
 
     fn add_robot(&mut self, kind: RobotKind, model: &RobotModelFile, pose: &SpawnPose) {
         let index = self.robots.len();
+        // Speculative contacts reach as far as the robot can travel in one
+        // step (with margin), so even a fast impact meets the wall's surface
+        // instead of sinking in before the contact exists.
+        let dt = self.world.integration_parameters.dt;
+        let soft_ccd_cm = 2.0 * model.max_wheel_speed_cm_s as f32 * dt;
         let body = self.world.insert_body(
             RigidBodyBuilder::dynamic()
                 .translation(Vector::new(pose.x_cm as f32, pose.y_cm as f32))
                 .rotation(pose.heading_rad as f32)
-                .ccd_enabled(true),
+                .ccd_enabled(true)
+                .soft_ccd_prediction(soft_ccd_cm),
         );
         let collider = self.world.insert_collider(
             ColliderBuilder::ball(model.radius_cm as f32)

@@ -196,6 +196,8 @@ pub enum TargetPolicy {
     Wander,
     /// Stand still (drive holds zero speed).
     Still,
+    /// Play the `[scripted]` segments, like scripted hunters (physics tests).
+    Scripted,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -365,8 +367,8 @@ impl Default for LoggingFile {
     }
 }
 
-/// A piecewise-constant twist, applied to every hunter (and to targets whose
-/// policy is overridden by `apply_to_targets`).
+/// A piecewise-constant twist, played by every hunter when `algorithm =
+/// "scripted"` and by every target whose policy is `"scripted"`.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ScriptedFile {

@@ -3,7 +3,9 @@
 use std::path::{Path, PathBuf};
 
 use crate::error::{CorralError, Result};
-use crate::world::world_file::{Algorithm, ObstacleShape, RobotModelFile, SpawnFile, WorldFile};
+use crate::world::world_file::{
+    Algorithm, ObstacleShape, RobotModelFile, SpawnFile, TargetPolicy, WorldFile,
+};
 
 /// A validated world. Construct it with [`WorldSpec::load`] or [`WorldSpec::from_toml`];
 /// both parse, then validate, so every later stage may trust the numbers.
@@ -207,10 +209,12 @@ impl WorldSpec {
         }
         self.positive("timing.max_time_s", w.timing.max_time_s)?;
         self.positive("logging.rate_hz", w.logging.rate_hz)?;
-        if w.algorithm == Algorithm::Scripted && w.scripted.segments.is_empty() {
+        let scripted_used = w.algorithm == Algorithm::Scripted
+            || (w.targets.policy == TargetPolicy::Scripted && w.targets.count > 0);
+        if scripted_used && w.scripted.segments.is_empty() {
             return Err(self.invalid(
                 "scripted.segments",
-                "algorithm = \"scripted\" needs at least one segment",
+                "scripted hunters or targets need at least one segment",
             ));
         }
         for (i, segment) in w.scripted.segments.iter().enumerate() {

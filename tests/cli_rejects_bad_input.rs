@@ -1,0 +1,150 @@
+//! Bad input through the built binary: one clear line naming the file and the
+//! key or line, exit code 2, never a panic.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+fn corral() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_corral"))
+}
+
+fn temp_world(name: &str, text: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("corral-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(name);
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+/// Run `corral <sub> <path>` and check the failure's shape; returns stderr.
+fn expect_bad_input(sub: &str, path: &std::path::Path, must_mention: &[&str]) -> String {
+    let output = corral().arg(sub).arg(path).output().unwrap();
+    let stderr = String::from_utf8_lossy(&output.stderr).to_string();
+    assert_eq!(
+        output.status.code(),
+        Some(2),
+        "{sub} {}: {stderr}",
+        path.display()
+    );
+    assert!(!stderr.contains("panicked"), "panic: {stderr}");
+    assert_eq!(
+        stderr.trim_end().lines().count(),
+        1,
+        "not one line: {stderr}"
+    );
+    let file_name = path.file_name().unwrap().to_string_lossy();
+    assert!(
+        stderr.contains(&*file_name),
+        "does not name the file: {stderr}"
+    );
+    for word in must_mention {
+        assert!(stderr.contains(word), "does not mention {word}: {stderr}");
+    }
+    stderr
+}
+
+#[test]
+fn malformed_toml_names_the_line() {
+    let path = temp_world("malformed.toml", "seed = 1\n[arena\nwidth_cm = 3\n");
+    expect_bad_input("check", &path, &["line 2"]);
+    expect_bad_input("run", &path, &["line 2"]);
+}
+
+#[test]
+fn unknown_key_is_named() {
+    let path = temp_world("unknown.toml", "[hunters]\ncount = 3\ncolour = \"red\"\n");
+    expect_bad_input("check", &path, &["colour", "line 3"]);
+}
+
+#[test]
+fn negative_radius_is_rejected() {
+    let path = temp_world("negative.toml", "[hunters.model]\nradius_cm = -5.0\n");
+    expect_bad_input("run", &path, &["hunters.model.radius_cm", "positive"]);
+}
+
+#[test]
+fn communication_range_below_twice_detection_radius_is_rejected() {
+    let path = temp_world(
+        "short-range.toml",
+        "[sensing]\ndetection_radius_cm = 33.0\n[communication]\nrange_cm = 50.0\n",
+    );
+    expect_bad_input("check", &path, &["communication.range_cm", "R >= 2r"]);
+}
+
+#[test]
+fn more_robots_than_fit_are_rejected() {
+    let path = temp_world(
+        "crowded.toml",
+        "[arena]\nwidth_cm = 100.0\nheight_cm = 100.0\n[hunters]\ncount = 500\n",
+    );
+    expect_bad_input("check", &path, &["hunters.count", "cannot place 500"]);
+    expect_bad_input("run", &path, &["hunters.count"]);
+}
+
+#[test]
+fn missing_file_is_reported() {
+    let path = std::env::temp_dir().join("corral-no-such-world.toml");
+    expect_bad_input("run", &path, &["cannot read"]);
+    expect_bad_input("check", &path, &["cannot read"]);
+}
+
+#[test]
+fn bad_duration_is_rejected() {
+    let output = corral()
+        .args(["run", "worlds/tiny.toml", "--duration", "-3"])
+        .output()
+        .unwrap();
+    assert_eq!(output.status.code(), Some(2));
+}
+
+#[test]
+fn good_world_checks_and_runs_with_json_summary() {
+    let output = corral()
+        .args(["check", "worlds/paper.toml"])
+        .output()
+        .unwrap();
+    assert!(output.status.success());
+    let json = std::env::temp_dir().join(format!("corral-summary-{}.json", std::process::id()));
+    let output = corral()
+        .args([
+            "run",
+            "worlds/tiny.toml",
+            "--seed",
+            "5",
+            "--duration",
+            "2",
+            "--summary-json",
+        ])
+        .arg(&json)
+        .output()
+        .unwrap();
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    for key in [
+        "world",
+        "seed",
+        "algorithm",
+        "outcome",
+        "capture_time_s",
+        "sim_time_s",
+        "wall_time_s",
+        "steps",
+        "collisions",
+        "robots",
+    ] {
+        assert!(summary.get(key).is_some(), "summary lacks {key}");
+    }
+    assert_eq!(summary["seed"], 5);
+    assert_eq!(summary["steps"], 120);
+    assert_eq!(summary["robots"].as_array().unwrap().len(), 5);
+    for robot in summary["robots"].as_array().unwrap() {
+        for key in ["id", "kind", "energy_used", "distance", "max_speed_seen"] {
+            assert!(robot.get(key).is_some(), "robot lacks {key}");
+        }
+    }
+}

@@ -1,0 +1,57 @@
+//! Helpers shared by the behaviour tests: worlds from inline TOML, body readings.
+#![allow(dead_code)]
+
+use std::path::Path;
+
+use corral::{Simulation, WorldSpec};
+
+pub fn world(toml: &str) -> WorldSpec {
+    WorldSpec::from_toml(Path::new("inline-test-world.toml"), toml).expect("test world is valid")
+}
+
+pub fn simulation(toml: &str) -> Simulation {
+    Simulation::new(&world(toml), None, None).expect("test world spawns")
+}
+
+/// Position (cm) of robot `index`.
+pub fn position(sim: &Simulation, index: usize) -> (f64, f64) {
+    let p = sim.scene.body(index).translation();
+    (f64::from(p.x), f64::from(p.y))
+}
+
+/// Velocity (cm/s) of robot `index`.
+pub fn velocity(sim: &Simulation, index: usize) -> (f64, f64) {
+    let v = sim.scene.body(index).linvel();
+    (f64::from(v.x), f64::from(v.y))
+}
+
+/// Forward speed along the heading (cm/s).
+pub fn forward_speed(sim: &Simulation, index: usize) -> f64 {
+    let body = sim.scene.body(index);
+    let r = body.rotation();
+    let v = body.linvel();
+    f64::from(v.x * r.cos() + v.y * r.sin())
+}
+
+/// A scripted world with one table of extra TOML appended.
+pub fn scripted_world(hunter_poses: &str, segments: &str, extra: &str) -> String {
+    format!(
+        r#"
+algorithm = "scripted"
+[arena]
+width_cm = 1000.0
+height_cm = 1000.0
+[hunters]
+count = {count}
+spawn.poses = {hunter_poses}
+[targets]
+count = 0
+[timing]
+max_time_s = 1000.0
+[scripted]
+segments = {segments}
+{extra}
+"#,
+        count = hunter_poses.matches('[').count() - 1,
+    )
+}

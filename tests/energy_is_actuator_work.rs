@@ -1,0 +1,101 @@
+//! Energy is the motors' work: kinetic energy plus the documented losses,
+//! nothing while standing still, and never decreasing.
+
+mod common;
+
+use common::{forward_speed, position, scripted_world, simulation};
+
+/// Energy used in joules by robot 0.
+fn joules(sim: &corral::Simulation) -> f64 {
+    sim.energy_used(0) * sim.spec.file.energy.budget * sim.spec.file.energy.unit_j
+}
+
+#[test]
+fn accelerating_to_speed_costs_kinetic_energy_plus_rolling_and_motor_losses() {
+    for (rolling, efficiency, v) in [(0.0, 1.0, 20.0), (0.02, 0.8, 20.0), (0.05, 0.6, 30.0)] {
+        let toml = scripted_world(
+            "[[100.0, 500.0, 0.0]]",
+            &format!("[{{ duration_s = 100.0, v_cm_s = {v}, omega_rad_s = 0.0 }}]"),
+            &format!(
+                "[hunters.model]\nmass_kg = 0.5\nrolling_resistance = {rolling}\ndrive_efficiency = {efficiency}\nmax_wheel_speed_cm_s = 40.0"
+            ),
+        );
+        let mut sim = simulation(&toml);
+        let (x0, _) = position(&sim, 0);
+        while forward_speed(&sim, 0) < v * 0.9999 {
+            sim.step();
+            assert!(sim.time_s() < 5.0, "never reached {v} cm/s");
+        }
+        let (x1, _) = position(&sim, 0);
+        let speed_m_s = forward_speed(&sim, 0) / 100.0;
+        let distance_m = (x1 - x0) / 100.0;
+        let mass = 0.5;
+        let kinetic = 0.5 * mass * speed_m_s * speed_m_s;
+        let rolling_loss = rolling * mass * 9.81 * distance_m;
+        let expected = (kinetic + rolling_loss) / efficiency;
+        let used = joules(&sim);
+        assert!(
+            (used - expected).abs() / expected < 0.05,
+            "rolling {rolling} efficiency {efficiency}: used {used} J, expected {expected} J"
+        );
+    }
+}
+
+#[test]
+fn stationary_robot_uses_no_energy() {
+    let toml = scripted_world(
+        "[[100.0, 500.0, 0.0], [300.0, 500.0, 90.0]]",
+        "[{ duration_s = 100.0, v_cm_s = 0.0, omega_rad_s = 0.0 }]",
+        "",
+    );
+    let mut sim = simulation(&toml);
+    sim.run_for(10.0);
+    assert_eq!(sim.energy_used(0), 0.0);
+    assert_eq!(sim.energy_used(1), 0.0);
+}
+
+#[test]
+fn energy_never_decreases_during_a_patrol() {
+    let toml = r#"
+seed = 11
+algorithm = "patrol"
+[hunters]
+count = 10
+[targets]
+count = 1
+policy = "wander"
+"#;
+    let mut sim = simulation(toml);
+    let mut previous = vec![0.0; sim.robot_count()];
+    for _ in 0..(30.0 / sim.spec.dt_s()) as usize {
+        sim.step();
+        for (i, last) in previous.iter_mut().enumerate() {
+            let now = sim.energy_used(i);
+            assert!(now >= *last, "robot {i}: energy went from {last} to {now}");
+            *last = now;
+        }
+    }
+    assert!(
+        previous.iter().all(|&e| e > 0.0),
+        "every patrolling robot drew energy"
+    );
+}
+
+#[test]
+fn exhausted_robot_stops_driving_and_is_reported() {
+    let toml = scripted_world(
+        "[[100.0, 500.0, 0.0]]",
+        "[{ duration_s = 100.0, v_cm_s = 30.0, omega_rad_s = 0.5 }]",
+        "[energy]\nbudget = 0.2\n",
+    );
+    let mut sim = simulation(&toml);
+    let outcome = sim.run_for(60.0);
+    let exhausted_at = sim.stats(0).exhausted_at_s.expect("budget exhausted");
+    assert!(exhausted_at < 60.0);
+    assert_eq!(outcome, Some(corral::metrics::Outcome::Escaped));
+    let summary = sim.summary(0.0);
+    assert!(summary.robots[0].energy_exhausted_at_s.is_some());
+    // Coasting with rolling resistance: the robot comes to rest and draws nothing more.
+    let used = sim.energy_used(0);
+    assert!((1.0..1.01).contains(&used), "used {used}");
+}
