@@ -1,17 +1,23 @@
 //! One run: the world, its robots and their controllers, advanced one physics step at a time.
 
+use std::sync::Arc;
 use std::time::Instant;
 
 use nalgebra::Point2;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
-use crate::control::{Command, Controller, DecisionContext, MapKnowledge, Patrol, Scripted};
+use crate::control::{
+    AdaptiveFormation, Command, Controller, DecisionContext, Escape, FormationLayout, HuntSettings,
+    Hunter, MapKnowledge, Patrol, RigidFormation, Scripted,
+};
 use crate::error::Result;
 use crate::metrics::{
     CollisionSummary, Outcome, RobotStats, RobotSummary, RunSummary, TargetSummary,
 };
-use crate::mission::Mailbox;
+use crate::mission::{
+    CaptureReferee, EventKind, Mailbox, MinimumTeam, MissionEvent, Radio, StaticMap, is_enclosed,
+};
 use crate::physics::units::JOULES_PER_INTERNAL_ENERGY;
 use crate::physics::{PhysicsScene, RobotKind};
 use crate::sensing::{Observation, Sensor};
@@ -34,6 +40,12 @@ pub struct Simulation {
     target_sensor: Sensor,
     hunter_map: MapKnowledge,
     target_map: MapKnowledge,
+    radio: Radio,
+    referee: CaptureReferee,
+    /// Robot index of each target, in target order.
+    target_indices: Vec<usize>,
+    /// Events since the last [`Simulation::take_events`].
+    events: Vec<MissionEvent>,
     /// The run's one RNG stream: spawn, then controllers, noise and radio in a fixed order.
     rng: ChaCha8Rng,
     step_index: u64,
@@ -43,9 +55,15 @@ pub struct Simulation {
     outcome: Option<(Outcome, f64)>,
 }
 
-fn map_for(spec: &WorldSpec, model: &RobotModelFile, speed_cap_cm_s: f64) -> MapKnowledge {
+fn map_for(
+    spec: &WorldSpec,
+    model: &RobotModelFile,
+    speed_cap_cm_s: f64,
+    static_map: &Arc<StaticMap>,
+) -> MapKnowledge {
     let max_speed = model.max_wheel_speed_cm_s.min(speed_cap_cm_s);
     MapKnowledge {
+        static_map: Arc::clone(static_map),
         width_cm: spec.file.arena.width_cm,
         height_cm: spec.file.arena.height_cm,
         robot_radius_cm: model.radius_cm,
@@ -64,8 +82,14 @@ impl Simulation {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         let spawn = plan_spawn(spec, &mut rng)?;
         let scene = PhysicsScene::build(spec, &spawn);
-        let hunter_map = map_for(spec, &file.hunters.model, f64::INFINITY);
-        let target_map = map_for(spec, &file.targets.model, file.targets.max_speed_cm_s);
+        let static_map = Arc::new(StaticMap::from_spec(spec));
+        let hunter_map = map_for(spec, &file.hunters.model, f64::INFINITY, &static_map);
+        let target_map = map_for(
+            spec,
+            &file.targets.model,
+            file.targets.max_speed_cm_s,
+            &static_map,
+        );
 
         let mut controllers: Vec<Box<dyn Controller>> = Vec::with_capacity(scene.robots.len());
         for robot in &scene.robots {
@@ -81,7 +105,18 @@ impl Simulation {
             })
             .collect();
         let count = scene.robots.len();
+        let target_indices: Vec<usize> = (0..count)
+            .filter(|&i| scene.robots[i].kind == RobotKind::Target)
+            .collect();
         Ok(Self {
+            radio: Radio::new(
+                file.communication.range_cm,
+                file.communication.latency_s,
+                file.communication.drop_probability,
+            ),
+            referee: CaptureReferee::new(target_indices.len(), file.capture.hold_s),
+            target_indices,
+            events: Vec::new(),
             spec: spec.clone(),
             seed,
             algorithm,
@@ -149,7 +184,10 @@ impl Simulation {
             return Some(outcome);
         }
         let time_s = self.time_s();
-        if self.step_index.is_multiple_of(self.steps_per_control) {
+        let control_tick = self.step_index.is_multiple_of(self.steps_per_control);
+        if control_tick {
+            // Messages due by now reach their inboxes.
+            self.radio.deliver(time_s, &mut self.mailboxes);
             // Sense: every robot observes the same, read-only physics state.
             let observations: Vec<Observation> = (0..self.scene.robots.len())
                 .map(|i| {
@@ -164,6 +202,9 @@ impl Simulation {
             for (i, observation) in observations.iter().enumerate() {
                 self.commands[i] = if self.stats[i].exhausted_at_s.is_some() {
                     Command::Coast
+                } else if self.is_captured(i) {
+                    // The paper's Step 9: a captured target stops moving.
+                    Command::STOP
                 } else {
                     let map = match observation.kind {
                         RobotKind::Hunter => &self.hunter_map,
@@ -173,10 +214,25 @@ impl Simulation {
                         rng: &mut self.rng,
                         map,
                         mailbox: &mut self.mailboxes[i],
+                        events: &mut self.events,
                     };
                     self.controllers[i].decide(observation, &mut context)
                 };
             }
+            // Outgoing messages go on the air from where their senders are.
+            let positions: Vec<Point2<f64>> =
+                observations.iter().map(Observation::position_cm).collect();
+            let hunters: Vec<bool> = observations
+                .iter()
+                .map(|o| o.kind == RobotKind::Hunter)
+                .collect();
+            self.radio.transmit(
+                &mut self.mailboxes,
+                &positions,
+                &hunters,
+                &mut self.rng,
+                &mut self.events,
+            );
         }
         // Actuate: the drive turns commands into bounded wheel impulses.
         for i in 0..self.scene.robots.len() {
@@ -199,19 +255,96 @@ impl Simulation {
             let body = self.scene.body(i);
             let p = body.translation();
             let speed = f64::from(body.linvel().length());
-            self.stats[i].record(
+            let exhausted = self.stats[i].record(
                 Point2::new(f64::from(p.x), f64::from(p.y)),
                 speed,
                 energy,
                 self.energy_budget,
                 time_after_s,
             );
+            if exhausted {
+                self.events.push(MissionEvent {
+                    time_s: time_after_s,
+                    robot: Some(i),
+                    kind: EventKind::EnergyExhausted,
+                    text: format!(
+                        "{} {i} exhausted its energy budget",
+                        self.scene.robots[i].kind.name()
+                    ),
+                });
+            }
+        }
+        if control_tick {
+            self.referee_targets(time_after_s);
         }
         self.outcome = self.judge(time_after_s);
         self.outcome.map(|(outcome, _)| outcome)
     }
 
+    /// The referee checks, from ground truth, whether each target is enclosed.
+    fn referee_targets(&mut self, time_s: f64) {
+        let capture = &self.spec.file.capture;
+        let hunters: Vec<(Point2<f64>, f64)> = (0..self.scene.robots.len())
+            .filter(|&i| self.scene.robots[i].kind == RobotKind::Hunter)
+            .map(|i| {
+                (
+                    self.stats[i].last_position_cm,
+                    f64::from(self.scene.robots[i].drive.limits.radius_cm),
+                )
+            })
+            .collect();
+        for (k, &index) in self.target_indices.iter().enumerate() {
+            let position = self.stats[index].last_position_cm;
+            let radius = f64::from(self.scene.robots[index].drive.limits.radius_cm);
+            let enclosed = is_enclosed(
+                position,
+                radius,
+                &hunters,
+                &self.hunter_map.static_map,
+                capture.distance_cm,
+            );
+            if self.referee.update(k, enclosed, time_s) {
+                self.events.push(MissionEvent {
+                    time_s,
+                    robot: Some(index),
+                    kind: EventKind::Capture,
+                    text: format!("target {index} captured at {time_s:.2} s"),
+                });
+            }
+        }
+    }
+
+    /// True when robot `index` is a target that has been captured.
+    pub fn is_captured(&self, index: usize) -> bool {
+        self.target_indices
+            .iter()
+            .position(|&t| t == index)
+            .is_some_and(|k| self.referee.captured_at_s[k].is_some())
+    }
+
+    /// Events since the last call (detections, elections, captures...).
+    pub fn take_events(&mut self) -> Vec<MissionEvent> {
+        std::mem::take(&mut self.events)
+    }
+
+    pub fn controller(&self, index: usize) -> &dyn Controller {
+        self.controllers[index].as_ref()
+    }
+
+    pub fn radio(&self) -> &Radio {
+        &self.radio
+    }
+
     fn judge(&self, time_s: f64) -> Option<(Outcome, f64)> {
+        if self.referee.all_captured() {
+            let last = self
+                .referee
+                .captured_at_s
+                .iter()
+                .flatten()
+                .fold(0.0, |a: f64, &b| a.max(b));
+            return Some((Outcome::Captured, last));
+        }
         let mut hunters = self
             .scene
             .robots
@@ -253,13 +386,17 @@ impl Simulation {
             .iter()
             .enumerate()
             .map(|(i, robot)| RobotSummary {
+                role: if self.is_captured(i) {
+                    "captured target".to_owned()
+                } else {
+                    self.controllers[i].role().to_owned()
+                },
                 id: i,
                 kind: robot.kind.name().to_owned(),
                 energy_used: self.energy_used(i),
                 distance: self.stats[i].distance_cm,
                 max_speed_seen: self.stats[i].max_speed_cm_s,
                 energy_exhausted_at_s: self.stats[i].exhausted_at_s,
-                role: self.controllers[i].role().to_owned(),
             })
             .collect();
         let hunter_energy: Vec<f64> = robots
@@ -300,6 +437,15 @@ impl Simulation {
         }
     }
 
+    /// The hunter currently leading the hunt for target `index` (lowest index if several).
+    pub fn leader_of(&self, target: usize) -> Option<usize> {
+        (0..self.controllers.len()).find(|&i| {
+            self.controllers[i]
+                .hunt_status()
+                .is_some_and(|status| status.target == target && status.leader.is_none())
+        })
+    }
+
     /// Run to the end (outcome or the world's time limit, or `duration_s` if
     /// given) and summarise, timing the wall clock.
     pub fn run_to_end(&mut self, duration_s: Option<f64>) -> RunSummary {
@@ -310,6 +456,31 @@ impl Simulation {
     }
 }
 
+fn hunt_settings(spec: &WorldSpec, map: &MapKnowledge) -> HuntSettings {
+    let file = &spec.file;
+    let formation = &file.formation;
+    HuntSettings {
+        layout: FormationLayout {
+            radius_cm: formation.radius_factor * formation.radius_cm,
+            hunter_radius_cm: file.hunters.model.radius_cm,
+            full_count: formation.min_hunters_center,
+            minimum_team: MinimumTeam {
+                center: formation.min_hunters_center,
+                border: formation.min_hunters_border,
+                corner: formation.min_hunters_corner,
+            },
+        },
+        group_distance_cm: formation.group_distance_cm,
+        resend_period_s: file.communication.resend_period_s,
+        lost_after_s: LOST_AFTER_S,
+        patrol_speed_cm_s: PATROL_SPEED_FRACTION * map.max_speed_cm_s,
+    }
+}
+
+/// A leader without sight of its target, or a follower without word from its
+/// leader, returns to patrol after this long.
+const LOST_AFTER_S: f64 = 5.0;
+
 fn hunter_controller(
     spec: &WorldSpec,
     algorithm: Algorithm,
@@ -318,18 +489,21 @@ fn hunter_controller(
     let patrol_speed = PATROL_SPEED_FRACTION * map.max_speed_cm_s;
     match algorithm {
         Algorithm::Scripted => Box::new(Scripted::new(spec.file.scripted.segments.clone())),
-        Algorithm::Patrol | Algorithm::Adaptive | Algorithm::Rigid => {
-            Box::new(Patrol::new(patrol_speed, true))
-        }
+        Algorithm::Patrol => Box::new(Patrol::new(patrol_speed, true)),
+        Algorithm::Adaptive => Box::new(Hunter::new(AdaptiveFormation, hunt_settings(spec, map))),
+        Algorithm::Rigid => Box::new(Hunter::new(
+            RigidFormation::default(),
+            hunt_settings(spec, map),
+        )),
     }
 }
 
 fn target_controller(spec: &WorldSpec, map: &MapKnowledge) -> Box<dyn Controller> {
-    match spec.file.targets.policy {
+    let targets = &spec.file.targets;
+    match targets.policy {
         TargetPolicy::Still => Box::new(Scripted::new(Vec::new())),
         TargetPolicy::Scripted => Box::new(Scripted::new(spec.file.scripted.segments.clone())),
-        TargetPolicy::Wander | TargetPolicy::Escape => {
-            Box::new(Patrol::new(map.max_speed_cm_s, false))
-        }
+        TargetPolicy::Wander => Box::new(Patrol::new(map.max_speed_cm_s, false)),
+        TargetPolicy::Escape => Box::new(Escape::new(map.max_speed_cm_s, targets.alliance)),
     }
 }

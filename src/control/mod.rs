@@ -1,12 +1,24 @@
-//! Control: the controller trait, twists, tracking laws and the basic controllers.
+//! Control: the controller trait, tracking laws, patrol, the hunt over two formation strategies, and the target's escape.
 
+mod adaptive_formation;
 mod controller;
+mod escape;
+mod formation;
+pub mod formation_control;
+mod hunter;
 mod patrol;
+pub mod prediction;
+mod rigid_formation;
 mod scripted;
 pub mod tracking;
 mod twist;
 
-pub use controller::{Controller, DecisionContext, MapKnowledge};
+pub use adaptive_formation::AdaptiveFormation;
+pub use controller::{Controller, DecisionContext, HuntStatus, MapKnowledge};
+pub use escape::Escape;
+pub use formation::{Formation, FormationLayout, Slot};
+pub use hunter::{FormationView, HuntSettings, Hunter};
 pub use patrol::Patrol;
+pub use rigid_formation::RigidFormation;
 pub use scripted::Scripted;
 pub use twist::{Command, Twist};

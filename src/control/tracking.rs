@@ -37,27 +37,33 @@ pub fn steer_to_heading(
     }
 }
 
-/// Drive to `goal_cm` and arrive at `goal_velocity_cm_s` (feed-forward of a
-/// moving goal): a proportional pursuit that slows down near the goal.
-pub fn go_to_point(
+/// Proportional pursuit of a (moving) goal: the velocity that removes the
+/// position error while matching the goal's own velocity, capped at `speed_limit_cm_s`.
+pub fn pursuit_velocity(
     pose: &PoseInWorld,
     goal_cm: Point2<f64>,
     goal_velocity_cm_s: Vector2<f64>,
     speed_limit_cm_s: f64,
-    map: &MapKnowledge,
-) -> Twist {
+) -> Vector2<f64> {
     const POSITION_GAIN_PER_S: f64 = 1.5;
-    const ARRIVED_CM: f64 = 1.0;
-    let to_goal = goal_cm - pose.position_cm;
-    let wanted = goal_velocity_cm_s + to_goal * POSITION_GAIN_PER_S;
-    let speed = wanted.norm().min(speed_limit_cm_s);
-    if to_goal.norm() < ARRIVED_CM && goal_velocity_cm_s.norm() < 1.0 {
+    let wanted = goal_velocity_cm_s + (goal_cm - pose.position_cm) * POSITION_GAIN_PER_S;
+    let speed = wanted.norm();
+    if speed > speed_limit_cm_s {
+        wanted * (speed_limit_cm_s / speed)
+    } else {
+        wanted
+    }
+}
+
+/// Follow a wanted world-frame velocity with a differential drive: turn
+/// towards it, drive at its speed (slower while badly misaligned).
+pub fn follow_velocity(pose: &PoseInWorld, wanted_cm_s: Vector2<f64>, map: &MapKnowledge) -> Twist {
+    const STOP_BELOW_CM_S: f64 = 0.3;
+    let speed = wanted_cm_s.norm();
+    if speed < STOP_BELOW_CM_S {
         return Twist::default();
     }
-    if speed < 1e-6 {
-        return Twist::default();
-    }
-    steer_to_heading(pose, wanted.y.atan2(wanted.x), speed, map)
+    steer_to_heading(pose, wanted_cm_s.y.atan2(wanted_cm_s.x), speed, map)
 }
 
 #[cfg(test)]

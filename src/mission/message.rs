@@ -2,6 +2,8 @@
 
 use nalgebra::{Point2, Vector2};
 
+use crate::mission::location::Location;
+
 /// A radio message. `to = None` broadcasts to every hunter in range.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Message {
@@ -11,13 +13,63 @@ pub struct Message {
     pub body: MessageBody,
 }
 
+/// Targets are named by the lowest robot index in their group.
 #[derive(Debug, Clone, PartialEq)]
 pub enum MessageBody {
-    /// A leader's sighting of a target: where it was, how fast, and when.
+    /// A leader's sighting: where the target (group) was, how fast, when; and
+    /// who leads it since when (for the deterministic leader tie-break).
     Sighting {
         target: usize,
         position_cm: Point2<f64>,
         velocity_cm_s: Vector2<f64>,
         stamp_s: f64,
+        leader: usize,
+        leader_since_s: f64,
     },
+    /// The leader asks for followers for a target at `location`.
+    Recruit {
+        target: usize,
+        needed: usize,
+        location: Location,
+    },
+    /// A free hunter offers itself to the leader of `target`.
+    Join {
+        target: usize,
+    },
+    /// The leader's slot table (slot angles around the target, holder of each
+    /// slot), sent to each member until it acknowledges `seq`.
+    Assign {
+        target: usize,
+        seq: u64,
+        slot_angles_rad: Vec<f64>,
+        table: Vec<Option<usize>>,
+        radius_cm: f64,
+    },
+    Ack {
+        target: usize,
+        seq: u64,
+    },
+    /// A follower that sees the target took `slot` by its own choice.
+    Claim {
+        target: usize,
+        slot: usize,
+    },
+    /// The leader has no place for this hunter: back to patrol.
+    Dismiss {
+        target: usize,
+    },
+}
+
+impl MessageBody {
+    pub fn kind(&self) -> &'static str {
+        match self {
+            MessageBody::Sighting { .. } => "sighting",
+            MessageBody::Recruit { .. } => "recruit",
+            MessageBody::Join { .. } => "join",
+            MessageBody::Assign { .. } => "assign",
+            MessageBody::Ack { .. } => "ack",
+            MessageBody::Claim { .. } => "claim",
+            MessageBody::Dismiss { .. } => "dismiss",
+        }
+    }
 }

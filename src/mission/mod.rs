@@ -1,7 +1,19 @@
-//! Mission logic: messages between hunters and the radio that carries them.
+//! Mission logic: target location, messages and the radio, slot assignment, the capture referee.
 
+mod capture;
+mod location;
 mod mailbox;
 mod message;
+mod mission_event;
+mod radio;
+mod slot_assignment;
+mod static_map;
 
+pub use capture::{CaptureReferee, is_enclosed};
+pub use location::{Location, MinimumTeam, classify};
 pub use mailbox::Mailbox;
 pub use message::{Message, MessageBody};
+pub use mission_event::{EventKind, MissionEvent};
+pub use radio::Radio;
+pub use slot_assignment::{assign_slots, choose_own_slot};
+pub use static_map::StaticMap;

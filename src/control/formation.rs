@@ -1,0 +1,62 @@
+//! The formation strategy trait: where the slots around a target are, and how many hunters to recruit.
+
+use nalgebra::Point2;
+
+use crate::mission::{Location, MinimumTeam, StaticMap};
+
+/// One place on the formation circle.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Slot {
+    /// Polar angle around the target (world frame).
+    pub angle_rad: f64,
+    pub position_cm: Point2<f64>,
+    /// Blocked by a wall or obstacle: no hunter is sent there.
+    pub is_virtual: bool,
+}
+
+/// What a formation needs to lay out its slots.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FormationLayout {
+    /// k * rho: the radius of the slot circle.
+    pub radius_cm: f64,
+    pub hunter_radius_cm: f64,
+    /// Slots on a full circle in open space (the Center team, 8 in the paper).
+    pub full_count: usize,
+    pub minimum_team: MinimumTeam,
+}
+
+/// A formation strategy. The adaptive and the rigid formation implement it;
+/// [`crate::control::Hunter`] turns either into a controller.
+pub trait Formation: Send {
+    fn name(&self) -> &'static str;
+
+    /// The slots around `center_cm` for a team of `team_size` hunters.
+    fn slots(
+        &mut self,
+        center_cm: Point2<f64>,
+        team_size: usize,
+        layout: &FormationLayout,
+        map: &StaticMap,
+    ) -> Vec<Slot>;
+
+    /// How many hunters (leader included) the leader recruits.
+    fn team_needed(&self, location: Location, slots: &[Slot], layout: &FormationLayout) -> usize;
+
+    /// Whether holders may move to other slots as the target moves (adaptive)
+    /// or keep the slot they were first given (rigid).
+    fn reassigns(&self) -> bool;
+}
+
+pub(crate) fn slot_at(
+    center_cm: Point2<f64>,
+    radius_cm: f64,
+    angle_rad: f64,
+    is_virtual: bool,
+) -> Slot {
+    Slot {
+        angle_rad,
+        position_cm: center_cm
+            + nalgebra::Vector2::new(angle_rad.cos(), angle_rad.sin()) * radius_cm,
+        is_virtual,
+    }
+}

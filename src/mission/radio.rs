@@ -1,0 +1,137 @@
+//! The radio channel: range-limited, delayed and lossy delivery of hunter messages.
+
+use nalgebra::Point2;
+use rand::Rng;
+
+use crate::mission::mailbox::Mailbox;
+use crate::mission::message::Message;
+use crate::mission::mission_event::{EventKind, MissionEvent};
+
+/// Messages reach hunters within `range_cm` of the sender when sent, arrive
+/// `latency_s` later, and each copy is lost with `drop_probability`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Radio {
+    pub range_cm: f64,
+    pub latency_s: f64,
+    pub drop_probability: f64,
+    in_flight: Vec<(f64, usize, Message)>,
+    pub sent: u64,
+    pub delivered: u64,
+    pub dropped: u64,
+}
+
+impl Radio {
+    pub fn new(range_cm: f64, latency_s: f64, drop_probability: f64) -> Self {
+        Self {
+            range_cm,
+            latency_s,
+            drop_probability,
+            in_flight: Vec::new(),
+            sent: 0,
+            delivered: 0,
+            dropped: 0,
+        }
+    }
+
+    /// Take every robot's outbox (in index order) onto the air. `hunters[i]`
+    /// tells who has a radio; `positions_cm[i]` is where each robot is now.
+    pub fn transmit(
+        &mut self,
+        mailboxes: &mut [Mailbox],
+        positions_cm: &[Point2<f64>],
+        hunters: &[bool],
+        rng: &mut impl Rng,
+        events: &mut Vec<MissionEvent>,
+    ) {
+        for sender in 0..mailboxes.len() {
+            let outgoing = std::mem::take(&mut mailboxes[sender].outbox);
+            for message in outgoing {
+                let recipients: Vec<usize> = match message.to {
+                    Some(to) => vec![to],
+                    None => (0..positions_cm.len())
+                        .filter(|&j| j != sender && hunters[j])
+                        .collect(),
+                };
+                for to in recipients {
+                    if (positions_cm[to] - positions_cm[sender]).norm() > self.range_cm {
+                        continue;
+                    }
+                    self.sent += 1;
+                    if self.drop_probability > 0.0 && rng.random_bool(self.drop_probability) {
+                        self.dropped += 1;
+                        events.push(MissionEvent {
+                            time_s: message.sent_s,
+                            robot: Some(sender),
+                            kind: EventKind::MessageDropped,
+                            text: format!("{} from {} to {} lost", message.body.kind(), sender, to),
+                        });
+                        continue;
+                    }
+                    self.in_flight
+                        .push((message.sent_s + self.latency_s, to, message.clone()));
+                }
+            }
+        }
+    }
+
+    /// Put every message due by `now_s` into its recipient's inbox, in send order.
+    pub fn deliver(&mut self, now_s: f64, mailboxes: &mut [Mailbox]) {
+        let mut still_flying = Vec::with_capacity(self.in_flight.len());
+        for (due_s, to, message) in self.in_flight.drain(..) {
+            if due_s <= now_s + 1e-9 {
+                mailboxes[to].inbox.push(message);
+                self.delivered += 1;
+            } else {
+                still_flying.push((due_s, to, message));
+            }
+        }
+        self.in_flight = still_flying;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mission::message::MessageBody;
+    use rand::SeedableRng;
+
+    fn sighting(from: usize) -> Message {
+        Message {
+            from,
+            to: None,
+            sent_s: 0.0,
+            body: MessageBody::Join { target: 9 },
+        }
+    }
+
+    #[test]
+    fn range_latency_and_loss() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
+        let positions = [
+            Point2::new(0.0, 0.0),
+            Point2::new(50.0, 0.0),
+            Point2::new(150.0, 0.0),
+        ];
+        let mut boxes = vec![Mailbox::default(); 3];
+        let mut radio = Radio::new(100.0, 0.2, 0.0);
+        boxes[0].outbox.push(sighting(0));
+        let mut events = Vec::new();
+        radio.transmit(&mut boxes, &positions, &[true; 3], &mut rng, &mut events);
+        radio.deliver(0.1, &mut boxes);
+        assert!(boxes[1].inbox.is_empty(), "not before the latency");
+        radio.deliver(0.2, &mut boxes);
+        assert_eq!(boxes[1].inbox.len(), 1);
+        assert!(boxes[2].inbox.is_empty(), "out of range");
+
+        let mut lossy = Radio::new(100.0, 0.0, 0.5);
+        for _ in 0..1000 {
+            boxes[0].outbox.push(sighting(0));
+        }
+        lossy.transmit(&mut boxes, &positions, &[true; 3], &mut rng, &mut events);
+        assert!(
+            (400..600).contains(&lossy.dropped),
+            "dropped {}",
+            lossy.dropped
+        );
+    }
+}
