@@ -155,7 +155,13 @@ pub struct Hunter<F: Formation> {
     center: CenterController,
     /// Latest leader heard of per target: (target, leader, leader since, heard at).
     known_leaders: Vec<(usize, usize, f64, f64)>,
+    /// A relayed recruitment: where the hunt is, and until when to head there.
+    summoned: Option<(Point2<f64>, f64)>,
+    last_relay_s: f64,
 }
+
+/// How many times followers and free hunters pass a recruitment on.
+const MAX_RECRUIT_HOPS: u8 = 3;
 
 impl<F: Formation> Hunter<F> {
     pub fn new(formation: F, settings: HuntSettings) -> Self {
@@ -167,6 +173,8 @@ impl<F: Formation> Hunter<F> {
             track: None,
             center: CenterController::default(),
             known_leaders: Vec::new(),
+            summoned: None,
+            last_relay_s: f64::NEG_INFINITY,
         }
     }
 
@@ -295,9 +303,52 @@ impl<F: Formation> Hunter<F> {
                     }
                 }
             }
-            MessageBody::Recruit { target, .. } => {
-                if self.role == Role::Patrolling {
-                    self.become_follower(target, message.from, now, me, context);
+            MessageBody::Recruit {
+                target,
+                leader,
+                needed,
+                location,
+                position_cm,
+                hops,
+            } => {
+                let direct = message.from == leader;
+                match &mut self.role {
+                    Role::Patrolling if direct => {
+                        self.become_follower(target, leader, now, me, context)
+                    }
+                    Role::Patrolling => {
+                        // Heard second-hand: head for the hunt until the leader is in range.
+                        self.summoned = Some((position_cm, now + self.settings.lost_after_s));
+                        if hops < MAX_RECRUIT_HOPS
+                            && now - self.last_relay_s >= self.settings.resend_period_s
+                        {
+                            self.last_relay_s = now;
+                            let body = MessageBody::Recruit {
+                                target,
+                                leader,
+                                needed,
+                                location,
+                                position_cm,
+                                hops: hops + 1,
+                            };
+                            Self::send(context, me, None, now, body);
+                        }
+                    }
+                    Role::Follower(state) if state.leader == leader && hops < MAX_RECRUIT_HOPS => {
+                        if now - self.last_relay_s >= self.settings.resend_period_s {
+                            self.last_relay_s = now;
+                            let body = MessageBody::Recruit {
+                                target,
+                                leader,
+                                needed,
+                                location,
+                                position_cm,
+                                hops: hops + 1,
+                            };
+                            Self::send(context, me, None, now, body);
+                        }
+                    }
+                    _ => {}
                 }
             }
             MessageBody::Join { target } => {
@@ -440,8 +491,11 @@ impl<F: Formation> Hunter<F> {
                 now,
                 MessageBody::Recruit {
                     target: state.target,
+                    leader: me,
                     needed: needed - team_size,
                     location,
+                    position_cm: center,
+                    hops: 0,
                 },
             );
         }
@@ -473,7 +527,15 @@ impl<F: Formation> Hunter<F> {
             team.push((member.id, position));
         }
         let positions: Vec<Point2<f64>> = real.iter().map(|s| s.position_cm).collect();
-        let holders = assign_slots(&positions, &team, &previous);
+        // The rigid formation keeps its table while the polygon stays the same.
+        let keep_rigid = !reassigns
+            && state.table.len() == real.len()
+            && previous.iter().flatten().count() == team.len().min(real.len());
+        let holders = if keep_rigid {
+            previous.clone()
+        } else {
+            assign_slots(center, &positions, &team, &previous)
+        };
         let table: Vec<(f64, Option<usize>)> = real
             .iter()
             .zip(holders)
@@ -584,6 +646,18 @@ impl<F: Formation> Hunter<F> {
         let now = observation.time_s;
         let position = observation.position_cm();
         let (Some(track), Some(center)) = (self.track, center) else {
+            if let Some((place, until_s)) = self.summoned {
+                if now < until_s && self.role == Role::Patrolling {
+                    let wanted = pursuit_velocity(
+                        &observation.pose_in_world,
+                        place,
+                        Vector2::zeros(),
+                        context.map.max_speed_cm_s,
+                    );
+                    return Self::drive(observation, wanted, context.map);
+                }
+                self.summoned = None;
+            }
             return self.patrol.decide(observation, context);
         };
         let estimate = track.predict(now);

@@ -26,11 +26,16 @@ pub enum MessageBody {
         leader: usize,
         leader_since_s: f64,
     },
-    /// The leader asks for followers for a target at `location`.
+    /// The leader asks for followers for a target at `location` near
+    /// `position_cm`. Followers relay it (`hops` > 0) so that hunters beyond
+    /// the leader's range head towards the hunt until they hear the leader.
     Recruit {
         target: usize,
+        leader: usize,
         needed: usize,
         location: Location,
+        position_cm: Point2<f64>,
+        hops: u8,
     },
     /// A free hunter offers itself to the leader of `target`.
     Join {

@@ -3,42 +3,144 @@
 use nalgebra::Point2;
 
 /// Assign hunters to slots so that no slot has two hunters and, while
-/// hunters remain, every slot is filled. `previous[s]` is the hunter that held
-/// slot `s` before; it keeps it if it is still in the team. The rest are
-/// paired greedily, closest hunter-slot pair first (ties by index).
-/// Returns, for each slot, the hunter assigned to it.
+/// hunters remain, every slot is filled; returns, for each slot, its holder.
+///
+/// Hunters keep their circular order around `center_cm`: the k-th hunter
+/// counter-clockwise gets the k-th chosen slot counter-clockwise, so no
+/// hunter has to pass another on the circle (crossing paths deadlock a
+/// formation). Among those order-preserving matchings the one with the least
+/// total angular travel wins. `previous[s]` is the last holder of slot `s`:
+/// the previous table is kept while its travel is within 10% (plus
+/// `KEEP_MARGIN_RAD`) of the best, so the table does not flicker.
 pub fn assign_slots(
+    center_cm: Point2<f64>,
     slots_cm: &[Point2<f64>],
     hunters: &[(usize, Point2<f64>)],
     previous: &[Option<usize>],
 ) -> Vec<Option<usize>> {
-    let mut table: Vec<Option<usize>> = vec![None; slots_cm.len()];
-    let mut placed = vec![false; hunters.len()];
-    for (slot, held) in previous.iter().enumerate().take(slots_cm.len()) {
-        if let Some(hunter) = held {
-            if let Some(k) = hunters.iter().position(|(id, _)| id == hunter) {
-                if !placed[k] {
-                    table[slot] = Some(*hunter);
-                    placed[k] = true;
-                }
+    const KEEP_MARGIN_RAD: f64 = 0.1;
+    let angle = |p: &Point2<f64>| {
+        let d = p - center_cm;
+        d.y.atan2(d.x)
+    };
+    let slot_angles: Vec<f64> = slots_cm.iter().map(angle).collect();
+    let hunter_angles: Vec<f64> = hunters.iter().map(|(_, p)| angle(p)).collect();
+    let travel = |slot: usize, k: usize| {
+        crate::control::tracking::wrap_angle(slot_angles[slot] - hunter_angles[k]).abs()
+    };
+    let best = if slots_cm.len() <= MAX_EXACT && hunters.len() <= MAX_EXACT {
+        ordered_matching(&slot_angles, &hunter_angles, &travel)
+    } else {
+        greedy_matching(slots_cm, hunters)
+    };
+    let best_cost: f64 = best
+        .iter()
+        .enumerate()
+        .filter_map(|(s, k)| k.map(|k| travel(s, k)))
+        .sum();
+    let previous_table: Option<Vec<Option<usize>>> =
+        (previous.len() == slots_cm.len()).then(|| {
+            previous
+                .iter()
+                .map(|held| held.and_then(|id| hunters.iter().position(|(h, _)| *h == id)))
+                .collect()
+        });
+    if let Some(table) = previous_table {
+        let filled = table.iter().flatten().count();
+        if filled == best.iter().flatten().count() {
+            let cost: f64 = table
+                .iter()
+                .enumerate()
+                .filter_map(|(s, k)| k.map(|k| travel(s, k)))
+                .sum();
+            if cost <= 1.1 * best_cost + KEEP_MARGIN_RAD {
+                return table.iter().map(|k| k.map(|k| hunters[k].0)).collect();
             }
         }
     }
+    best.iter().map(|k| k.map(|k| hunters[k].0)).collect()
+}
+
+/// Largest team or slot count matched exactly (order-preserving search).
+const MAX_EXACT: usize = 12;
+
+/// The order-preserving matching of least total travel, by exhaustive search
+/// over cyclic shifts and increasing subsets. Returns, per slot, a hunter position in `hunter_angles`.
+fn ordered_matching(
+    slot_angles: &[f64],
+    hunter_angles: &[f64],
+    travel: &dyn Fn(usize, usize) -> f64,
+) -> Vec<Option<usize>> {
+    let by_angle = |angles: &[f64]| {
+        let mut order: Vec<usize> = (0..angles.len()).collect();
+        order.sort_by(|&a, &b| angles[a].total_cmp(&angles[b]).then(a.cmp(&b)));
+        order
+    };
+    let slots = by_angle(slot_angles);
+    let hunters = by_angle(hunter_angles);
+    let (n, m) = (slots.len(), hunters.len());
+    let mut best: (f64, Vec<Option<usize>>) = (f64::INFINITY, vec![None; n]);
+    let pairs = n.min(m);
+    if pairs == 0 {
+        return best.1;
+    }
+    // Choose `pairs` of the larger side in increasing order, then pair them
+    // with the smaller side rotated by every shift.
+    let larger = n.max(m);
+    let mut subset: Vec<usize> = (0..pairs).collect();
+    loop {
+        for shift in 0..larger {
+            let mut cost = 0.0;
+            let mut table = vec![None; n];
+            for (k, &chosen) in subset.iter().enumerate() {
+                let position = (chosen + shift) % larger;
+                let (slot, hunter) = if n >= m {
+                    (slots[position], hunters[k])
+                } else {
+                    (slots[k], hunters[position])
+                };
+                cost += travel(slot, hunter);
+                table[slot] = Some(hunter);
+            }
+            if cost < best.0 - 1e-12 {
+                best = (cost, table);
+            }
+        }
+        // Next increasing subset of 0..larger.
+        let mut i = pairs;
+        loop {
+            if i == 0 {
+                return best.1;
+            }
+            i -= 1;
+            if subset[i] < larger - pairs + i {
+                subset[i] += 1;
+                for j in i + 1..pairs {
+                    subset[j] = subset[j - 1] + 1;
+                }
+                break;
+            }
+        }
+    }
+}
+
+/// Closest hunter-slot pair first (ties by index); for very large teams.
+fn greedy_matching(
+    slots_cm: &[Point2<f64>],
+    hunters: &[(usize, Point2<f64>)],
+) -> Vec<Option<usize>> {
+    let mut table = vec![None; slots_cm.len()];
+    let mut placed = vec![false; hunters.len()];
     let mut pairs: Vec<(f64, usize, usize)> = Vec::new();
     for (slot, position) in slots_cm.iter().enumerate() {
-        if table[slot].is_some() {
-            continue;
-        }
         for (k, (_, hunter)) in hunters.iter().enumerate() {
-            if !placed[k] {
-                pairs.push(((position - hunter).norm(), slot, k));
-            }
+            pairs.push(((position - hunter).norm(), slot, k));
         }
     }
     pairs.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)).then(a.2.cmp(&b.2)));
     for (_, slot, k) in pairs {
         if table[slot].is_none() && !placed[k] {
-            table[slot] = Some(hunters[k].0);
+            table[slot] = Some(k);
             placed[k] = true;
         }
     }
@@ -99,7 +201,7 @@ mod tests {
         let hunters: Vec<(usize, Point2<f64>)> = (0..10)
             .map(|i| (i, Point2::new(50.0 + i as f64, 3.0 * i as f64)))
             .collect();
-        let table = assign_slots(&slots, &hunters, &[]);
+        let table = assign_slots(Point2::origin(), &slots, &hunters, &[]);
         assert!(table.iter().all(Option::is_some));
         let mut held: Vec<usize> = table.iter().flatten().copied().collect();
         held.sort();
@@ -111,19 +213,56 @@ mod tests {
     fn fewer_hunters_than_slots_leaves_only_empty_slots_unshared() {
         let slots = circle(8);
         let hunters = vec![(4, Point2::new(30.0, 0.0)), (9, Point2::new(-30.0, 0.0))];
-        let table = assign_slots(&slots, &hunters, &[]);
+        let table = assign_slots(Point2::origin(), &slots, &hunters, &[]);
         assert_eq!(table[0], Some(4));
         assert_eq!(table[4], Some(9));
         assert_eq!(table.iter().flatten().count(), 2);
     }
 
     #[test]
-    fn previous_holders_keep_their_slots() {
+    fn hunters_keep_their_circular_order() {
+        // Five slots on the upper half circle, five hunters bunched but in
+        // counter-clockwise order 7, 3, 9, 1, 5: slot k gets the k-th hunter.
+        let slots: Vec<Point2<f64>> = (0..5)
+            .map(|k| {
+                let a = std::f64::consts::FRAC_PI_4 * k as f64;
+                Point2::new(20.0 * a.cos(), 20.0 * a.sin())
+            })
+            .collect();
+        let hunters: Vec<(usize, Point2<f64>)> =
+            [(7, 60.0_f64), (3, 70.0), (9, 80.0), (1, 95.0), (5, 110.0)]
+                .iter()
+                .map(|&(id, deg)| {
+                    (
+                        id,
+                        Point2::new(30.0 * deg.to_radians().cos(), 30.0 * deg.to_radians().sin()),
+                    )
+                })
+                .collect();
+        let table = assign_slots(Point2::origin(), &slots, &hunters, &[]);
+        assert_eq!(table, vec![Some(7), Some(3), Some(9), Some(1), Some(5)]);
+    }
+
+    #[test]
+    fn previous_table_is_kept_unless_clearly_worse() {
         let slots = circle(4);
-        let hunters = vec![(1, Point2::new(20.0, 0.0)), (2, Point2::new(21.0, 0.0))];
-        let table = assign_slots(&slots, &hunters, &[None, None, Some(1)]);
-        assert_eq!(table[2], Some(1));
-        assert_eq!(table[0], Some(2));
+        let hunters = vec![(1, Point2::new(20.0, 1.0)), (2, Point2::new(1.0, 20.0))];
+        // Previous: 1 at slot 0, 2 at slot 1: also the best, kept.
+        let kept = assign_slots(
+            Point2::origin(),
+            &slots,
+            &hunters,
+            &[Some(1), Some(2), None, None],
+        );
+        assert_eq!(kept, vec![Some(1), Some(2), None, None]);
+        // Previous had them swapped across the circle: replaced.
+        let fixed = assign_slots(
+            Point2::origin(),
+            &slots,
+            &hunters,
+            &[None, None, Some(1), Some(2)],
+        );
+        assert_eq!(fixed, vec![Some(1), Some(2), None, None]);
     }
 
     #[test]
