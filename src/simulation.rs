@@ -405,16 +405,14 @@ impl Simulation {
             .map(|r| r.energy_used)
             .collect();
         let targets = self
-            .scene
-            .robots
+            .target_indices
             .iter()
             .enumerate()
-            .filter(|(_, robot)| robot.kind == RobotKind::Target)
-            .map(|(i, _)| TargetSummary {
-                id: i,
-                captured: false,
-                capture_time_s: None,
-                leader: None,
+            .map(|(k, &index)| TargetSummary {
+                id: index,
+                captured: self.referee.captured_at_s[k].is_some(),
+                capture_time_s: self.referee.captured_at_s[k],
+                leader: self.leader_of(index),
             })
             .collect();
         RunSummary {
