@@ -15,7 +15,7 @@ fn main() {
     .unwrap();
     loop {
         let done = sim.step();
-        for e in sim.take_events() {
+        for e in sim.step_events().to_vec() {
             if e.kind != corral::mission::EventKind::MessageDropped {
                 println!("{:7.2} {:16} {}", e.time_s, e.kind.name(), e.text);
             }

@@ -26,6 +26,21 @@ use crate::world::{Algorithm, RobotModelFile, TargetPolicy, WorldSpec, plan_spaw
 /// Fraction of the wheel speed limit hunters patrol at.
 const PATROL_SPEED_FRACTION: f64 = 0.8;
 
+/// What the log stage of a step writes to (see [`crate::logging::RunRecorder`]).
+pub trait RunLog {
+    /// Called once after every step, with the simulation read-only.
+    fn record(&mut self, sim: &Simulation) -> Result<()>;
+}
+
+/// A log that keeps nothing.
+pub struct NoLog;
+
+impl RunLog for NoLog {
+    fn record(&mut self, _sim: &Simulation) -> Result<()> {
+        Ok(())
+    }
+}
+
 /// A whole run. All state is here and passed explicitly; nothing is global.
 pub struct Simulation {
     pub spec: WorldSpec,
@@ -44,7 +59,7 @@ pub struct Simulation {
     referee: CaptureReferee,
     /// Robot index of each target, in target order.
     target_indices: Vec<usize>,
-    /// Events since the last [`Simulation::take_events`].
+    /// Events of the current step.
     events: Vec<MissionEvent>,
     /// The run's one RNG stream: spawn, then controllers, noise and radio in a fixed order.
     rng: ChaCha8Rng,
@@ -177,12 +192,19 @@ impl Simulation {
         self.collisions
     }
 
-    /// One physics step: sense, decide, actuate, physics, measure.
-    /// Returns the outcome once the run has ended.
+    /// One physics step without a log. Returns the outcome once the run has ended.
     pub fn step(&mut self) -> Option<Outcome> {
+        self.step_with(&mut NoLog)
+            .expect("a step without a log cannot fail")
+    }
+
+    /// One physics step: sense, decide, actuate, physics, measure, log.
+    /// Returns the outcome once the run has ended; errors come only from the log.
+    pub fn step_with(&mut self, log: &mut dyn RunLog) -> Result<Option<Outcome>> {
         if let Some((outcome, _)) = self.outcome {
-            return Some(outcome);
+            return Ok(Some(outcome));
         }
+        self.events.clear();
         let time_s = self.time_s();
         let control_tick = self.step_index.is_multiple_of(self.steps_per_control);
         if control_tick {
@@ -278,7 +300,9 @@ impl Simulation {
             self.referee_targets(time_after_s);
         }
         self.outcome = self.judge(time_after_s);
-        self.outcome.map(|(outcome, _)| outcome)
+        // Log.
+        log.record(self)?;
+        Ok(self.outcome.map(|(outcome, _)| outcome))
     }
 
     /// The referee checks, from ground truth, whether each target is enclosed.
@@ -322,9 +346,9 @@ impl Simulation {
             .is_some_and(|k| self.referee.captured_at_s[k].is_some())
     }
 
-    /// Events since the last call (detections, elections, captures...).
-    pub fn take_events(&mut self) -> Vec<MissionEvent> {
-        std::mem::take(&mut self.events)
+    /// Events of the last step (detections, elections, captures...).
+    pub fn step_events(&self) -> &[MissionEvent] {
+        &self.events
     }
 
     pub fn controller(&self, index: usize) -> &dyn Controller {

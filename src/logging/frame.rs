@@ -1,0 +1,162 @@
+//! A snapshot of one logged instant, taken read-only from the simulation.
+
+use nalgebra::Point2;
+use serde::{Deserialize, Serialize};
+
+use crate::control::tracking::wrap_angle;
+use crate::control::{Command, FormationView};
+use crate::physics::RobotKind;
+use crate::simulation::Simulation;
+
+/// One robot's state as written on `/robot/<id>/state` (corral.RobotState).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RobotState {
+    pub id: usize,
+    pub kind: String,
+    pub role: String,
+    pub x_cm: f64,
+    pub y_cm: f64,
+    pub heading_rad: f64,
+    pub vx_cm_s: f64,
+    pub vy_cm_s: f64,
+    pub speed_cm_s: f64,
+    pub omega_rad_s: f64,
+    pub cmd_v_cm_s: Option<f64>,
+    pub cmd_omega_rad_s: Option<f64>,
+    pub wheel_left_cm_s: f64,
+    pub wheel_right_cm_s: f64,
+    pub energy_used: f64,
+    pub target: Option<usize>,
+    pub leader: Option<usize>,
+}
+
+/// Per-frame totals as written on `/metrics` (corral.Metrics).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Metrics {
+    pub time_s: f64,
+    pub formation_center_error_cm: Option<f64>,
+    pub radius_error_cm: Option<f64>,
+    pub angle_error_rad: Option<f64>,
+    pub hunter_energy_used_mean: f64,
+    pub energy_used_total: f64,
+    pub collisions_robot_robot: u64,
+    pub collisions_robot_wall: u64,
+    pub captured_targets: usize,
+    pub messages_sent: u64,
+    pub messages_dropped: u64,
+}
+
+/// Everything one logged frame shows.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Frame {
+    pub time_ns: u64,
+    pub robots: Vec<RobotState>,
+    pub radii_cm: Vec<f64>,
+    pub formations: Vec<FormationView>,
+    pub metrics: Metrics,
+    pub detection_radius_cm: f64,
+    pub communication_range_cm: f64,
+}
+
+/// Simulation time in integer nanoseconds, the log's one clock.
+pub fn time_ns(time_s: f64) -> u64 {
+    (time_s * 1e9).round() as u64
+}
+
+fn mean(values: &[f64]) -> Option<f64> {
+    (!values.is_empty()).then(|| values.iter().sum::<f64>() / values.len() as f64)
+}
+
+impl Frame {
+    pub fn capture(sim: &Simulation) -> Self {
+        let mut robots = Vec::with_capacity(sim.robot_count());
+        let mut radii_cm = Vec::with_capacity(sim.robot_count());
+        for i in 0..sim.robot_count() {
+            let robot = &sim.scene.robots[i];
+            let body = sim.scene.body(i);
+            let p = body.translation();
+            let v = body.linvel();
+            let command = sim.command(i);
+            let status = sim.controller(i).hunt_status();
+            let role = if sim.is_captured(i) {
+                "captured target"
+            } else {
+                sim.controller(i).role()
+            };
+            let (cmd_v, cmd_omega) = match command {
+                Command::Drive(t) if sim.stats(i).exhausted_at_s.is_none() => {
+                    (Some(t.v_cm_s), Some(t.omega_rad_s))
+                }
+                _ => (None, None),
+            };
+            robots.push(RobotState {
+                id: i,
+                kind: robot.kind.name().to_owned(),
+                role: role.to_owned(),
+                x_cm: f64::from(p.x),
+                y_cm: f64::from(p.y),
+                heading_rad: f64::from(body.rotation().angle()),
+                vx_cm_s: f64::from(v.x),
+                vy_cm_s: f64::from(v.y),
+                speed_cm_s: f64::from(v.length()),
+                omega_rad_s: f64::from(body.angvel()),
+                cmd_v_cm_s: cmd_v,
+                cmd_omega_rad_s: cmd_omega,
+                wheel_left_cm_s: f64::from(robot.drive.wheel_speed_cm_s[0]),
+                wheel_right_cm_s: f64::from(robot.drive.wheel_speed_cm_s[1]),
+                energy_used: sim.energy_used(i),
+                target: status.map(|s| s.target),
+                leader: status.and_then(|s| s.leader),
+            });
+            radii_cm.push(f64::from(robot.drive.limits.radius_cm));
+        }
+        let formations: Vec<FormationView> = (0..sim.robot_count())
+            .filter_map(|i| sim.controller(i).formation_view())
+            .collect();
+        let position = |i: usize| Point2::new(robots[i].x_cm, robots[i].y_cm);
+        let (mut center_errors, mut radius_errors, mut angle_errors) =
+            (Vec::new(), Vec::new(), Vec::new());
+        for view in &formations {
+            if view.target < robots.len() {
+                center_errors.push((view.center_cm - position(view.target)).norm());
+            }
+            for (slot, holder) in &view.slots {
+                if let Some(h) = holder {
+                    let offset = position(*h) - view.center_cm;
+                    radius_errors.push((offset.norm() - view.radius_cm).abs());
+                    angle_errors.push(wrap_angle(offset.y.atan2(offset.x) - slot.angle_rad).abs());
+                }
+            }
+        }
+        let hunters: Vec<f64> = robots
+            .iter()
+            .filter(|r| r.kind == RobotKind::Hunter.name())
+            .map(|r| r.energy_used)
+            .collect();
+        let collisions = sim.collisions();
+        let metrics = Metrics {
+            time_s: sim.time_s(),
+            formation_center_error_cm: mean(&center_errors),
+            radius_error_cm: mean(&radius_errors),
+            angle_error_rad: mean(&angle_errors),
+            hunter_energy_used_mean: mean(&hunters).unwrap_or(0.0),
+            energy_used_total: robots.iter().map(|r| r.energy_used).sum(),
+            collisions_robot_robot: collisions.robot_robot,
+            collisions_robot_wall: collisions.robot_wall,
+            captured_targets: (0..sim.robot_count())
+                .filter(|&i| sim.is_captured(i))
+                .count(),
+            messages_sent: sim.radio().sent,
+            messages_dropped: sim.radio().dropped,
+        };
+        Self {
+            time_ns: time_ns(sim.time_s()),
+            robots,
+            radii_cm,
+            formations,
+            metrics,
+            detection_radius_cm: sim.spec.file.sensing.detection_radius_cm,
+            communication_range_cm: sim.spec.file.communication.range_cm,
+        }
+    }
+}

@@ -1,0 +1,191 @@
+//! Where log messages go: an MCAP file, or memory for tests.
+
+use std::collections::BTreeMap;
+use std::fs::File;
+use std::io::BufWriter;
+use std::path::{Path, PathBuf};
+
+use crate::error::{CorralError, Result};
+
+/// What a run log says about itself before the first message.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunInfo {
+    /// The `corral` metadata record: seed, algorithm, world path, version...
+    pub metadata: BTreeMap<String, String>,
+    /// Name and text of the world file, attached verbatim.
+    pub world_name: String,
+    pub world_text: String,
+}
+
+/// A destination for JSON messages on named channels.
+pub trait LogSink: Send {
+    /// Register a channel with its JSON schema; returns its id.
+    fn add_channel(&mut self, topic: &str, schema_name: &str, schema_json: &str) -> Result<u16>;
+    /// Write one message; `log_time_ns` is simulation time.
+    fn write(&mut self, channel: u16, log_time_ns: u64, data: &[u8]) -> Result<()>;
+    /// Write `closing` (how the run ended) and complete the log.
+    fn finish(&mut self, closing: BTreeMap<String, String>) -> Result<()>;
+}
+
+/// Keeps everything in memory (tests).
+#[derive(Debug, Default, Clone, PartialEq)]
+pub struct MemorySink {
+    /// (topic, schema name) per channel id.
+    pub channels: Vec<(String, String)>,
+    pub messages: Vec<(u16, u64, Vec<u8>)>,
+    pub closing: Option<BTreeMap<String, String>>,
+}
+
+impl MemorySink {
+    /// Messages on `topic`, decoded as JSON, with their log times.
+    pub fn on_topic(&self, topic: &str) -> Vec<(u64, serde_json::Value)> {
+        self.messages
+            .iter()
+            .filter(|(c, ..)| self.channels[usize::from(*c)].0 == topic)
+            .map(|(_, t, data)| (*t, serde_json::from_slice(data).expect("valid JSON")))
+            .collect()
+    }
+}
+
+impl LogSink for MemorySink {
+    fn add_channel(&mut self, topic: &str, schema_name: &str, _schema_json: &str) -> Result<u16> {
+        self.channels
+            .push((topic.to_owned(), schema_name.to_owned()));
+        Ok((self.channels.len() - 1) as u16)
+    }
+
+    fn write(&mut self, channel: u16, log_time_ns: u64, data: &[u8]) -> Result<()> {
+        self.messages.push((channel, log_time_ns, data.to_vec()));
+        Ok(())
+    }
+
+    fn finish(&mut self, closing: BTreeMap<String, String>) -> Result<()> {
+        self.closing = Some(closing);
+        Ok(())
+    }
+}
+
+/// An MCAP file: zstd chunks, message and chunk indexes, statistics.
+pub struct McapSink {
+    path: PathBuf,
+    writer: Option<mcap::Writer<BufWriter<File>>>,
+    sequence: u32,
+}
+
+impl McapSink {
+    /// Create the file and write the metadata and the world attachment
+    /// before any schema (older Foxglove readers reject a chunk that holds
+    /// schemas but no messages).
+    pub fn create(path: &Path, info: &RunInfo) -> Result<Self> {
+        let error = |message: String| CorralError::Log {
+            path: path.to_owned(),
+            message,
+        };
+        if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
+            std::fs::create_dir_all(parent).map_err(|e| CorralError::Write {
+                path: path.to_owned(),
+                source: e,
+            })?;
+        }
+        let file = File::create(path).map_err(|source| CorralError::Write {
+            path: path.to_owned(),
+            source,
+        })?;
+        let mut writer = mcap::WriteOptions::new()
+            .compression(Some(mcap::Compression::Zstd))
+            .compression_level(1)
+            .profile("")
+            .library(format!("corral {}", env!("CARGO_PKG_VERSION")))
+            .create(BufWriter::with_capacity(1 << 20, file))
+            .map_err(|e| error(e.to_string()))?;
+        writer
+            .write_metadata(&mcap::records::Metadata {
+                name: "corral".to_owned(),
+                metadata: info.metadata.clone(),
+            })
+            .map_err(|e| error(e.to_string()))?;
+        writer
+            .attach(&mcap::Attachment {
+                log_time: 0,
+                create_time: 0,
+                name: info.world_name.clone(),
+                media_type: "application/toml".to_owned(),
+                data: std::borrow::Cow::Borrowed(info.world_text.as_bytes()),
+            })
+            .map_err(|e| error(e.to_string()))?;
+        Ok(Self {
+            path: path.to_owned(),
+            writer: Some(writer),
+            sequence: 0,
+        })
+    }
+
+    fn writer(&mut self) -> Result<&mut mcap::Writer<BufWriter<File>>> {
+        let path = self.path.clone();
+        self.writer.as_mut().ok_or_else(|| CorralError::Log {
+            path,
+            message: "log already finished".to_owned(),
+        })
+    }
+
+    fn error(&self, error: mcap::McapError) -> CorralError {
+        CorralError::Log {
+            path: self.path.clone(),
+            message: error.to_string(),
+        }
+    }
+}
+
+impl LogSink for McapSink {
+    fn add_channel(&mut self, topic: &str, schema_name: &str, schema_json: &str) -> Result<u16> {
+        let writer = self.writer()?;
+        let result = writer
+            .add_schema(schema_name, "jsonschema", schema_json.as_bytes())
+            .and_then(|schema| writer.add_channel(schema, topic, "json", &BTreeMap::new()));
+        result.map_err(|e| self.error(e))
+    }
+
+    fn write(&mut self, channel: u16, log_time_ns: u64, data: &[u8]) -> Result<()> {
+        self.sequence = self.sequence.wrapping_add(1);
+        let header = mcap::records::MessageHeader {
+            channel_id: channel,
+            sequence: self.sequence,
+            log_time: log_time_ns,
+            publish_time: log_time_ns,
+        };
+        let result = self.writer()?.write_to_known_channel(&header, data);
+        result.map_err(|e| self.error(e))
+    }
+
+    fn finish(&mut self, closing: BTreeMap<String, String>) -> Result<()> {
+        let mut writer = match self.writer.take() {
+            Some(writer) => writer,
+            None => return Ok(()),
+        };
+        let result = writer
+            .write_metadata(&mcap::records::Metadata {
+                name: "corral.outcome".to_owned(),
+                metadata: closing,
+            })
+            .and_then(|_| writer.finish().map(|_| ()));
+        result.map_err(|e| self.error(e))?;
+        use std::io::Write;
+        writer
+            .into_inner()
+            .flush()
+            .map_err(|source| CorralError::Write {
+                path: self.path.clone(),
+                source,
+            })
+    }
+}
+
+impl Drop for McapSink {
+    /// A sink dropped without `finish` (an error unwinding the run) still
+    /// completes its file so that what was written stays readable.
+    fn drop(&mut self) {
+        if let Some(mut writer) = self.writer.take() {
+            let _ = writer.finish();
+        }
+    }
+}

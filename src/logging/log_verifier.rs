@@ -1,0 +1,144 @@
+//! Replays a logged run from its stored world and seed and checks every logged pose bit for bit.
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use crate::error::{CorralError, Result};
+use crate::logging::frame::RobotState;
+use crate::logging::log_reader::LogFile;
+use crate::logging::log_sink::MemorySink;
+use crate::logging::run_recorder::RunRecorder;
+use crate::simulation::Simulation;
+use crate::world::{Algorithm, WorldSpec};
+
+/// The verdict of a replay.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Verification {
+    /// Every logged pose matched: how many frames and pose records were compared.
+    Identical { frames: usize, poses: usize },
+    /// The first logged pose that the replay does not reproduce.
+    Diverged {
+        time_s: f64,
+        robot: usize,
+        detail: String,
+    },
+}
+
+fn parse_algorithm(name: &str) -> Option<Algorithm> {
+    [
+        Algorithm::Adaptive,
+        Algorithm::Rigid,
+        Algorithm::Patrol,
+        Algorithm::Scripted,
+    ]
+    .into_iter()
+    .find(|a| a.name() == name)
+}
+
+/// Re-run the simulation the log records (from the attached world, or
+/// `world_override` if given) and compare every `/robot/<id>/state` pose.
+pub fn verify(log: &LogFile, world_override: Option<&Path>) -> Result<Verification> {
+    let overview = log.overview()?;
+    let missing = |key: &str| CorralError::Log {
+        path: log.path.clone(),
+        message: format!("metadata `corral` lacks `{key}`"),
+    };
+    let corral = overview
+        .metadata
+        .get("corral")
+        .ok_or_else(|| missing("corral"))?;
+    let seed: u64 = corral
+        .get("seed")
+        .and_then(|s| s.parse().ok())
+        .ok_or_else(|| missing("seed"))?;
+    let algorithm = corral
+        .get("algorithm")
+        .and_then(|a| parse_algorithm(a))
+        .ok_or_else(|| missing("algorithm"))?;
+    let spec = match world_override {
+        Some(path) => WorldSpec::load(path)?,
+        None => {
+            let (name, text) = log.world()?;
+            WorldSpec::from_toml(Path::new(&name), &text)?
+        }
+    };
+    let mut recorded: BTreeMap<u64, Vec<RobotState>> = BTreeMap::new();
+    for (time, state) in log.robot_states()? {
+        recorded.entry(time).or_default().push(state);
+    }
+    let steps = overview
+        .metadata
+        .get("corral.outcome")
+        .and_then(|m| m.get("steps"))
+        .and_then(|s| s.parse::<u64>().ok());
+    let last_ns = recorded.keys().next_back().copied().unwrap_or(0);
+
+    let mut sim = Simulation::new(&spec, Some(seed), Some(algorithm))?;
+    let mut recorder = RunRecorder::start(MemorySink::default(), &sim)?;
+    loop {
+        let done = match steps {
+            Some(steps) => sim.steps() >= steps,
+            None => crate::logging::frame::time_ns(sim.time_s()) >= last_ns,
+        };
+        if done || sim.step_with(&mut recorder)?.is_some() {
+            break;
+        }
+    }
+    let sink = recorder.finish(&sim, false)?;
+    let mut replayed: BTreeMap<u64, Vec<RobotState>> = BTreeMap::new();
+    for (channel, time, data) in &sink.messages {
+        let topic = &sink.channels[usize::from(*channel)].0;
+        if topic.starts_with("/robot/") && topic.ends_with("/state") {
+            let state: RobotState = serde_json::from_slice(data).expect("own messages parse");
+            replayed.entry(*time).or_default().push(state);
+        }
+    }
+    let mut poses = 0;
+    for (time, states) in &recorded {
+        let time_s = *time as f64 * 1e-9;
+        let Some(replay) = replayed.get(time) else {
+            let robot = states.first().map_or(0, |s| s.id);
+            return Ok(Verification::Diverged {
+                time_s,
+                robot,
+                detail: "the replay has no frame at this time".to_owned(),
+            });
+        };
+        for state in states {
+            let Some(again) = replay.iter().find(|r| r.id == state.id) else {
+                return Ok(Verification::Diverged {
+                    time_s,
+                    robot: state.id,
+                    detail: "robot missing from the replay".to_owned(),
+                });
+            };
+            let same = [
+                (state.x_cm, again.x_cm),
+                (state.y_cm, again.y_cm),
+                (state.heading_rad, again.heading_rad),
+            ]
+            .iter()
+            .all(|(a, b)| a.to_bits() == b.to_bits());
+            if !same {
+                return Ok(Verification::Diverged {
+                    time_s,
+                    robot: state.id,
+                    detail: format!(
+                        "logged ({}, {}, {}) but replayed ({}, {}, {})",
+                        state.x_cm,
+                        state.y_cm,
+                        state.heading_rad,
+                        again.x_cm,
+                        again.y_cm,
+                        again.heading_rad
+                    ),
+                });
+            }
+            poses += 1;
+        }
+    }
+    Ok(Verification::Identical {
+        frames: recorded.len(),
+        poses,
+    })
+}

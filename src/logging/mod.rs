@@ -1,0 +1,19 @@
+//! Logging: runs recorded as MCAP that Foxglove opens (scene, robots, formation, events, plots).
+
+mod foxglove_types;
+mod frame;
+mod layout;
+mod log_reader;
+mod log_sink;
+mod log_verifier;
+mod run_recorder;
+mod scene_encoder;
+pub mod schema_text;
+
+pub use foxglove_types::*;
+pub use frame::{Frame, Metrics, RobotState, time_ns};
+pub use layout::foxglove_layout;
+pub use log_reader::{LogFile, LogOverview};
+pub use log_sink::{LogSink, McapSink, MemorySink, RunInfo};
+pub use log_verifier::{Verification, verify};
+pub use run_recorder::{RunRecorder, run_info};

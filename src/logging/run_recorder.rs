@@ -1,0 +1,276 @@
+//! Records a run as Foxglove-ready messages: the arena once, then frames at
+//! the log rate and every event. Encoding and compression can run on a
+//! writer thread so the simulation thread only takes snapshots.
+
+use std::collections::BTreeMap;
+use std::sync::mpsc::{Receiver, SyncSender, sync_channel};
+use std::thread::JoinHandle;
+
+use serde::Serialize;
+
+use crate::error::{CorralError, Result};
+use crate::logging::foxglove_types::SceneUpdate;
+use crate::logging::frame::{Frame, time_ns};
+use crate::logging::log_sink::{LogSink, RunInfo};
+use crate::logging::scene_encoder;
+use crate::logging::schema_text;
+use crate::mission::MissionEvent;
+use crate::simulation::{RunLog, Simulation};
+
+struct Channels {
+    robots: u16,
+    formation: u16,
+    tf: u16,
+    events: u16,
+    metrics: u16,
+    robot_states: Vec<u16>,
+}
+
+/// Turns frames and events into messages on a sink.
+struct FrameEncoder<S: LogSink> {
+    sink: S,
+    channels: Channels,
+    buffer: Vec<u8>,
+    formation_ids: Vec<String>,
+    robots_writer: scene_encoder::RobotsWriter,
+}
+
+impl<S: LogSink> FrameEncoder<S> {
+    fn start(mut sink: S, robot_count: usize, arena: &SceneUpdate) -> Result<Self> {
+        let arena_channel =
+            sink.add_channel("/arena", "foxglove.SceneUpdate", schema_text::SCENE_UPDATE)?;
+        let robots =
+            sink.add_channel("/robots", "foxglove.SceneUpdate", schema_text::SCENE_UPDATE)?;
+        let formation = sink.add_channel(
+            "/formation",
+            "foxglove.SceneUpdate",
+            schema_text::SCENE_UPDATE,
+        )?;
+        let tf = sink.add_channel(
+            "/tf",
+            "foxglove.FrameTransforms",
+            schema_text::FRAME_TRANSFORMS,
+        )?;
+        let events = sink.add_channel("/events", "foxglove.Log", schema_text::LOG)?;
+        let metrics = sink.add_channel("/metrics", "corral.Metrics", schema_text::METRICS)?;
+        let robot_states = (0..robot_count)
+            .map(|i| {
+                sink.add_channel(
+                    &format!("/robot/{i}/state"),
+                    "corral.RobotState",
+                    schema_text::ROBOT_STATE,
+                )
+            })
+            .collect::<Result<Vec<u16>>>()?;
+        let mut encoder = Self {
+            sink,
+            channels: Channels {
+                robots,
+                formation,
+                tf,
+                events,
+                metrics,
+                robot_states,
+            },
+            buffer: Vec::with_capacity(1 << 16),
+            formation_ids: Vec::new(),
+            robots_writer: scene_encoder::RobotsWriter::default(),
+        };
+        encoder.write(arena_channel, 0, arena)?;
+        Ok(encoder)
+    }
+
+    fn write<T: Serialize>(&mut self, channel: u16, log_time_ns: u64, message: &T) -> Result<()> {
+        self.buffer.clear();
+        serde_json::to_writer(&mut self.buffer, message).expect("log messages serialise");
+        self.sink.write(channel, log_time_ns, &self.buffer)
+    }
+
+    fn frame(&mut self, frame: &Frame) -> Result<()> {
+        let t = frame.time_ns;
+        self.buffer.clear();
+        self.robots_writer.write(frame, &mut self.buffer);
+        self.sink.write(self.channels.robots, t, &self.buffer)?;
+        let formation = scene_encoder::formation(frame, &mut self.formation_ids);
+        self.write(self.channels.formation, t, &formation)?;
+        self.write(self.channels.tf, t, &scene_encoder::transforms(frame))?;
+        for (k, state) in frame.robots.iter().enumerate() {
+            self.write(self.channels.robot_states[k], t, state)?;
+        }
+        self.write(self.channels.metrics, t, &frame.metrics)
+    }
+
+    fn events(&mut self, events: &[MissionEvent]) -> Result<()> {
+        for event in events {
+            let t = time_ns(event.time_s);
+            self.write(self.channels.events, t, &scene_encoder::event(event, t))?;
+        }
+        Ok(())
+    }
+}
+
+enum Job {
+    Frame(Box<Frame>),
+    Events(Vec<MissionEvent>),
+    Finish(BTreeMap<String, String>),
+}
+
+enum Encoding<S: LogSink + 'static> {
+    Inline(FrameEncoder<S>),
+    /// A writer thread owns the encoder; the first error it meets ends it.
+    Threaded {
+        jobs: SyncSender<Job>,
+        writer: JoinHandle<Result<S>>,
+    },
+}
+
+/// Writes a run to a [`LogSink`]. Log time is simulation time in ns from 0.
+pub struct RunRecorder<S: LogSink + 'static> {
+    encoding: Option<Encoding<S>>,
+    steps_per_frame: u64,
+    frames: u64,
+}
+
+/// The metadata a log opens with.
+pub fn run_info(sim: &Simulation) -> RunInfo {
+    let spec = &sim.spec;
+    let mut metadata = BTreeMap::new();
+    metadata.insert("seed".to_owned(), sim.seed.to_string());
+    metadata.insert("algorithm".to_owned(), sim.algorithm.name().to_owned());
+    metadata.insert("world".to_owned(), spec.path.display().to_string());
+    metadata.insert(
+        "corral_version".to_owned(),
+        env!("CARGO_PKG_VERSION").to_owned(),
+    );
+    metadata.insert(
+        "log_rate_hz".to_owned(),
+        spec.file.logging.rate_hz.to_string(),
+    );
+    metadata.insert("physics_dt_s".to_owned(), spec.dt_s().to_string());
+    RunInfo {
+        metadata,
+        world_name: spec.path.file_name().map_or_else(
+            || "world.toml".to_owned(),
+            |n| n.to_string_lossy().into_owned(),
+        ),
+        world_text: spec.source.clone(),
+    }
+}
+
+fn writer_loop<S: LogSink>(mut encoder: FrameEncoder<S>, jobs: Receiver<Job>) -> Result<S> {
+    for job in jobs {
+        match job {
+            Job::Frame(frame) => encoder.frame(&frame)?,
+            Job::Events(events) => encoder.events(&events)?,
+            Job::Finish(closing) => {
+                encoder.sink.finish(closing)?;
+                return Ok(encoder.sink);
+            }
+        }
+    }
+    Ok(encoder.sink)
+}
+
+impl<S: LogSink + 'static> RunRecorder<S> {
+    /// Register channels and write the arena and the frame at t = 0, encoding on this thread.
+    pub fn start(sink: S, sim: &Simulation) -> Result<Self> {
+        let encoder =
+            FrameEncoder::start(sink, sim.robot_count(), &scene_encoder::arena(&sim.spec))?;
+        Self::with_encoding(Encoding::Inline(encoder), sim)
+    }
+
+    /// As [`RunRecorder::start`], but JSON encoding, compression and I/O run
+    /// on a writer thread fed with snapshots (what `corral run` uses).
+    pub fn start_threaded(sink: S, sim: &Simulation) -> Result<Self> {
+        let encoder =
+            FrameEncoder::start(sink, sim.robot_count(), &scene_encoder::arena(&sim.spec))?;
+        let (jobs, queue) = sync_channel(256);
+        let writer = std::thread::Builder::new()
+            .name("corral-log".to_owned())
+            .spawn(move || writer_loop(encoder, queue))
+            .expect("spawn the log writer thread");
+        Self::with_encoding(Encoding::Threaded { jobs, writer }, sim)
+    }
+
+    fn with_encoding(encoding: Encoding<S>, sim: &Simulation) -> Result<Self> {
+        let rate = sim.spec.file.logging.rate_hz;
+        let steps_per_frame = ((1.0 / (rate * sim.spec.dt_s())).round() as u64).max(1);
+        let mut recorder = Self {
+            encoding: Some(encoding),
+            steps_per_frame,
+            frames: 0,
+        };
+        recorder.send(Job::Frame(Box::new(Frame::capture(sim))))?;
+        recorder.frames += 1;
+        Ok(recorder)
+    }
+
+    fn send(&mut self, job: Job) -> Result<()> {
+        match self.encoding.as_mut().expect("recorder in use") {
+            Encoding::Inline(encoder) => match job {
+                Job::Frame(frame) => encoder.frame(&frame),
+                Job::Events(events) => encoder.events(&events),
+                Job::Finish(closing) => encoder.sink.finish(closing),
+            },
+            Encoding::Threaded { jobs, .. } => {
+                if jobs.send(job).is_err() {
+                    // The writer stopped on an error: collect it.
+                    return Err(self.join().err().unwrap_or_else(|| CorralError::Log {
+                        path: "log".into(),
+                        message: "log writer stopped".to_owned(),
+                    }));
+                }
+                Ok(())
+            }
+        }
+    }
+
+    fn join(&mut self) -> Result<S> {
+        match self.encoding.take().expect("recorder in use") {
+            Encoding::Inline(encoder) => Ok(encoder.sink),
+            Encoding::Threaded { jobs, writer } => {
+                drop(jobs);
+                writer.join().expect("log writer thread panicked")
+            }
+        }
+    }
+
+    pub fn frames(&self) -> u64 {
+        self.frames
+    }
+
+    /// Write the last frame and how the run ended, complete the log, return the sink.
+    pub fn finish(mut self, sim: &Simulation, interrupted: bool) -> Result<S> {
+        if !sim.steps().is_multiple_of(self.steps_per_frame) {
+            self.send(Job::Frame(Box::new(Frame::capture(sim))))?;
+            self.frames += 1;
+        }
+        let summary = sim.summary(0.0);
+        let mut closing = BTreeMap::new();
+        closing.insert("outcome".to_owned(), summary.outcome.name().to_owned());
+        closing.insert(
+            "capture_time_s".to_owned(),
+            summary
+                .capture_time_s
+                .map_or_else(|| "null".to_owned(), |t| t.to_string()),
+        );
+        closing.insert("sim_time_s".to_owned(), sim.time_s().to_string());
+        closing.insert("steps".to_owned(), sim.steps().to_string());
+        closing.insert("interrupted".to_owned(), interrupted.to_string());
+        self.send(Job::Finish(closing))?;
+        self.join()
+    }
+}
+
+impl<S: LogSink + 'static> RunLog for RunRecorder<S> {
+    fn record(&mut self, sim: &Simulation) -> Result<()> {
+        if !sim.step_events().is_empty() {
+            self.send(Job::Events(sim.step_events().to_vec()))?;
+        }
+        if sim.steps().is_multiple_of(self.steps_per_frame) {
+            self.send(Job::Frame(Box::new(Frame::capture(sim))))?;
+            self.frames += 1;
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,199 @@
+//! Logs through the built binary: default path, inspect, verify (passing on a
+//! fresh log, failing on an edited world), and a SIGINT that still leaves a readable file.
+
+use std::path::PathBuf;
+use std::process::Command;
+use std::time::Duration;
+
+fn corral() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_corral"))
+}
+
+fn temp_dir() -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("corral-cli-logs-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+#[test]
+fn inspect_and_verify_a_fresh_log_then_fail_on_an_edited_world() {
+    let dir = temp_dir();
+    let log = dir.join("paper.mcap");
+    let output = corral()
+        .args(["run", "worlds/paper.toml", "--seed", "3", "--out"])
+        .arg(&log)
+        .output()
+        .unwrap();
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let inspect = corral().arg("inspect").arg(&log).output().unwrap();
+    let text = String::from_utf8_lossy(&inspect.stdout);
+    assert!(inspect.status.success());
+    for needle in [
+        "/robots",
+        "/formation",
+        "/tf",
+        "/events",
+        "/metrics",
+        "/robot/0/state",
+        "seed = 3",
+        "outcome: captured",
+    ] {
+        assert!(text.contains(needle), "inspect lacks {needle}:\n{text}");
+    }
+    let verify = corral().arg("verify").arg(&log).output().unwrap();
+    assert_eq!(
+        verify.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&verify.stdout)
+    );
+    assert!(String::from_utf8_lossy(&verify.stdout).contains("identical"));
+
+    // The same log checked against an edited world diverges and names where.
+    let edited = dir.join("paper-edited.toml");
+    let world = std::fs::read_to_string("worlds/paper.toml").unwrap();
+    std::fs::write(
+        &edited,
+        world.replace("max_wheel_speed_cm_s = 30.0", "max_wheel_speed_cm_s = 29.0"),
+    )
+    .unwrap();
+    let verify = corral()
+        .arg("verify")
+        .arg(&log)
+        .arg("--world")
+        .arg(&edited)
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&verify.stdout);
+    assert_eq!(verify.status.code(), Some(1), "{text}");
+    assert!(
+        text.contains("diverged at t =") && text.contains("robot"),
+        "{text}"
+    );
+}
+
+#[test]
+fn verify_fails_when_the_attached_world_was_edited() {
+    let dir = temp_dir();
+    let log = dir.join("tiny.mcap");
+    assert!(
+        corral()
+            .args(["run", "worlds/tiny.toml", "--duration", "5", "--out"])
+            .arg(&log)
+            .status()
+            .unwrap()
+            .success()
+    );
+    // Rewrite the log with an edited world attachment (everything else copied).
+    let bytes = std::fs::read(&log).unwrap();
+    let tampered = dir.join("tiny-tampered.mcap");
+    let mut writer = mcap::WriteOptions::new()
+        .create(std::io::BufWriter::new(
+            std::fs::File::create(&tampered).unwrap(),
+        ))
+        .unwrap();
+    let summary = mcap::Summary::read(&bytes).unwrap().unwrap();
+    for index in &summary.metadata_indexes {
+        writer
+            .write_metadata(&mcap::read::metadata(&bytes, index).unwrap())
+            .unwrap();
+    }
+    let original = mcap::read::attachment(&bytes, &summary.attachment_indexes[0]).unwrap();
+    let text = String::from_utf8(original.data.to_vec())
+        .unwrap()
+        .replace("max_speed_cm_s = 15.0", "max_speed_cm_s = 14.0");
+    writer
+        .attach(&mcap::Attachment {
+            data: std::borrow::Cow::Borrowed(text.as_bytes()),
+            name: original.name.clone(),
+            ..original
+        })
+        .unwrap();
+    for message in mcap::MessageStream::new(&bytes).unwrap() {
+        writer.write(&message.unwrap()).unwrap();
+    }
+    writer.finish().unwrap();
+    drop(writer);
+    let untouched = corral().arg("verify").arg(&log).output().unwrap();
+    assert_eq!(
+        untouched.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&untouched.stdout)
+    );
+    let verify = corral().arg("verify").arg(&tampered).output().unwrap();
+    assert_eq!(
+        verify.status.code(),
+        Some(1),
+        "{}",
+        String::from_utf8_lossy(&verify.stdout)
+    );
+}
+
+#[test]
+fn default_log_path_is_printed_and_no_log_writes_none() {
+    let dir = temp_dir().join("default");
+    std::fs::create_dir_all(&dir).unwrap();
+    let world = std::fs::canonicalize("worlds/tiny.toml").unwrap();
+    let output = corral()
+        .current_dir(&dir)
+        .arg("run")
+        .arg(&world)
+        .args(["--duration", "1"])
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&output.stdout);
+    assert!(
+        text.contains("log: runs/tiny-adaptive-seed3.mcap"),
+        "{text}"
+    );
+    assert!(dir.join("runs/tiny-adaptive-seed3.mcap").exists());
+    let none = dir.join("none");
+    std::fs::create_dir_all(&none).unwrap();
+    let output = corral()
+        .current_dir(&none)
+        .arg("run")
+        .arg(&world)
+        .args(["--duration", "1", "--no-log"])
+        .output()
+        .unwrap();
+    assert!(output.status.success());
+    assert!(!none.join("runs").exists());
+}
+
+#[test]
+fn sigint_midway_leaves_a_finished_readable_log() {
+    let dir = temp_dir();
+    let log = dir.join("interrupted.mcap");
+    let child = corral()
+        .args(["run", "worlds/swarm.toml", "--duration", "100000", "--out"])
+        .arg(&log)
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(Duration::from_millis(1500));
+    let status = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let output = child.wait_with_output().unwrap();
+    assert_eq!(output.status.code(), Some(130));
+    assert!(String::from_utf8_lossy(&output.stdout).contains("interrupted at"));
+    let bytes = std::fs::read(&log).unwrap();
+    let summary = mcap::Summary::read(&bytes)
+        .unwrap()
+        .expect("finished file has a summary");
+    assert!(summary.stats.unwrap().message_count > 0);
+    let overview = corral::logging::LogFile::open(&log)
+        .unwrap()
+        .overview()
+        .unwrap();
+    assert_eq!(overview.metadata["corral.outcome"]["interrupted"], "true");
+    // Every message reads back, CRCs included.
+    assert!(mcap::MessageStream::new(&bytes).unwrap().all(|m| m.is_ok()));
+}

@@ -1,0 +1,162 @@
+//! A run's MCAP log read back with the mcap crate: channels, schemas, counts,
+//! time range, and poses identical to the simulation's.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use corral::logging::{LogFile, McapSink, MemorySink, RunRecorder, run_info, time_ns};
+use corral::{Simulation, WorldSpec};
+
+fn temp(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("corral-mcap-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.join(name)
+}
+
+#[test]
+fn log_has_expected_channels_counts_time_range_and_exact_poses() {
+    let spec = WorldSpec::load(Path::new("worlds/paper.toml")).unwrap();
+    let path = temp("round-trip.mcap");
+    let mut sim = Simulation::new(&spec, Some(2), None).unwrap();
+    let mut recorder =
+        RunRecorder::start_threaded(McapSink::create(&path, &run_info(&sim)).unwrap(), &sim)
+            .unwrap();
+    // The simulation's own poses at every logged frame (30 Hz at dt 1/60: every 2 steps).
+    let mut truth: BTreeMap<(u64, usize), [u64; 3]> = BTreeMap::new();
+    let record = |sim: &Simulation, truth: &mut BTreeMap<(u64, usize), [u64; 3]>| {
+        for i in 0..sim.robot_count() {
+            let body = sim.scene.body(i);
+            let p = body.translation();
+            let pose = [
+                f64::from(p.x),
+                f64::from(p.y),
+                f64::from(body.rotation().angle()),
+            ];
+            truth.insert((time_ns(sim.time_s()), i), pose.map(f64::to_bits));
+        }
+    };
+    record(&sim, &mut truth);
+    let steps = 20_000;
+    for _ in 0..steps {
+        if sim.step_with(&mut recorder).unwrap().is_some() {
+            break;
+        }
+        if sim.steps() % 2 == 0 {
+            record(&sim, &mut truth);
+        }
+    }
+    // The recorder closes with a frame at the last step too.
+    if sim.steps() % 2 != 0 {
+        record(&sim, &mut truth);
+    }
+    recorder.finish(&sim, false).unwrap();
+    let frames = (truth.len() / sim.robot_count()) as u64;
+
+    let bytes = std::fs::read(&path).unwrap();
+    let summary = mcap::Summary::read(&bytes)
+        .unwrap()
+        .expect("summary section");
+    let stats = summary.stats.expect("statistics");
+    let mut counts: BTreeMap<String, (String, u64)> = BTreeMap::new();
+    for channel in summary.channels.values() {
+        let schema = channel.schema.as_ref().expect("every channel has a schema");
+        assert_eq!(schema.encoding, "jsonschema");
+        assert_eq!(channel.message_encoding, "json");
+        counts.insert(
+            channel.topic.clone(),
+            (
+                schema.name.clone(),
+                stats
+                    .channel_message_counts
+                    .get(&channel.id)
+                    .copied()
+                    .unwrap_or(0),
+            ),
+        );
+    }
+    for (topic, schema) in [
+        ("/arena", "foxglove.SceneUpdate"),
+        ("/robots", "foxglove.SceneUpdate"),
+        ("/formation", "foxglove.SceneUpdate"),
+        ("/tf", "foxglove.FrameTransforms"),
+        ("/events", "foxglove.Log"),
+        ("/metrics", "corral.Metrics"),
+    ] {
+        assert_eq!(
+            counts.get(topic).map(|c| c.0.as_str()),
+            Some(schema),
+            "{topic}"
+        );
+    }
+    assert_eq!(counts["/arena"].1, 1);
+    for topic in ["/robots", "/formation", "/tf", "/metrics"] {
+        assert_eq!(counts[topic].1, frames, "{topic}");
+    }
+    for i in 0..sim.robot_count() {
+        assert_eq!(
+            counts[&format!("/robot/{i}/state")],
+            ("corral.RobotState".to_owned(), frames)
+        );
+    }
+    assert!(
+        counts["/events"].1 > 0,
+        "detections and elections were logged"
+    );
+    assert_eq!(stats.message_start_time, 0);
+    assert_eq!(stats.message_end_time, time_ns(sim.time_s()));
+    assert!(
+        stats.chunk_count > 0 && !summary.chunk_indexes.is_empty(),
+        "chunked and indexed"
+    );
+    for index in &summary.chunk_indexes {
+        assert_eq!(index.compression, "zstd");
+    }
+
+    let log = LogFile::open(&path).unwrap();
+    let overview = log.overview().unwrap();
+    assert!(overview.library.starts_with("corral "));
+    assert_eq!(overview.metadata["corral"]["seed"], "2");
+    assert_eq!(log.world().unwrap().1, spec.source);
+    let states = log.robot_states().unwrap();
+    assert_eq!(states.len() as u64, frames * sim.robot_count() as u64);
+    for (time, state) in states {
+        let expected = truth
+            .get(&(time, state.id))
+            .unwrap_or_else(|| panic!("no truth at {time} for {}", state.id));
+        assert_eq!(
+            [state.x_cm, state.y_cm, state.heading_rad].map(f64::to_bits),
+            *expected,
+            "robot {} at {time}",
+            state.id
+        );
+    }
+}
+
+#[test]
+fn memory_and_file_sinks_carry_the_same_messages() {
+    let spec = WorldSpec::load(Path::new("worlds/tiny.toml")).unwrap();
+    let run = |threaded: bool| {
+        let mut sim = Simulation::new(&spec, Some(4), None).unwrap();
+        let mut recorder = if threaded {
+            RunRecorder::start_threaded(MemorySink::default(), &sim)
+        } else {
+            RunRecorder::start(MemorySink::default(), &sim)
+        }
+        .unwrap();
+        for _ in 0..300 {
+            sim.step_with(&mut recorder).unwrap();
+        }
+        recorder.finish(&sim, false).unwrap()
+    };
+    let (inline, threaded) = (run(false), run(true));
+    assert_eq!(inline, threaded);
+    let robots = inline.on_topic("/robots");
+    assert_eq!(robots.len(), 151);
+    let entities = robots[10].1["entities"].as_array().unwrap();
+    assert_eq!(entities.len(), 5);
+    assert_eq!(entities[0]["id"], "robot_0");
+    assert_eq!(entities[0]["frame_id"], "robot_0");
+    let tf = inline.on_topic("/tf");
+    assert_eq!(tf[10].1["transforms"].as_array().unwrap().len(), 5);
+    assert!(inline.closing.as_ref().unwrap().contains_key("outcome"));
+}
