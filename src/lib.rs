@@ -4,10 +4,11 @@
 //! formation around them; every robot is a rapier rigid body driven by a
 //! force-limited differential drive. Modules follow the step's stages:
 //! [`world`] loading, [`physics`] and actuation, [`sensing`], [`mission`]
-//! logic, [`control`], [`metrics`], [`logging`] and experiments.
+//! logic, [`control`], [`metrics`], [`logging`] and [`experiments`].
 
 pub mod control;
 pub mod error;
+pub mod experiments;
 pub mod logging;
 pub mod metrics;
 pub mod mission;

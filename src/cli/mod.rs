@@ -9,6 +9,10 @@ use std::time::Instant;
 use anyhow::Context;
 use clap::{Parser, Subcommand};
 
+use corral::experiments::{
+    Shard, SweepAxis, TrialResult, combinations, plan_trials, read_trials, run_trials, table,
+    with_setting, write_outputs,
+};
 use corral::logging::{
     LogFile, McapSink, RunRecorder, Verification, foxglove_layout, run_info, verify,
 };
@@ -48,6 +52,237 @@ enum CommandLine {
     },
     /// Print a Foxglove layout for corral logs (`corral layout > corral.json`).
     Layout,
+    /// Run algorithms on the same seeds in parallel and compare them (the paper's Figs. 9 and 10).
+    Compare(CompareArgs),
+    /// Sweep world parameters (`--set key=v1,v2`), one CSV row per run.
+    Sweep(SweepArgs),
+    /// Combine shard outputs of `compare --shard` into one trials.csv, summary and plots.
+    Merge {
+        /// Output directories of the shards.
+        #[arg(required = true)]
+        shards: Vec<PathBuf>,
+        /// Where to write the merged outputs.
+        #[arg(long)]
+        out: PathBuf,
+    },
+}
+
+#[derive(Debug, clap::Args)]
+struct TrialArgs {
+    /// Trials (seeds) per algorithm.
+    #[arg(long, default_value_t = 40)]
+    trials: usize,
+    /// First seed; trial k uses seed-base + k.
+    #[arg(long, default_value_t = 1)]
+    seed_base: u64,
+    /// Comma-separated algorithms, all run on the same seeds.
+    #[arg(long, default_value = "adaptive,rigid")]
+    algorithms: String,
+    /// Parallel runs (default: all cores). Each run stays single-threaded.
+    #[arg(long)]
+    jobs: Option<usize>,
+    /// Run only the I-th (0-based) of N disjoint slices of the seeds, e.g. 0/4.
+    #[arg(long)]
+    shard: Option<String>,
+}
+
+#[derive(Debug, clap::Args)]
+struct CompareArgs {
+    /// The world file (TOML).
+    world: PathBuf,
+    #[command(flatten)]
+    trials: TrialArgs,
+    /// Output directory (default: runs/compare-<world>).
+    #[arg(long)]
+    out: Option<PathBuf>,
+}
+
+#[derive(Debug, clap::Args)]
+struct SweepArgs {
+    /// The world file (TOML).
+    world: PathBuf,
+    /// A dotted world-file key and its values, e.g. --set hunters.count=5,8,10 (repeatable).
+    #[arg(long = "set", required = true)]
+    sets: Vec<String>,
+    #[command(flatten)]
+    trials: TrialArgs,
+    /// Output directory for sweep.csv (default: runs/sweep-<world>).
+    #[arg(long)]
+    out: Option<PathBuf>,
+}
+
+fn parse_algorithms(text: &str) -> anyhow::Result<Vec<Algorithm>> {
+    let algorithms = text
+        .split(',')
+        .map(|name| {
+            parse_algorithm(name.trim())
+                .map_err(|problem| anyhow::anyhow!("--algorithms: {problem}"))
+        })
+        .collect::<anyhow::Result<Vec<_>>>()?;
+    if algorithms.is_empty() {
+        anyhow::bail!("--algorithms: give at least one algorithm");
+    }
+    Ok(algorithms)
+}
+
+/// Validated trial settings: algorithms, shard, job count.
+fn trial_settings(args: &TrialArgs) -> anyhow::Result<(Vec<Algorithm>, Shard, usize)> {
+    let algorithms = parse_algorithms(&args.algorithms)?;
+    let shard = match &args.shard {
+        Some(text) => Shard::parse(text)?,
+        None => Shard::WHOLE,
+    };
+    if args.trials == 0 {
+        anyhow::bail!("--trials: must be at least 1");
+    }
+    let jobs = match args.jobs {
+        Some(0) => anyhow::bail!("--jobs: must be at least 1"),
+        Some(jobs) => jobs,
+        None => std::thread::available_parallelism().map_or(1, |n| n.get()),
+    };
+    Ok((algorithms, shard, jobs))
+}
+
+/// A progress bar on a terminal, nothing otherwise.
+fn progress(total: usize) -> indicatif::ProgressBar {
+    use std::io::IsTerminal;
+    if std::io::stderr().is_terminal() {
+        let bar = indicatif::ProgressBar::new(total as u64);
+        bar.set_style(
+            indicatif::ProgressStyle::with_template(
+                "{bar:40} {pos}/{len} runs, {elapsed} elapsed, ETA {eta}",
+            )
+            .expect("valid template"),
+        );
+        bar
+    } else {
+        indicatif::ProgressBar::hidden()
+    }
+}
+
+fn world_name(path: &Path) -> String {
+    path.file_name().map_or_else(
+        || path.display().to_string(),
+        |n| n.to_string_lossy().into_owned(),
+    )
+}
+
+fn compare(args: CompareArgs) -> anyhow::Result<ExitCode> {
+    let (algorithms, shard, jobs) = trial_settings(&args.trials)?;
+    let spec = WorldSpec::load(&args.world)?;
+    let name = world_name(&args.world);
+    let plan = plan_trials(
+        &algorithms,
+        args.trials.seed_base,
+        args.trials.trials,
+        shard,
+    );
+    let bar = progress(plan.len());
+    let started = Instant::now();
+    let rows = run_trials(&spec, &name, &plan, jobs, &|| bar.inc(1))?;
+    bar.finish_and_clear();
+    let wall = started.elapsed().as_secs_f64();
+    let stem = args
+        .world
+        .file_stem()
+        .map_or_else(|| "world".into(), |s| s.to_string_lossy().into_owned());
+    let out = args
+        .out
+        .unwrap_or_else(|| PathBuf::from("runs").join(format!("compare-{stem}")));
+    let summary = write_outputs(&out, &rows)?;
+    print!("{}", table(&summary));
+    println!(
+        "{} runs on {jobs} threads in {wall:.2} s; outputs in {}",
+        plan.len(),
+        out.display()
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
+fn merge(shards: &[PathBuf], out: &Path) -> anyhow::Result<ExitCode> {
+    let mut rows: Vec<TrialResult> = Vec::new();
+    for dir in shards {
+        rows.extend(read_trials(&dir.join("trials.csv"))?);
+    }
+    let mut keys: Vec<(u64, String)> = rows.iter().map(|r| (r.seed, r.algorithm.clone())).collect();
+    keys.sort();
+    if let Some(pair) = keys.windows(2).find(|w| w[0] == w[1]) {
+        anyhow::bail!(
+            "merge: seed {} of {} appears in more than one shard",
+            pair[0].0,
+            pair[0].1
+        );
+    }
+    let summary = write_outputs(out, &rows)?;
+    print!("{}", table(&summary));
+    println!(
+        "merged {} rows from {} shards into {}",
+        rows.len(),
+        shards.len(),
+        out.display()
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
+fn sweep(args: SweepArgs) -> anyhow::Result<ExitCode> {
+    let (algorithms, shard, jobs) = trial_settings(&args.trials)?;
+    let axes = args
+        .sets
+        .iter()
+        .map(|s| SweepAxis::parse(s))
+        .collect::<corral::Result<Vec<_>>>()?;
+    let spec = WorldSpec::load(&args.world)?;
+    let name = world_name(&args.world);
+    let points = combinations(&axes);
+    // Validate every variant before running any.
+    let variants = points
+        .iter()
+        .map(|settings| with_setting(&spec, settings))
+        .collect::<corral::Result<Vec<_>>>()?;
+    let plan = plan_trials(
+        &algorithms,
+        args.trials.seed_base,
+        args.trials.trials,
+        shard,
+    );
+    let bar = progress(plan.len() * variants.len());
+    let started = Instant::now();
+    let mut csv = axes
+        .iter()
+        .map(|a| a.key.clone())
+        .collect::<Vec<_>>()
+        .join(",");
+    csv.push(',');
+    csv.push_str(corral::experiments::CSV_HEADER);
+    csv.push('\n');
+    let mut runs = 0;
+    for (settings, variant) in points.iter().zip(&variants) {
+        let rows = run_trials(variant, &name, &plan, jobs, &|| bar.inc(1))?;
+        for row in rows {
+            let values: Vec<&str> = settings.iter().map(|(_, v)| v.as_str()).collect();
+            csv.push_str(&format!("{},{}\n", values.join(","), row.to_csv()));
+            runs += 1;
+        }
+    }
+    bar.finish_and_clear();
+    let stem = args
+        .world
+        .file_stem()
+        .map_or_else(|| "world".into(), |s| s.to_string_lossy().into_owned());
+    let out = args
+        .out
+        .unwrap_or_else(|| PathBuf::from("runs").join(format!("sweep-{stem}")));
+    std::fs::create_dir_all(&out).with_context(|| format!("{}: cannot create", out.display()))?;
+    let path = out.join("sweep.csv");
+    std::fs::write(&path, csv).with_context(|| format!("{}: cannot write", path.display()))?;
+    println!(
+        "{runs} runs ({} settings x {} trials) on {jobs} threads in {:.2} s: {}",
+        points.len(),
+        plan.len(),
+        started.elapsed().as_secs_f64(),
+        path.display()
+    );
+    Ok(ExitCode::SUCCESS)
 }
 
 #[derive(Debug, clap::Args)]
@@ -115,6 +350,9 @@ pub fn run() -> anyhow::Result<ExitCode> {
         CommandLine::Run(args) => run_world(args),
         CommandLine::Inspect { log } => inspect(&log),
         CommandLine::Verify { log, world } => verify_log(&log, world.as_deref()),
+        CommandLine::Compare(args) => compare(args),
+        CommandLine::Sweep(args) => sweep(args),
+        CommandLine::Merge { shards, out } => merge(&shards, &out),
         CommandLine::Layout => {
             println!(
                 "{}",

@@ -1,0 +1,278 @@
+//! Runs algorithms on the same seeds in parallel and summarises them (the paper's Figs. 9 and 10).
+
+use std::path::Path;
+
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use crate::error::{CorralError, Result};
+use crate::experiments::shard::Shard;
+use crate::experiments::statistics::{Describe, PairedDifference, describe, paired_difference};
+use crate::experiments::trial_result::{CSV_HEADER, TrialResult};
+use crate::simulation::Simulation;
+use crate::world::{Algorithm, WorldSpec};
+
+/// One run to make.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct TrialSpec {
+    pub algorithm: Algorithm,
+    pub seed: u64,
+}
+
+/// Every algorithm on each of `trials` seeds from `seed_base`, seed-major;
+/// a shard keeps whole seeds, so both algorithms of a trial stay together.
+pub fn plan_trials(
+    algorithms: &[Algorithm],
+    seed_base: u64,
+    trials: usize,
+    shard: Shard,
+) -> Vec<TrialSpec> {
+    (0..trials)
+        .filter(|&k| shard.contains(k))
+        .flat_map(|k| {
+            algorithms.iter().map(move |&algorithm| TrialSpec {
+                algorithm,
+                seed: seed_base + k as u64,
+            })
+        })
+        .collect()
+}
+
+/// Run one trial to its end (single-threaded and deterministic).
+pub fn run_trial(spec: &WorldSpec, world_name: &str, trial: TrialSpec) -> Result<TrialResult> {
+    let mut sim = Simulation::new(spec, Some(trial.seed), Some(trial.algorithm))?;
+    let summary = sim.run_to_end(None);
+    Ok(TrialResult::from_summary(world_name, &summary))
+}
+
+/// Run `trials` on `jobs` threads (each run on one). The result order is the
+/// plan's order whatever `jobs` is; `tick` is called as runs finish.
+pub fn run_trials(
+    spec: &WorldSpec,
+    world_name: &str,
+    trials: &[TrialSpec],
+    jobs: usize,
+    tick: &(dyn Fn() + Sync),
+) -> Result<Vec<TrialResult>> {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs.max(1))
+        .build()
+        .map_err(|e| CorralError::Argument {
+            what: "--jobs".to_owned(),
+            problem: e.to_string(),
+        })?;
+    pool.install(|| {
+        trials
+            .par_iter()
+            .map(|&trial| {
+                let result = run_trial(spec, world_name, trial);
+                tick();
+                result
+            })
+            .collect()
+    })
+}
+
+/// Rows in canonical order: by seed, then algorithm name.
+pub fn canonical(mut rows: Vec<TrialResult>) -> Vec<TrialResult> {
+    rows.sort_by(|a, b| {
+        a.seed
+            .cmp(&b.seed)
+            .then_with(|| a.algorithm.cmp(&b.algorithm))
+    });
+    rows
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct AlgorithmSummary {
+    pub algorithm: String,
+    pub trials: usize,
+    pub captured: usize,
+    pub capture_rate: f64,
+    /// Over captured trials only.
+    pub capture_time_s: Describe,
+    /// Mean hunter energy per trial, fraction of the budget, over all trials.
+    pub energy_used: Describe,
+    pub collisions_robot_robot_mean: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PairedSummary {
+    /// `first - second`, per seed.
+    pub first: String,
+    pub second: String,
+    /// Seeds where both captured.
+    pub capture_time_s: PairedDifference,
+    pub energy_used: PairedDifference,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ComparisonSummary {
+    pub world: String,
+    pub seeds: usize,
+    pub algorithms: Vec<AlgorithmSummary>,
+    pub paired: Option<PairedSummary>,
+}
+
+/// Algorithms in the order the paper compares them (adaptive, rigid, then the rest).
+fn algorithm_order(rows: &[TrialResult]) -> Vec<String> {
+    let mut names: Vec<String> = rows.iter().map(|r| r.algorithm.clone()).collect();
+    names.sort();
+    names.dedup();
+    names
+}
+
+pub fn summarize(rows: &[TrialResult]) -> ComparisonSummary {
+    let names = algorithm_order(rows);
+    let algorithms: Vec<AlgorithmSummary> = names
+        .iter()
+        .map(|name| {
+            let mine: Vec<&TrialResult> = rows.iter().filter(|r| &r.algorithm == name).collect();
+            let captured: Vec<f64> = mine.iter().filter_map(|r| r.capture_time_s).collect();
+            let energy: Vec<f64> = mine.iter().map(|r| r.energy_used).collect();
+            AlgorithmSummary {
+                algorithm: name.clone(),
+                trials: mine.len(),
+                captured: captured.len(),
+                capture_rate: if mine.is_empty() {
+                    0.0
+                } else {
+                    captured.len() as f64 / mine.len() as f64
+                },
+                capture_time_s: describe(&captured),
+                energy_used: describe(&energy),
+                collisions_robot_robot_mean: if mine.is_empty() {
+                    0.0
+                } else {
+                    mine.iter()
+                        .map(|r| r.collisions_robot_robot as f64)
+                        .sum::<f64>()
+                        / mine.len() as f64
+                },
+            }
+        })
+        .collect();
+    let paired = (names.len() >= 2).then(|| {
+        let (first, second) = (&names[0], &names[1]);
+        let mut time_differences = Vec::new();
+        let mut energy_differences = Vec::new();
+        for a in rows.iter().filter(|r| &r.algorithm == first) {
+            if let Some(b) = rows
+                .iter()
+                .find(|r| &r.algorithm == second && r.seed == a.seed)
+            {
+                energy_differences.push(a.energy_used - b.energy_used);
+                if let (Some(ta), Some(tb)) = (a.capture_time_s, b.capture_time_s) {
+                    time_differences.push(ta - tb);
+                }
+            }
+        }
+        PairedSummary {
+            first: first.clone(),
+            second: second.clone(),
+            capture_time_s: paired_difference(&time_differences),
+            energy_used: paired_difference(&energy_differences),
+        }
+    });
+    let mut seeds: Vec<u64> = rows.iter().map(|r| r.seed).collect();
+    seeds.sort_unstable();
+    seeds.dedup();
+    ComparisonSummary {
+        world: rows.first().map(|r| r.world.clone()).unwrap_or_default(),
+        seeds: seeds.len(),
+        algorithms,
+        paired,
+    }
+}
+
+fn opt(value: Option<f64>, scale: f64, digits: usize) -> String {
+    value.map_or_else(|| "-".to_owned(), |v| format!("{:.*}", digits, v * scale))
+}
+
+/// The table `corral compare` prints.
+pub fn table(summary: &ComparisonSummary) -> String {
+    let mut text = format!("{} over {} seeds\n", summary.world, summary.seeds);
+    text.push_str(
+        "algorithm  trials  captured  rate   time median  mean    std     min     max   | energy median  mean    std\n",
+    );
+    for a in &summary.algorithms {
+        let t = &a.capture_time_s;
+        let e = &a.energy_used;
+        text.push_str(&format!(
+            "{:<10} {:>6}  {:>8}  {:>4.0}%  {:>9} s {:>7} {:>7} {:>7} {:>7} | {:>11}% {:>6}% {:>6}%\n",
+            a.algorithm,
+            a.trials,
+            a.captured,
+            100.0 * a.capture_rate,
+            opt(t.median, 1.0, 2),
+            opt(t.mean, 1.0, 2),
+            opt(t.std, 1.0, 2),
+            opt(t.min, 1.0, 2),
+            opt(t.max, 1.0, 2),
+            opt(e.median, 100.0, 1),
+            opt(e.mean, 100.0, 1),
+            opt(e.std, 100.0, 1),
+        ));
+    }
+    if let Some(p) = &summary.paired {
+        let line = |name: &str, d: &PairedDifference, scale: f64, unit: &str| {
+            format!(
+                "paired {} - {} {name}: {} {unit} (95% CI {} .. {}) over {} seeds\n",
+                p.first,
+                p.second,
+                opt(d.mean_difference, scale, 2),
+                opt(d.ci95_low, scale, 2),
+                opt(d.ci95_high, scale, 2),
+                d.pairs
+            )
+        };
+        text.push_str(&line("capture time", &p.capture_time_s, 1.0, "s"));
+        text.push_str(&line("energy used", &p.energy_used, 100.0, "% of budget"));
+    }
+    text
+}
+
+/// Write `trials.csv`, `summary.json`, `time.svg` and `energy.svg` into `dir`.
+/// Every file is a function of the rows alone, so merged shards match an unsharded run byte for byte.
+pub fn write_outputs(dir: &Path, rows: &[TrialResult]) -> Result<ComparisonSummary> {
+    let write_error = |path: &Path, source: std::io::Error| CorralError::Write {
+        path: path.to_owned(),
+        source,
+    };
+    std::fs::create_dir_all(dir).map_err(|e| write_error(dir, e))?;
+    let rows = canonical(rows.to_vec());
+    let mut csv = String::from(CSV_HEADER);
+    csv.push('\n');
+    for row in &rows {
+        csv.push_str(&row.to_csv());
+        csv.push('\n');
+    }
+    let csv_path = dir.join("trials.csv");
+    std::fs::write(&csv_path, csv).map_err(|e| write_error(&csv_path, e))?;
+    let summary = summarize(&rows);
+    let json_path = dir.join("summary.json");
+    let json = serde_json::to_string_pretty(&summary).expect("summary serialises") + "\n";
+    std::fs::write(&json_path, json).map_err(|e| write_error(&json_path, e))?;
+    crate::experiments::plots::draw(dir, &rows)?;
+    Ok(summary)
+}
+
+/// Read a `trials.csv` written by `compare`.
+pub fn read_trials(path: &Path) -> Result<Vec<TrialResult>> {
+    let text = std::fs::read_to_string(path).map_err(|source| CorralError::Read {
+        path: path.to_owned(),
+        source,
+    })?;
+    let mut lines = text.lines();
+    if lines.next() != Some(CSV_HEADER) {
+        return Err(CorralError::Argument {
+            what: path.display().to_string(),
+            problem: "not a corral trials.csv (header differs)".to_owned(),
+        });
+    }
+    lines
+        .enumerate()
+        .filter(|(_, line)| !line.is_empty())
+        .map(|(k, line)| TrialResult::from_csv(line, &path.display().to_string(), k + 2))
+        .collect()
+}

@@ -1,0 +1,17 @@
+//! Experiments: paired comparisons across seeds, sweeps, shards and the paper's figures.
+
+mod comparison;
+mod plots;
+mod shard;
+mod statistics;
+mod sweep;
+mod trial_result;
+
+pub use comparison::{
+    AlgorithmSummary, ComparisonSummary, PairedSummary, TrialSpec, canonical, plan_trials,
+    read_trials, run_trial, run_trials, summarize, table, write_outputs,
+};
+pub use shard::Shard;
+pub use statistics::{Describe, PairedDifference, describe, paired_difference};
+pub use sweep::{SweepAxis, combinations, with_setting};
+pub use trial_result::{CSV_HEADER, TrialResult};

@@ -1,0 +1,236 @@
+//! `corral compare`, `sweep` and `merge` through the built binary: outputs,
+//! agreement with single runs, independence from --jobs, shards that merge
+//! byte for byte, and clear errors for malformed arguments.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn corral() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_corral"))
+}
+
+fn temp_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("corral-compare-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn run_ok(command: &mut Command) -> String {
+    let output = command.output().unwrap();
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    String::from_utf8_lossy(&output.stdout).into_owned()
+}
+
+fn compare(out: &Path, extra: &[&str]) -> String {
+    run_ok(
+        corral()
+            .args([
+                "compare",
+                "worlds/tiny.toml",
+                "--trials",
+                "4",
+                "--seed-base",
+                "11",
+                "--out",
+            ])
+            .arg(out)
+            .args(extra),
+    )
+}
+
+#[test]
+fn compare_writes_outputs_that_agree_with_single_runs() {
+    let dir = temp_dir("outputs");
+    let table = compare(&dir, &["--jobs", "2"]);
+    assert!(
+        table.contains("adaptive")
+            && table.contains("rigid")
+            && table.contains("paired adaptive - rigid"),
+        "{table}"
+    );
+    for file in ["trials.csv", "summary.json", "time.svg", "energy.svg"] {
+        let size = std::fs::metadata(dir.join(file))
+            .map(|m| m.len())
+            .unwrap_or(0);
+        assert!(size > 100, "{file} missing or empty");
+    }
+    let svg = std::fs::read_to_string(dir.join("time.svg")).unwrap();
+    assert!(svg.contains("capture time (s, simulated)") && svg.contains("trial (seed order)"));
+    let csv = std::fs::read_to_string(dir.join("trials.csv")).unwrap();
+    let rows: Vec<Vec<&str>> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
+    assert_eq!(rows.len(), 8);
+    for row in &rows {
+        let (algorithm, seed) = (row[1], row[2]);
+        let json = dir.join(format!("single-{algorithm}-{seed}.json"));
+        run_ok(
+            corral()
+                .args([
+                    "run",
+                    "worlds/tiny.toml",
+                    "--no-log",
+                    "--algorithm",
+                    algorithm,
+                    "--seed",
+                    seed,
+                    "--summary-json",
+                ])
+                .arg(&json),
+        );
+        let single: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+        assert_eq!(
+            row[3],
+            single["outcome"].as_str().unwrap(),
+            "{algorithm} {seed}"
+        );
+        let capture = single["capture_time_s"]
+            .as_f64()
+            .map_or_else(String::new, |t| t.to_string());
+        assert_eq!(row[4], capture, "{algorithm} {seed}");
+        assert_eq!(
+            row[6],
+            single["hunter_energy_used_mean"]
+                .as_f64()
+                .unwrap()
+                .to_string(),
+            "{algorithm} {seed}"
+        );
+        assert_eq!(row[7], single["collisions"]["robot_robot"].to_string());
+    }
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["algorithms"].as_array().unwrap().len(), 2);
+    assert_eq!(summary["seeds"], 4);
+}
+
+#[test]
+fn trials_do_not_depend_on_jobs_and_shards_merge_byte_for_byte() {
+    let one = temp_dir("jobs1");
+    let two = temp_dir("jobs2");
+    compare(&one, &["--jobs", "1"]);
+    compare(&two, &["--jobs", "2"]);
+    let read = |dir: &Path, file: &str| std::fs::read(dir.join(file)).unwrap();
+    assert_eq!(read(&one, "trials.csv"), read(&two, "trials.csv"));
+    let shards: Vec<PathBuf> = (0..3)
+        .map(|i| {
+            let dir = temp_dir(&format!("shard{i}"));
+            compare(&dir, &["--jobs", "1", "--shard", &format!("{i}/3")]);
+            dir
+        })
+        .collect();
+    let shard_rows: usize = shards
+        .iter()
+        .map(|d| {
+            String::from_utf8(read(d, "trials.csv"))
+                .unwrap()
+                .lines()
+                .count()
+                - 1
+        })
+        .sum();
+    assert_eq!(
+        shard_rows, 8,
+        "the shards are disjoint and cover every trial"
+    );
+    let merged = temp_dir("merged");
+    run_ok(
+        corral()
+            .arg("merge")
+            .args(&shards)
+            .arg("--out")
+            .arg(&merged),
+    );
+    for file in ["trials.csv", "summary.json", "time.svg", "energy.svg"] {
+        assert!(
+            read(&merged, file) == read(&one, file),
+            "{file} differs after merging"
+        );
+    }
+    // Merging a shard twice is refused.
+    let twice = corral()
+        .arg("merge")
+        .arg(&shards[0])
+        .arg(&shards[0])
+        .arg("--out")
+        .arg(temp_dir("twice"))
+        .output()
+        .unwrap();
+    assert_eq!(twice.status.code(), Some(2));
+}
+
+#[test]
+fn sweep_writes_one_row_per_run() {
+    let dir = temp_dir("sweep");
+    run_ok(
+        corral()
+            .args([
+                "sweep",
+                "worlds/tiny.toml",
+                "--set",
+                "hunters.count=4,5",
+                "--set",
+                "targets.max_speed_cm_s=10,15",
+                "--trials",
+                "2",
+                "--algorithms",
+                "adaptive",
+                "--out",
+            ])
+            .arg(&dir),
+    );
+    let csv = std::fs::read_to_string(dir.join("sweep.csv")).unwrap();
+    let lines: Vec<&str> = csv.lines().collect();
+    assert!(lines[0].starts_with("hunters.count,targets.max_speed_cm_s,world,algorithm,seed"));
+    assert_eq!(lines.len(), 1 + 2 * 2 * 2);
+    assert!(lines[1].starts_with("4,10,") && lines[8].starts_with("5,15,"));
+}
+
+#[test]
+fn malformed_set_and_shard_are_clear_errors() {
+    for args in [
+        vec!["compare", "worlds/tiny.toml", "--shard", "3/3"],
+        vec!["compare", "worlds/tiny.toml", "--shard", "x"],
+        vec!["compare", "worlds/tiny.toml", "--shard", "1/0"],
+        vec![
+            "compare",
+            "worlds/tiny.toml",
+            "--algorithms",
+            "adaptive,clever",
+        ],
+        vec!["sweep", "worlds/tiny.toml", "--set", "hunters.count"],
+        vec!["sweep", "worlds/tiny.toml", "--set", "hunters.count=4,,5"],
+        vec!["sweep", "worlds/tiny.toml", "--set", "hunters.colour=3"],
+        vec![
+            "sweep",
+            "worlds/tiny.toml",
+            "--set",
+            "communication.range_cm=10",
+        ],
+    ] {
+        let output = corral().args(&args).output().unwrap();
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert_eq!(output.status.code(), Some(2), "{args:?}: {stderr}");
+        assert_eq!(stderr.trim_end().lines().count(), 1, "{args:?}: {stderr}");
+        assert!(!stderr.contains("panicked"));
+        let named = [
+            "--shard",
+            "--algorithms",
+            "--set",
+            "hunters.colour",
+            "communication.range_cm",
+        ];
+        assert!(
+            named.iter().any(|n| stderr.contains(n)),
+            "{args:?}: {stderr}"
+        );
+    }
+}
