@@ -19,7 +19,10 @@ type VelocityTrack = Vec<Vec<(Vector, Real)>>;
 
 fn load(world: &str) -> WorldSpec {
     let mut spec = WorldSpec::load(Path::new(world)).expect("world loads");
+    // Never end: no time limit and no capture, so every measured step is a
+    // real step (the hunt keeps its formation around the target).
     spec.file.timing.max_time_s = 1e9;
+    spec.file.capture.hold_s = 1e9;
     spec
 }
 

@@ -182,13 +182,9 @@ fn compare(args: CompareArgs) -> anyhow::Result<ExitCode> {
     let rows = run_trials(&spec, &name, &plan, jobs, &|| bar.inc(1))?;
     bar.finish_and_clear();
     let wall = started.elapsed().as_secs_f64();
-    let stem = args
-        .world
-        .file_stem()
-        .map_or_else(|| "world".into(), |s| s.to_string_lossy().into_owned());
     let out = args
         .out
-        .unwrap_or_else(|| PathBuf::from("runs").join(format!("compare-{stem}")));
+        .unwrap_or_else(|| default_output(&args.world, "compare"));
     let summary = write_outputs(&out, &rows)?;
     print!("{}", table(&summary));
     println!(
@@ -265,13 +261,9 @@ fn sweep(args: SweepArgs) -> anyhow::Result<ExitCode> {
         }
     }
     bar.finish_and_clear();
-    let stem = args
-        .world
-        .file_stem()
-        .map_or_else(|| "world".into(), |s| s.to_string_lossy().into_owned());
     let out = args
         .out
-        .unwrap_or_else(|| PathBuf::from("runs").join(format!("sweep-{stem}")));
+        .unwrap_or_else(|| default_output(&args.world, "sweep"));
     std::fs::create_dir_all(&out).with_context(|| format!("{}: cannot create", out.display()))?;
     let path = out.join("sweep.csv");
     std::fs::write(&path, csv).with_context(|| format!("{}: cannot write", path.display()))?;
@@ -423,12 +415,24 @@ fn verify_log(path: &Path, world: Option<&Path>) -> anyhow::Result<ExitCode> {
     }
 }
 
+fn world_stem(world: &Path) -> String {
+    world
+        .file_stem()
+        .map_or_else(|| "world".into(), |s| s.to_string_lossy().into_owned())
+}
+
+/// Default output directory of `compare` and `sweep`: runs/<kind>-<world stem>.
+fn default_output(world: &Path, kind: &str) -> PathBuf {
+    PathBuf::from("runs").join(format!("{kind}-{}", world_stem(world)))
+}
+
 /// Default log path: runs/<world stem>-<algorithm>-seed<N>.mcap.
 fn default_log_path(world: &Path, algorithm: Algorithm, seed: u64) -> PathBuf {
-    let stem = world
-        .file_stem()
-        .map_or_else(|| "world".into(), |s| s.to_string_lossy().into_owned());
-    PathBuf::from("runs").join(format!("{stem}-{}-seed{seed}.mcap", algorithm.name()))
+    PathBuf::from("runs").join(format!(
+        "{}-{}-seed{seed}.mcap",
+        world_stem(world),
+        algorithm.name()
+    ))
 }
 
 fn run_world(args: RunArgs) -> anyhow::Result<ExitCode> {

@@ -251,6 +251,28 @@ impl<F: Formation> Hunter<F> {
         Self::send(context, me, Some(leader), now, MessageBody::Join { target });
     }
 
+    /// Pass a recruitment on (one hop further), at most once per resend period.
+    fn relay_recruit(
+        &mut self,
+        context: &mut DecisionContext<'_>,
+        me: usize,
+        now: f64,
+        recruit: MessageBody,
+    ) {
+        let MessageBody::Recruit { hops, .. } = &recruit else {
+            return;
+        };
+        if *hops >= MAX_RECRUIT_HOPS || now - self.last_relay_s < self.settings.resend_period_s {
+            return;
+        }
+        self.last_relay_s = now;
+        let mut relayed = recruit;
+        if let MessageBody::Recruit { hops, .. } = &mut relayed {
+            *hops += 1;
+        }
+        Self::send(context, me, None, now, relayed);
+    }
+
     fn handle_message(
         &mut self,
         message: Message,
@@ -319,34 +341,34 @@ impl<F: Formation> Hunter<F> {
                     Role::Patrolling => {
                         // Heard second-hand: head for the hunt until the leader is in range.
                         self.summoned = Some((position_cm, now + self.settings.lost_after_s));
-                        if hops < MAX_RECRUIT_HOPS
-                            && now - self.last_relay_s >= self.settings.resend_period_s
-                        {
-                            self.last_relay_s = now;
-                            let body = MessageBody::Recruit {
+                        self.relay_recruit(
+                            context,
+                            me,
+                            now,
+                            MessageBody::Recruit {
                                 target,
                                 leader,
                                 needed,
                                 location,
                                 position_cm,
-                                hops: hops + 1,
-                            };
-                            Self::send(context, me, None, now, body);
-                        }
+                                hops,
+                            },
+                        );
                     }
-                    Role::Follower(state) if state.leader == leader && hops < MAX_RECRUIT_HOPS => {
-                        if now - self.last_relay_s >= self.settings.resend_period_s {
-                            self.last_relay_s = now;
-                            let body = MessageBody::Recruit {
+                    Role::Follower(state) if state.leader == leader => {
+                        self.relay_recruit(
+                            context,
+                            me,
+                            now,
+                            MessageBody::Recruit {
                                 target,
                                 leader,
                                 needed,
                                 location,
                                 position_cm,
-                                hops: hops + 1,
-                            };
-                            Self::send(context, me, None, now, body);
-                        }
+                                hops,
+                            },
+                        );
                     }
                     _ => {}
                 }

@@ -161,6 +161,9 @@ impl PhysicsScene {
         for pose in &spawn.targets {
             scene.add_robot(RobotKind::Target, &file.targets.model, pose);
         }
+        // Fill the broad phase now, so the first control tick (before any
+        // physics step) already senses the world.
+        scene.world.detect_collisions(&(), &());
         scene
     }
 
