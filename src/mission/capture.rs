@@ -22,53 +22,63 @@ pub fn is_enclosed(
     map: &StaticMap,
     capture_distance_cm: f64,
 ) -> bool {
-    let sweep_cm = (capture_distance_cm + 2.0 * target_radius_cm) as f32;
-    let target_shape = Ball::new(target_radius_cm as f32);
-    let target_pose = Pose::translation(target_cm.x as f32, target_cm.y as f32);
-    let mut blockers: Vec<(Pose, SharedShape)> = hunters_cm
+    let sweep_cm = capture_distance_cm + 2.0 * target_radius_cm;
+    // Hunters are discs: sweeping the target's disc against one is a ray
+    // against a disc of the summed radius, solved exactly here.
+    let hunters: Vec<(nalgebra::Vector2<f64>, f64)> = hunters_cm
         .iter()
         .filter(|(p, r)| (p - target_cm).norm() - r - target_radius_cm <= capture_distance_cm)
-        .map(|(p, r)| {
-            (
-                Pose::translation(p.x as f32, p.y as f32),
-                SharedShape::ball(*r as f32),
-            )
+        .map(|(p, r)| (p - target_cm, r + target_radius_cm))
+        .collect();
+    // Walls and obstacles go through parry's shape cast.
+    let target_shape = Ball::new(target_radius_cm as f32);
+    let target_pose = Pose::translation(target_cm.x as f32, target_cm.y as f32);
+    let reach = sweep_cm + target_radius_cm;
+    let statics: Vec<&(Pose, SharedShape)> = map
+        .shapes
+        .iter()
+        .filter(|(pose, shape)| {
+            f64::from(shape.distance_to_point(pose, target_pose.translation, true)) <= reach
         })
         .collect();
-    let reach = f64::from(sweep_cm) + target_radius_cm;
-    blockers.extend(
-        map.shapes
-            .iter()
-            .filter(|(pose, shape)| {
-                f64::from(shape.distance_to_point(pose, target_pose.translation, true)) <= reach
-            })
-            .cloned(),
-    );
-    if blockers.is_empty() {
+    if hunters.is_empty() && statics.is_empty() {
         return false;
     }
     let options = ShapeCastOptions {
-        max_time_of_impact: sweep_cm,
+        max_time_of_impact: sweep_cm as f32,
         stop_at_penetration: true,
         ..ShapeCastOptions::default()
     };
     (0..ESCAPE_DIRECTIONS).all(|k| {
-        let angle = std::f32::consts::TAU * k as f32 / ESCAPE_DIRECTIONS as f32;
-        let direction = Vector::new(angle.cos(), angle.sin());
-        blockers.iter().any(|(pose, shape)| {
-            matches!(
-                cast_shapes(
-                    &target_pose,
-                    direction,
-                    &target_shape,
-                    pose,
-                    Vector::ZERO,
-                    shape.as_ref(),
-                    options
-                ),
-                Ok(Some(_))
-            )
-        })
+        let angle = std::f64::consts::TAU * k as f64 / ESCAPE_DIRECTIONS as f64;
+        let direction = nalgebra::Vector2::new(angle.cos(), angle.sin());
+        let hunter_blocks = hunters.iter().any(|(offset, radius)| {
+            let distance_sq = offset.norm_squared();
+            if distance_sq <= radius * radius {
+                return true;
+            }
+            let along = offset.dot(&direction);
+            let miss_sq = distance_sq - along * along;
+            along > 0.0
+                && miss_sq <= radius * radius
+                && along - (radius * radius - miss_sq).sqrt() <= sweep_cm
+        });
+        hunter_blocks
+            || statics.iter().any(|(pose, shape)| {
+                let velocity = Vector::new(direction.x as f32, direction.y as f32);
+                matches!(
+                    cast_shapes(
+                        &target_pose,
+                        velocity,
+                        &target_shape,
+                        pose,
+                        Vector::ZERO,
+                        shape.as_ref(),
+                        options
+                    ),
+                    Ok(Some(_))
+                )
+            })
     })
 }
 
@@ -200,6 +210,83 @@ mod tests {
         );
         let with_obstacle = StaticMap::new(600.0, 280.0, 20.0, vec![slab]);
         assert!(is_enclosed(c, 5.0, &hunters, &with_obstacle, 30.0));
+    }
+
+    /// The predicate with every blocker, hunters included, swept by parry.
+    fn enclosed_by_parry(
+        target: Point2<f64>,
+        r_t: f64,
+        hunters: &[(Point2<f64>, f64)],
+        map: &StaticMap,
+        d_cap: f64,
+    ) -> bool {
+        let sweep = (d_cap + 2.0 * r_t) as f32;
+        let pose = Pose::translation(target.x as f32, target.y as f32);
+        let mut blockers: Vec<(Pose, SharedShape)> = hunters
+            .iter()
+            .filter(|(p, r)| (p - target).norm() - r - r_t <= d_cap)
+            .map(|(p, r)| {
+                (
+                    Pose::translation(p.x as f32, p.y as f32),
+                    SharedShape::ball(*r as f32),
+                )
+            })
+            .collect();
+        blockers.extend(map.shapes.iter().cloned());
+        let options = ShapeCastOptions {
+            max_time_of_impact: sweep,
+            stop_at_penetration: true,
+            ..ShapeCastOptions::default()
+        };
+        (0..ESCAPE_DIRECTIONS).all(|k| {
+            let a = std::f64::consts::TAU * k as f64 / ESCAPE_DIRECTIONS as f64;
+            let v = Vector::new(a.cos() as f32, a.sin() as f32);
+            blockers.iter().any(|(p, s)| {
+                matches!(
+                    cast_shapes(
+                        &pose,
+                        v,
+                        &Ball::new(r_t as f32),
+                        p,
+                        Vector::ZERO,
+                        s.as_ref(),
+                        options
+                    ),
+                    Ok(Some(_))
+                )
+            })
+        })
+    }
+
+    #[test]
+    fn exact_disc_sweep_agrees_with_parry() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        let map = map();
+        let mut enclosed = 0;
+        for _ in 0..400 {
+            let target = Point2::new(rng.random_range(6.0..594.0), rng.random_range(6.0..274.0));
+            let n = rng.random_range(3..11);
+            let hunters: Vec<(Point2<f64>, f64)> = (0..n)
+                .map(|k| {
+                    let a =
+                        std::f64::consts::TAU * k as f64 / n as f64 + rng.random_range(-0.3..0.3);
+                    let d = rng.random_range(10.5..32.0);
+                    (target + nalgebra::Vector2::new(a.cos(), a.sin()) * d, 5.0)
+                })
+                .collect();
+            let fast = is_enclosed(target, 5.0, &hunters, &map, 30.0);
+            assert_eq!(
+                fast,
+                enclosed_by_parry(target, 5.0, &hunters, &map, 30.0),
+                "{target} {hunters:?}"
+            );
+            enclosed += usize::from(fast);
+        }
+        assert!(
+            enclosed > 20 && enclosed < 380,
+            "both cases exercised: {enclosed}"
+        );
     }
 
     #[test]
