@@ -135,6 +135,31 @@ fn verify_fails_when_the_attached_world_was_edited() {
 }
 
 #[test]
+fn verify_replays_under_the_runs_own_time_limit() {
+    // --duration 200 outlasts tiny.toml's 60 s limit; verify must replay all 200 s.
+    let dir = temp_dir();
+    let log = dir.join("long.mcap");
+    let output = corral()
+        .args([
+            "run",
+            "worlds/tiny.toml",
+            "--algorithm",
+            "patrol",
+            "--duration",
+            "200",
+            "--out",
+        ])
+        .arg(&log)
+        .output()
+        .unwrap();
+    assert!(String::from_utf8_lossy(&output.stdout).contains("simulated 200.00 s"));
+    let verify = corral().arg("verify").arg(&log).output().unwrap();
+    let text = String::from_utf8_lossy(&verify.stdout);
+    assert_eq!(verify.status.code(), Some(0), "{text}");
+    assert!(text.contains("6001 frames"), "{text}");
+}
+
+#[test]
 fn default_log_path_is_printed_and_no_log_writes_none() {
     let dir = temp_dir().join("default");
     std::fs::create_dir_all(&dir).unwrap();

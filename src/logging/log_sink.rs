@@ -94,6 +94,9 @@ impl McapSink {
         let mut writer = mcap::WriteOptions::new()
             .compression(Some(mcap::Compression::Zstd))
             .compression_level(1)
+            // zstd worker threads per chunk cost more than they save here and
+            // compete with the simulation; the log has its own writer thread.
+            .compression_threads(0)
             .profile("")
             .library(format!("corral {}", env!("CARGO_PKG_VERSION")))
             .create(BufWriter::with_capacity(1 << 20, file))

@@ -55,13 +55,17 @@ pub fn verify(log: &LogFile, world_override: Option<&Path>) -> Result<Verificati
         .get("algorithm")
         .and_then(|a| parse_algorithm(a))
         .ok_or_else(|| missing("algorithm"))?;
-    let spec = match world_override {
+    let mut spec = match world_override {
         Some(path) => WorldSpec::load(path)?,
         None => {
             let (name, text) = log.world()?;
             WorldSpec::from_toml(Path::new(&name), &text)?
         }
     };
+    // Replay under the time limit the run had (`--duration` replaces the world's).
+    if let Some(limit) = corral.get("max_time_s").and_then(|t| t.parse::<f64>().ok()) {
+        spec.file.timing.max_time_s = limit;
+    }
     let mut recorded: BTreeMap<u64, Vec<RobotState>> = BTreeMap::new();
     for (time, state) in log.robot_states()? {
         recorded.entry(time).or_default().push(state);

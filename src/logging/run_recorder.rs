@@ -147,6 +147,11 @@ pub fn run_info(sim: &Simulation) -> RunInfo {
         spec.file.logging.rate_hz.to_string(),
     );
     metadata.insert("physics_dt_s".to_owned(), spec.dt_s().to_string());
+    // The run's time limit, which `--duration` may have changed from the world file's.
+    metadata.insert(
+        "max_time_s".to_owned(),
+        spec.file.timing.max_time_s.to_string(),
+    );
     RunInfo {
         metadata,
         world_name: spec.path.file_name().map_or_else(
