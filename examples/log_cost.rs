@@ -31,7 +31,8 @@ fn main() {
         let t = Instant::now();
         let mut sim = corral::Simulation::new(&spec, None, None).unwrap();
         let path = std::env::temp_dir().join("corral-log-cost.mcap");
-        let mut recorder = RunRecorder::start(McapSink::create(&path, &run_info(&sim)).unwrap(), &sim).unwrap();
+        let mut recorder =
+            RunRecorder::start(McapSink::create(&path, &run_info(&sim)).unwrap(), &sim).unwrap();
         while sim.step_with(&mut recorder).unwrap().is_none() {}
         recorder.finish(&sim, false).unwrap();
         mcap.push(t.elapsed().as_secs_f64() * 1e3);

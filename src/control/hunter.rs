@@ -334,43 +334,29 @@ impl<F: Formation> Hunter<F> {
                 hops,
             } => {
                 let direct = message.from == leader;
-                match &mut self.role {
-                    Role::Patrolling if direct => {
-                        self.become_follower(target, leader, now, me, context)
-                    }
-                    Role::Patrolling => {
+                let relay = match &self.role {
+                    Role::Patrolling => !direct,
+                    Role::Follower(state) => state.leader == leader,
+                    Role::Leader(_) => false,
+                };
+                if self.role == Role::Patrolling {
+                    if direct {
+                        self.become_follower(target, leader, now, me, context);
+                    } else {
                         // Heard second-hand: head for the hunt until the leader is in range.
                         self.summoned = Some((position_cm, now + self.settings.lost_after_s));
-                        self.relay_recruit(
-                            context,
-                            me,
-                            now,
-                            MessageBody::Recruit {
-                                target,
-                                leader,
-                                needed,
-                                location,
-                                position_cm,
-                                hops,
-                            },
-                        );
                     }
-                    Role::Follower(state) if state.leader == leader => {
-                        self.relay_recruit(
-                            context,
-                            me,
-                            now,
-                            MessageBody::Recruit {
-                                target,
-                                leader,
-                                needed,
-                                location,
-                                position_cm,
-                                hops,
-                            },
-                        );
-                    }
-                    _ => {}
+                }
+                if relay {
+                    let recruit = MessageBody::Recruit {
+                        target,
+                        leader,
+                        needed,
+                        location,
+                        position_cm,
+                        hops,
+                    };
+                    self.relay_recruit(context, me, now, recruit);
                 }
             }
             MessageBody::Join { target } => {
