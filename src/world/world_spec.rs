@@ -195,9 +195,6 @@ impl WorldSpec {
         self.positive("energy.unit_j", w.energy.unit_j)?;
         let dt = w.timing.physics_dt_s;
         self.in_range("timing.physics_dt_s", dt, 1e-5, 0.1)?;
-        if dt <= 0.0 {
-            return Err(self.invalid("timing.physics_dt_s", "must be positive"));
-        }
         if !(w.timing.control_period_s.is_finite() && w.timing.control_period_s >= dt * 0.999) {
             return Err(self.invalid(
                 "timing.control_period_s",
