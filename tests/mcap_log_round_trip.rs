@@ -124,7 +124,7 @@ fn log_has_expected_channels_counts_time_range_and_exact_poses() {
             .get(&(time, state.id))
             .unwrap_or_else(|| panic!("no truth at {time} for {}", state.id));
         assert_eq!(
-            [state.x_cm, state.y_cm, state.heading_rad].map(f64::to_bits),
+            [state.x_cm, state.y_cm, state.heading_rad].map(|v| f64::from(v).to_bits()),
             *expected,
             "robot {} at {time}",
             state.id

@@ -9,22 +9,24 @@ use crate::physics::RobotKind;
 use crate::simulation::Simulation;
 
 /// One robot's state as written on `/robot/<id>/state` (corral.RobotState).
+/// Physics quantities keep the simulator's own f32 values: written in their
+/// shortest form they read back bit for bit, at half the digits of an f64.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RobotState {
     pub id: usize,
     pub kind: String,
     pub role: String,
-    pub x_cm: f64,
-    pub y_cm: f64,
-    pub heading_rad: f64,
-    pub vx_cm_s: f64,
-    pub vy_cm_s: f64,
-    pub speed_cm_s: f64,
-    pub omega_rad_s: f64,
+    pub x_cm: f32,
+    pub y_cm: f32,
+    pub heading_rad: f32,
+    pub vx_cm_s: f32,
+    pub vy_cm_s: f32,
+    pub speed_cm_s: f32,
+    pub omega_rad_s: f32,
     pub cmd_v_cm_s: Option<f64>,
     pub cmd_omega_rad_s: Option<f64>,
-    pub wheel_left_cm_s: f64,
-    pub wheel_right_cm_s: f64,
+    pub wheel_left_cm_s: f32,
+    pub wheel_right_cm_s: f32,
     pub energy_used: f64,
     pub target: Option<usize>,
     pub leader: Option<usize>,
@@ -93,17 +95,17 @@ impl Frame {
                 id: i,
                 kind: robot.kind.name().to_owned(),
                 role: role.to_owned(),
-                x_cm: f64::from(p.x),
-                y_cm: f64::from(p.y),
-                heading_rad: f64::from(body.rotation().angle()),
-                vx_cm_s: f64::from(v.x),
-                vy_cm_s: f64::from(v.y),
-                speed_cm_s: f64::from(v.length()),
-                omega_rad_s: f64::from(body.angvel()),
+                x_cm: p.x,
+                y_cm: p.y,
+                heading_rad: body.rotation().angle(),
+                vx_cm_s: v.x,
+                vy_cm_s: v.y,
+                speed_cm_s: v.length(),
+                omega_rad_s: body.angvel(),
                 cmd_v_cm_s: cmd_v,
                 cmd_omega_rad_s: cmd_omega,
-                wheel_left_cm_s: f64::from(robot.drive.wheel_speed_cm_s[0]),
-                wheel_right_cm_s: f64::from(robot.drive.wheel_speed_cm_s[1]),
+                wheel_left_cm_s: robot.drive.wheel_speed_cm_s[0],
+                wheel_right_cm_s: robot.drive.wheel_speed_cm_s[1],
                 energy_used: sim.energy_used(i),
                 target: status.map(|s| s.target),
                 leader: status.and_then(|s| s.leader),
@@ -113,7 +115,7 @@ impl Frame {
         let formations: Vec<FormationView> = (0..sim.robot_count())
             .filter_map(|i| sim.controller(i).formation_view())
             .collect();
-        let position = |i: usize| Point2::new(robots[i].x_cm, robots[i].y_cm);
+        let position = |i: usize| Point2::new(f64::from(robots[i].x_cm), f64::from(robots[i].y_cm));
         let (mut center_errors, mut radius_errors, mut angle_errors) =
             (Vec::new(), Vec::new(), Vec::new());
         for view in &formations {

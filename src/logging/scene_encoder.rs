@@ -23,16 +23,13 @@ pub fn role_color(role: &str) -> Color {
     }
 }
 
-fn circle_points(cx_cm: f64, cy_cm: f64, radius_cm: f64, z_m: f64) -> Vec<Vector3> {
+/// Points of a circle about the origin: the same every frame for one radius.
+fn circle_points(radius_cm: f64, z_m: f64) -> Vec<Vector3> {
     const SEGMENTS: usize = 32;
     (0..SEGMENTS)
         .map(|k| {
             let a = std::f64::consts::TAU * k as f64 / SEGMENTS as f64;
-            Vector3::scene(
-                (cx_cm + radius_cm * a.cos()) * CM,
-                (cy_cm + radius_cm * a.sin()) * CM,
-                z_m,
-            )
+            Vector3::scene(radius_cm * a.cos() * CM, radius_cm * a.sin() * CM, z_m)
         })
         .collect()
 }
@@ -56,10 +53,10 @@ fn disc(cx_cm: f64, cy_cm: f64, radius_cm: f64, color: Color) -> CylinderPrimiti
 fn ring(cx_cm: f64, cy_cm: f64, radius_cm: f64, color: Color, thickness_m: f64) -> LinePrimitive {
     LinePrimitive {
         line_type: 1,
-        pose: Pose::planar(0.0, 0.0, 0.0, 0.0),
+        pose: Pose::planar(cx_cm * CM, cy_cm * CM, 0.0, 0.0),
         thickness: thickness_m,
         scale_invariant: false,
-        points: circle_points(cx_cm, cy_cm, radius_cm, 0.002),
+        points: circle_points(radius_cm, 0.002),
         color,
         colors: Vec::new(),
         indices: Vec::new(),
@@ -295,7 +292,7 @@ pub fn formation(frame: &Frame, previous_ids: &mut Vec<String>) -> SceneUpdate {
                     thickness: 0.003,
                     scale_invariant: false,
                     points: vec![
-                        Vector3::scene(h.x_cm * CM, h.y_cm * CM, 0.02),
+                        Vector3::scene(f64::from(h.x_cm) * CM, f64::from(h.y_cm) * CM, 0.02),
                         Vector3::scene(sx * CM, sy * CM, 0.02),
                     ],
                     color: rgba(1.0, 0.6, 0.0, 0.9),
@@ -310,14 +307,14 @@ pub fn formation(frame: &Frame, previous_ids: &mut Vec<String>) -> SceneUpdate {
             .find(|r| r.role == "leader" && r.target == Some(view.target))
         {
             entity.cylinders.push(disc(
-                leader.x_cm,
-                leader.y_cm,
+                f64::from(leader.x_cm),
+                f64::from(leader.y_cm),
                 frame.detection_radius_cm,
                 rgba(0.85, 0.1, 0.1, 0.12),
             ));
             entity.cylinders.push(disc(
-                leader.x_cm,
-                leader.y_cm,
+                f64::from(leader.x_cm),
+                f64::from(leader.y_cm),
                 frame.communication_range_cm,
                 rgba(0.85, 0.1, 0.1, 0.05),
             ));
@@ -356,8 +353,8 @@ pub fn transforms(frame: &Frame) -> FrameTransforms {
                 timestamp: time,
                 parent_frame_id: "world".to_owned(),
                 child_frame_id: format!("robot_{}", r.id),
-                translation: Vector3::scene(r.x_cm * CM, r.y_cm * CM, 0.0),
-                rotation: Quaternion::yaw(r.heading_rad),
+                translation: Vector3::scene(f64::from(r.x_cm) * CM, f64::from(r.y_cm) * CM, 0.0),
+                rotation: Quaternion::yaw(f64::from(r.heading_rad)),
             })
             .collect(),
     }
