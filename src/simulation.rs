@@ -16,7 +16,7 @@ use crate::metrics::{
     CollisionSummary, Outcome, RobotStats, RobotSummary, RunSummary, TargetSummary,
 };
 use crate::mission::{
-    CaptureReferee, EventKind, Mailbox, MinimumTeam, MissionEvent, Radio, StaticMap, is_enclosed,
+    CaptureReferee, EventKind, Mailbox, MissionEvent, Radio, StaticMap, is_enclosed,
 };
 use crate::physics::units::JOULES_PER_INTERNAL_ENERGY;
 use crate::physics::{PhysicsScene, RobotKind};
@@ -482,16 +482,7 @@ fn hunt_settings(spec: &WorldSpec, map: &MapKnowledge) -> HuntSettings {
     let file = &spec.file;
     let formation = &file.formation;
     HuntSettings {
-        layout: FormationLayout {
-            radius_cm: formation.radius_factor * formation.radius_cm,
-            hunter_radius_cm: file.hunters.model.radius_cm,
-            full_count: formation.min_hunters_center,
-            minimum_team: MinimumTeam {
-                center: formation.min_hunters_center,
-                border: formation.min_hunters_border,
-                corner: formation.min_hunters_corner,
-            },
-        },
+        layout: FormationLayout::from_file(formation, file.hunters.model.radius_cm),
         group_distance_cm: formation.group_distance_cm,
         resend_period_s: file.communication.resend_period_s,
         lost_after_s: LOST_AFTER_S,

@@ -60,20 +60,10 @@ impl Formation for AdaptiveFormation {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::mission::MinimumTeam;
     use rapier2d::prelude::*;
 
     fn layout() -> FormationLayout {
-        FormationLayout {
-            radius_cm: 20.0,
-            hunter_radius_cm: 5.0,
-            full_count: 8,
-            minimum_team: MinimumTeam {
-                center: 8,
-                border: 5,
-                corner: 3,
-            },
-        }
+        FormationLayout::from_file(&crate::world::FormationFile::default(), 5.0)
     }
 
     fn real(slots: &[Slot]) -> usize {

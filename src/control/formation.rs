@@ -3,6 +3,7 @@
 use nalgebra::Point2;
 
 use crate::mission::{Location, MinimumTeam, StaticMap};
+use crate::world::FormationFile;
 
 /// One place on the formation circle.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -23,6 +24,22 @@ pub struct FormationLayout {
     /// Slots on a full circle in open space (the Center team, 8 in the paper).
     pub full_count: usize,
     pub minimum_team: MinimumTeam,
+}
+
+impl FormationLayout {
+    /// The layout a world file's `[formation]` table describes, for hunters of `hunter_radius_cm`.
+    pub fn from_file(formation: &FormationFile, hunter_radius_cm: f64) -> Self {
+        Self {
+            radius_cm: formation.radius_factor * formation.radius_cm,
+            hunter_radius_cm,
+            full_count: formation.min_hunters_center,
+            minimum_team: MinimumTeam {
+                center: formation.min_hunters_center,
+                border: formation.min_hunters_border,
+                corner: formation.min_hunters_corner,
+            },
+        }
+    }
 }
 
 /// A formation strategy. The adaptive and the rigid formation implement it;

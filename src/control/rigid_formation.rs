@@ -53,21 +53,11 @@ impl Formation for RigidFormation {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::mission::MinimumTeam;
 
     #[test]
     fn regular_polygon_even_inside_walls() {
         let map = StaticMap::new(600.0, 280.0, 20.0, Vec::new());
-        let layout = FormationLayout {
-            radius_cm: 20.0,
-            hunter_radius_cm: 5.0,
-            full_count: 8,
-            minimum_team: MinimumTeam {
-                center: 8,
-                border: 5,
-                corner: 3,
-            },
-        };
+        let layout = FormationLayout::from_file(&crate::world::FormationFile::default(), 5.0);
         let mut rigid = RigidFormation::default();
         let slots = rigid.slots(Point2::new(300.0, 10.0), 5, &layout, &map);
         assert_eq!(slots.len(), 5);

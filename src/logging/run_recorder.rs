@@ -128,7 +128,6 @@ enum Encoding<S: LogSink + 'static> {
 pub struct RunRecorder<S: LogSink + 'static> {
     encoding: Option<Encoding<S>>,
     steps_per_frame: u64,
-    frames: u64,
 }
 
 /// The metadata a log opens with.
@@ -203,10 +202,8 @@ impl<S: LogSink + 'static> RunRecorder<S> {
         let mut recorder = Self {
             encoding: Some(encoding),
             steps_per_frame,
-            frames: 0,
         };
         recorder.send(Job::Frame(Box::new(Frame::capture(sim))))?;
-        recorder.frames += 1;
         Ok(recorder)
     }
 
@@ -240,15 +237,10 @@ impl<S: LogSink + 'static> RunRecorder<S> {
         }
     }
 
-    pub fn frames(&self) -> u64 {
-        self.frames
-    }
-
     /// Write the last frame and how the run ended, complete the log, return the sink.
     pub fn finish(mut self, sim: &Simulation, interrupted: bool) -> Result<S> {
         if !sim.steps().is_multiple_of(self.steps_per_frame) {
             self.send(Job::Frame(Box::new(Frame::capture(sim))))?;
-            self.frames += 1;
         }
         let summary = sim.summary(0.0);
         let mut closing = BTreeMap::new();
@@ -274,7 +266,6 @@ impl<S: LogSink + 'static> RunLog for RunRecorder<S> {
         }
         if sim.steps().is_multiple_of(self.steps_per_frame) {
             self.send(Job::Frame(Box::new(Frame::capture(sim))))?;
-            self.frames += 1;
         }
         Ok(())
     }
