@@ -1,5 +1,7 @@
 //! A snapshot of one logged instant, taken read-only from the simulation.
 
+use std::borrow::Cow;
+
 use nalgebra::Point2;
 use serde::{Deserialize, Serialize};
 
@@ -14,8 +16,8 @@ use crate::simulation::Simulation;
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RobotState {
     pub id: usize,
-    pub kind: String,
-    pub role: String,
+    pub kind: Cow<'static, str>,
+    pub role: Cow<'static, str>,
     pub x_cm: f32,
     pub y_cm: f32,
     pub heading_rad: f32,
@@ -93,8 +95,8 @@ impl Frame {
             };
             robots.push(RobotState {
                 id: i,
-                kind: robot.kind.name().to_owned(),
-                role: role.to_owned(),
+                kind: Cow::Borrowed(robot.kind.name()),
+                role: Cow::Borrowed(role),
                 x_cm: p.x,
                 y_cm: p.y,
                 heading_rad: body.rotation().angle(),

@@ -2,6 +2,8 @@
 
 mod foxglove_types;
 mod frame;
+mod frame_writer;
+mod json_out;
 mod layout;
 mod log_reader;
 mod log_sink;

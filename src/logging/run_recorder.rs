@@ -11,6 +11,7 @@ use serde::Serialize;
 use crate::error::{CorralError, Result};
 use crate::logging::foxglove_types::SceneUpdate;
 use crate::logging::frame::{Frame, time_ns};
+use crate::logging::frame_writer::FrameWriter;
 use crate::logging::log_sink::{LogSink, RunInfo};
 use crate::logging::scene_encoder;
 use crate::logging::schema_text;
@@ -31,8 +32,7 @@ struct FrameEncoder<S: LogSink> {
     sink: S,
     channels: Channels,
     buffer: Vec<u8>,
-    formation_ids: Vec<String>,
-    robots_writer: scene_encoder::RobotsWriter,
+    frame_writer: FrameWriter,
 }
 
 impl<S: LogSink> FrameEncoder<S> {
@@ -73,8 +73,7 @@ impl<S: LogSink> FrameEncoder<S> {
                 robot_states,
             },
             buffer: Vec::with_capacity(1 << 16),
-            formation_ids: Vec::new(),
-            robots_writer: scene_encoder::RobotsWriter::default(),
+            frame_writer: FrameWriter::default(),
         };
         encoder.write(arena_channel, 0, arena)?;
         Ok(encoder)
@@ -88,14 +87,20 @@ impl<S: LogSink> FrameEncoder<S> {
 
     fn frame(&mut self, frame: &Frame) -> Result<()> {
         let t = frame.time_ns;
-        self.buffer.clear();
-        self.robots_writer.write(frame, &mut self.buffer);
-        self.sink.write(self.channels.robots, t, &self.buffer)?;
-        let formation = scene_encoder::formation(frame, &mut self.formation_ids);
-        self.write(self.channels.formation, t, &formation)?;
-        self.write(self.channels.tf, t, &scene_encoder::transforms(frame))?;
-        for (k, state) in frame.robots.iter().enumerate() {
-            self.write(self.channels.robot_states[k], t, state)?;
+        let (writer, buffer, sink) = (&mut self.frame_writer, &mut self.buffer, &mut self.sink);
+        buffer.clear();
+        writer.robots(frame, buffer);
+        sink.write(self.channels.robots, t, buffer)?;
+        buffer.clear();
+        writer.formation(frame, buffer);
+        sink.write(self.channels.formation, t, buffer)?;
+        buffer.clear();
+        writer.transforms(frame, buffer);
+        sink.write(self.channels.tf, t, buffer)?;
+        for (state, &channel) in frame.robots.iter().zip(&self.channels.robot_states) {
+            buffer.clear();
+            writer.robot_state(state, buffer);
+            sink.write(channel, t, buffer)?;
         }
         self.write(self.channels.metrics, t, &frame.metrics)
     }

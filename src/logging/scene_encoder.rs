@@ -1,5 +1,6 @@
 //! Turns frames, the arena and events into Foxglove messages (scene in metres, z up).
 
+use crate::control::{FormationView, Slot};
 use crate::logging::foxglove_types::*;
 use crate::logging::frame::{Frame, RobotState};
 use crate::mission::{EventKind, MissionEvent};
@@ -7,6 +8,7 @@ use crate::world::{ObstacleShape, WorldSpec};
 
 const CM: f64 = 0.01;
 const ROBOT_HEIGHT_M: f64 = 0.04;
+const RING_Z_M: f64 = 0.002;
 
 fn rgba(r: f64, g: f64, b: f64, a: f64) -> Color {
     Color { r, g, b, a }
@@ -47,19 +49,6 @@ fn disc(cx_cm: f64, cy_cm: f64, radius_cm: f64, color: Color) -> CylinderPrimiti
         bottom_scale: 1.0,
         top_scale: 1.0,
         color,
-    }
-}
-
-fn ring(cx_cm: f64, cy_cm: f64, radius_cm: f64, color: Color, thickness_m: f64) -> LinePrimitive {
-    LinePrimitive {
-        line_type: 1,
-        pose: Pose::planar(cx_cm * CM, cy_cm * CM, 0.0, 0.0),
-        thickness: thickness_m,
-        scale_invariant: false,
-        points: circle_points(radius_cm, 0.002),
-        color,
-        colors: Vec::new(),
-        indices: Vec::new(),
     }
 }
 
@@ -185,62 +174,113 @@ pub fn robot_entity(time: Time, robot: &RobotState, radius_cm: f64) -> SceneEnti
     entity.metadata = vec![
         KeyValuePair {
             key: "kind".to_owned(),
-            value: robot.kind.clone(),
+            value: robot.kind.to_string(),
         },
         KeyValuePair {
             key: "role".to_owned(),
-            value: robot.role.clone(),
+            value: robot.role.to_string(),
         },
     ];
     entity
 }
 
-/// Writes `/robots` messages, re-serialising a robot's entity only when its
-/// role changes (entities are locked to the robots' tf frames, so only the
-/// timestamp differs from frame to frame).
-#[derive(Debug, Default)]
-pub struct RobotsWriter {
-    /// Per robot: the role it was serialised with, and its JSON after `"timestamp":{..}`.
-    cached: Vec<Option<(String, String)>>,
-}
-
-impl RobotsWriter {
-    /// The `/robots` SceneUpdate for `frame`, as JSON into `out`.
-    pub fn write(&mut self, frame: &Frame, out: &mut Vec<u8>) {
-        use std::io::Write;
-        self.cached.resize(frame.robots.len(), None);
-        let time = Time::from_ns(frame.time_ns);
-        out.extend_from_slice(br#"{"deletions":[],"entities":["#);
-        for (k, (robot, radius)) in frame.robots.iter().zip(&frame.radii_cm).enumerate() {
-            let fresh = self.cached[k]
-                .as_ref()
-                .is_none_or(|(role, _)| *role != robot.role);
-            if fresh {
-                let json = serde_json::to_string(&robot_entity(Time::ZERO, robot, *radius))
-                    .expect("entity serialises");
-                let prefix = r#"{"timestamp":{"sec":0,"nsec":0}"#;
-                debug_assert!(json.starts_with(prefix));
-                self.cached[k] = Some((robot.role.clone(), json[prefix.len()..].to_owned()));
-            }
-            if k > 0 {
-                out.push(b',');
-            }
-            let (_, rest) = self.cached[k].as_ref().expect("cached above");
-            write!(
-                out,
-                r#"{{"timestamp":{{"sec":{},"nsec":{}}}"#,
-                time.sec, time.nsec
-            )
-            .expect("write to memory");
-            out.extend_from_slice(rest.as_bytes());
-        }
-        out.extend_from_slice(b"]}");
+/// A slot of a formation: real slots small and green, virtual ones larger and grey.
+pub fn slot_marker(slot: &Slot) -> BoxPrimitive {
+    let (sx, sy) = (slot.position_cm.x, slot.position_cm.y);
+    let (color, size) = if slot.is_virtual {
+        (rgba(0.6, 0.6, 0.6, 0.35), 0.05)
+    } else {
+        (rgba(0.1, 0.7, 0.3, 0.9), 0.035)
+    };
+    BoxPrimitive {
+        pose: Pose::planar(sx * CM, sy * CM, 0.01, 0.0),
+        size: Vector3 {
+            x: size,
+            y: size,
+            z: size,
+        },
+        color,
     }
 }
 
-/// `/robots` built whole with serde: what [`RobotsWriter`] must reproduce.
+/// The link from a hunter to the slot it holds.
+pub fn holder_link(holder: &RobotState, slot: &Slot) -> LinePrimitive {
+    LinePrimitive {
+        line_type: 0,
+        pose: Pose::planar(0.0, 0.0, 0.0, 0.0),
+        thickness: 0.003,
+        scale_invariant: false,
+        points: vec![
+            Vector3::scene(
+                f64::from(holder.x_cm) * CM,
+                f64::from(holder.y_cm) * CM,
+                0.02,
+            ),
+            Vector3::scene(slot.position_cm.x * CM, slot.position_cm.y * CM, 0.02),
+        ],
+        color: rgba(1.0, 0.6, 0.0, 0.9),
+        colors: Vec::new(),
+        indices: Vec::new(),
+    }
+}
+
+/// The formation's slot circle, posed at its center. Its `points` (the same
+/// for every formation of one radius) are [`formation_ring_points`].
+pub fn formation_ring(view: &FormationView, points: Vec<Vector3>) -> LinePrimitive {
+    LinePrimitive {
+        line_type: 1,
+        pose: Pose::planar(view.center_cm.x * CM, view.center_cm.y * CM, 0.0, 0.0),
+        thickness: 0.004,
+        scale_invariant: false,
+        points,
+        color: rgba(0.2, 0.2, 0.2, 0.8),
+        colors: Vec::new(),
+        indices: Vec::new(),
+    }
+}
+
+pub fn formation_ring_points(view: &FormationView) -> Vec<Vector3> {
+    circle_points(view.radius_cm, RING_Z_M)
+}
+
+/// The leader of `view`'s hunt, if one is logged.
+pub fn formation_leader<'a>(frame: &'a Frame, view: &FormationView) -> Option<&'a RobotState> {
+    frame
+        .robots
+        .iter()
+        .find(|r| r.role == "leader" && r.target == Some(view.target))
+}
+
+/// A leader's detection radius and communication range, as flat discs.
+pub fn leader_discs(frame: &Frame, leader: &RobotState) -> [CylinderPrimitive; 2] {
+    let (x, y) = (f64::from(leader.x_cm), f64::from(leader.y_cm));
+    [
+        disc(x, y, frame.detection_radius_cm, rgba(0.85, 0.1, 0.1, 0.12)),
+        disc(
+            x,
+            y,
+            frame.communication_range_cm,
+            rgba(0.85, 0.1, 0.1, 0.05),
+        ),
+    ]
+}
+
+/// A robot's `/tf` translation and rotation in `world`.
+pub fn robot_transform(robot: &RobotState) -> (Vector3, Quaternion) {
+    (
+        Vector3::scene(f64::from(robot.x_cm) * CM, f64::from(robot.y_cm) * CM, 0.0),
+        Quaternion::yaw(f64::from(robot.heading_rad)),
+    )
+}
+
+/// The entity id of the formation around `target`.
+pub fn formation_id(target: usize) -> String {
+    format!("formation_{target}")
+}
+
+/// `/robots` built whole with serde: what [`FrameWriter`](super::frame_writer::FrameWriter) must reproduce.
 #[cfg(test)]
-fn robots(frame: &Frame) -> SceneUpdate {
+pub fn robots(frame: &Frame) -> SceneUpdate {
     let time = Time::from_ns(frame.time_ns);
     SceneUpdate {
         deletions: Vec::new(),
@@ -253,71 +293,26 @@ fn robots(frame: &Frame) -> SceneUpdate {
     }
 }
 
-/// `/formation`: per leader its slot circle, real and virtual slots, each
-/// holder's link to its slot, and the leader's r and R rings. Formations
-/// that ended are deleted.
+/// `/formation` built whole with serde: per leader its slot circle, real and
+/// virtual slots, each holder's link to its slot, and the leader's r and R
+/// rings; formations that ended are deleted. What the writer must reproduce.
+#[cfg(test)]
 pub fn formation(frame: &Frame, previous_ids: &mut Vec<String>) -> SceneUpdate {
     let time = Time::from_ns(frame.time_ns);
     let mut entities = Vec::new();
     for view in &frame.formations {
-        let mut entity = SceneEntity::new(time, format!("formation_{}", view.target));
-        let (cx, cy) = (view.center_cm.x, view.center_cm.y);
-        entity.lines.push(ring(
-            cx,
-            cy,
-            view.radius_cm,
-            rgba(0.2, 0.2, 0.2, 0.8),
-            0.004,
-        ));
+        let mut entity = SceneEntity::new(time, formation_id(view.target));
+        entity
+            .lines
+            .push(formation_ring(view, formation_ring_points(view)));
         for (slot, holder) in &view.slots {
-            let (sx, sy) = (slot.position_cm.x, slot.position_cm.y);
-            let (color, size) = if slot.is_virtual {
-                (rgba(0.6, 0.6, 0.6, 0.35), 0.05)
-            } else {
-                (rgba(0.1, 0.7, 0.3, 0.9), 0.035)
-            };
-            entity.spheres.push(BoxPrimitive {
-                pose: Pose::planar(sx * CM, sy * CM, 0.01, 0.0),
-                size: Vector3 {
-                    x: size,
-                    y: size,
-                    z: size,
-                },
-                color,
-            });
+            entity.spheres.push(slot_marker(slot));
             if let Some(h) = holder.and_then(|h| frame.robots.get(h)) {
-                entity.lines.push(LinePrimitive {
-                    line_type: 0,
-                    pose: Pose::planar(0.0, 0.0, 0.0, 0.0),
-                    thickness: 0.003,
-                    scale_invariant: false,
-                    points: vec![
-                        Vector3::scene(f64::from(h.x_cm) * CM, f64::from(h.y_cm) * CM, 0.02),
-                        Vector3::scene(sx * CM, sy * CM, 0.02),
-                    ],
-                    color: rgba(1.0, 0.6, 0.0, 0.9),
-                    colors: Vec::new(),
-                    indices: Vec::new(),
-                });
+                entity.lines.push(holder_link(h, slot));
             }
         }
-        if let Some(leader) = frame
-            .robots
-            .iter()
-            .find(|r| r.role == "leader" && r.target == Some(view.target))
-        {
-            entity.cylinders.push(disc(
-                f64::from(leader.x_cm),
-                f64::from(leader.y_cm),
-                frame.detection_radius_cm,
-                rgba(0.85, 0.1, 0.1, 0.12),
-            ));
-            entity.cylinders.push(disc(
-                f64::from(leader.x_cm),
-                f64::from(leader.y_cm),
-                frame.communication_range_cm,
-                rgba(0.85, 0.1, 0.1, 0.05),
-            ));
+        if let Some(leader) = formation_leader(frame, view) {
+            entity.cylinders.extend(leader_discs(frame, leader));
         }
         entity.metadata = vec![KeyValuePair {
             key: "location".to_owned(),
@@ -342,19 +337,23 @@ pub fn formation(frame: &Frame, previous_ids: &mut Vec<String>) -> SceneUpdate {
     }
 }
 
-/// `/tf`: a frame `robot_<id>` per robot under `world`.
+/// `/tf` built whole with serde: a frame `robot_<id>` per robot under `world`.
+#[cfg(test)]
 pub fn transforms(frame: &Frame) -> FrameTransforms {
     let time = Time::from_ns(frame.time_ns);
     FrameTransforms {
         transforms: frame
             .robots
             .iter()
-            .map(|r| FrameTransform {
-                timestamp: time,
-                parent_frame_id: "world".to_owned(),
-                child_frame_id: format!("robot_{}", r.id),
-                translation: Vector3::scene(f64::from(r.x_cm) * CM, f64::from(r.y_cm) * CM, 0.0),
-                rotation: Quaternion::yaw(f64::from(r.heading_rad)),
+            .map(|r| {
+                let (translation, rotation) = robot_transform(r);
+                FrameTransform {
+                    timestamp: time,
+                    parent_frame_id: "world".to_owned(),
+                    child_frame_id: format!("robot_{}", r.id),
+                    translation,
+                    rotation,
+                }
             })
             .collect(),
     }
@@ -376,27 +375,5 @@ pub fn event(event: &MissionEvent, time_ns: u64) -> Log {
             .map_or_else(|| "corral".to_owned(), |r| format!("robot_{r}")),
         file: event.kind.name().to_owned(),
         line: 0,
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::world::WorldSpec;
-
-    #[test]
-    fn cached_robots_message_equals_the_serde_one() {
-        let spec = WorldSpec::load(std::path::Path::new("worlds/paper.toml")).unwrap();
-        let mut sim = crate::Simulation::new(&spec, Some(2), None).unwrap();
-        let mut writer = RobotsWriter::default();
-        for _ in 0..40 {
-            sim.run_for(0.5);
-            let frame = Frame::capture(&sim);
-            let mut out = Vec::new();
-            writer.write(&frame, &mut out);
-            let cached: serde_json::Value = serde_json::from_slice(&out).unwrap();
-            let whole = serde_json::to_value(robots(&frame)).unwrap();
-            assert_eq!(cached, whole);
-        }
     }
 }
