@@ -137,16 +137,20 @@ fn memory_and_file_sinks_carry_the_same_messages() {
     let spec = WorldSpec::load(Path::new("worlds/tiny.toml")).unwrap();
     let run = |threaded: bool| {
         let mut sim = Simulation::new(&spec, Some(4), None).unwrap();
-        let mut recorder = if threaded {
-            RunRecorder::start_threaded(MemorySink::default(), &sim)
+        if threaded {
+            let mut recorder = RunRecorder::start_threaded(MemorySink::default(), &sim).unwrap();
+            for _ in 0..300 {
+                sim.step_with(&mut recorder).unwrap();
+            }
+            let sink = recorder.finish(&sim, false).unwrap();
+            sink.into_inner().expect("the writer handed the sink back")
         } else {
-            RunRecorder::start(MemorySink::default(), &sim)
+            let mut recorder = RunRecorder::start(MemorySink::default(), &sim).unwrap();
+            for _ in 0..300 {
+                sim.step_with(&mut recorder).unwrap();
+            }
+            recorder.finish(&sim, false).unwrap()
         }
-        .unwrap();
-        for _ in 0..300 {
-            sim.step_with(&mut recorder).unwrap();
-        }
-        recorder.finish(&sim, false).unwrap()
     };
     let (inline, threaded) = (run(false), run(true));
     assert_eq!(inline, threaded);

@@ -11,6 +11,7 @@ mod log_verifier;
 mod run_recorder;
 mod scene_encoder;
 pub mod schema_text;
+mod threaded_sink;
 
 pub use foxglove_types::*;
 pub use frame::{Frame, Metrics, RobotState, time_ns};
@@ -19,3 +20,4 @@ pub use log_reader::{LogFile, LogOverview};
 pub use log_sink::{LogSink, McapSink, MemorySink, RunInfo};
 pub use log_verifier::{Verification, verify};
 pub use run_recorder::{RunRecorder, run_info};
+pub use threaded_sink::ThreadedSink;

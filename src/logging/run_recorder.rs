@@ -1,20 +1,19 @@
 //! Records a run as Foxglove-ready messages: the arena once, then frames at
-//! the log rate and every event. Encoding and compression can run on a
-//! writer thread so the simulation thread only takes snapshots.
+//! the log rate and every event, encoded as they happen; a
+//! [`ThreadedSink`] moves compression and I/O to a writer thread.
 
 use std::collections::BTreeMap;
-use std::sync::mpsc::{Receiver, SyncSender, sync_channel};
-use std::thread::JoinHandle;
 
 use serde::Serialize;
 
-use crate::error::{CorralError, Result};
+use crate::error::Result;
 use crate::logging::foxglove_types::SceneUpdate;
 use crate::logging::frame::{Frame, time_ns};
 use crate::logging::frame_writer::FrameWriter;
 use crate::logging::log_sink::{LogSink, RunInfo};
 use crate::logging::scene_encoder;
 use crate::logging::schema_text;
+use crate::logging::threaded_sink::ThreadedSink;
 use crate::mission::MissionEvent;
 use crate::simulation::{RunLog, Simulation};
 
@@ -114,24 +113,9 @@ impl<S: LogSink> FrameEncoder<S> {
     }
 }
 
-enum Job {
-    Frame(Box<Frame>),
-    Events(Vec<MissionEvent>),
-    Finish(BTreeMap<String, String>),
-}
-
-enum Encoding<S: LogSink + 'static> {
-    Inline(FrameEncoder<S>),
-    /// A writer thread owns the encoder; the first error it meets ends it.
-    Threaded {
-        jobs: SyncSender<Job>,
-        writer: JoinHandle<Result<S>>,
-    },
-}
-
 /// Writes a run to a [`LogSink`]. Log time is simulation time in ns from 0.
 pub struct RunRecorder<S: LogSink + 'static> {
-    encoding: Option<Encoding<S>>,
+    encoder: FrameEncoder<S>,
     steps_per_frame: u64,
 }
 
@@ -166,86 +150,25 @@ pub fn run_info(sim: &Simulation) -> RunInfo {
     }
 }
 
-fn writer_loop<S: LogSink>(mut encoder: FrameEncoder<S>, jobs: Receiver<Job>) -> Result<S> {
-    for job in jobs {
-        match job {
-            Job::Frame(frame) => encoder.frame(&frame)?,
-            Job::Events(events) => encoder.events(&events)?,
-            Job::Finish(closing) => {
-                encoder.sink.finish(closing)?;
-                return Ok(encoder.sink);
-            }
-        }
-    }
-    Ok(encoder.sink)
-}
-
 impl<S: LogSink + 'static> RunRecorder<S> {
-    /// Register channels and write the arena and the frame at t = 0, encoding on this thread.
+    /// Register channels and write the arena and the frame at t = 0.
     pub fn start(sink: S, sim: &Simulation) -> Result<Self> {
         let encoder =
             FrameEncoder::start(sink, sim.robot_count(), &scene_encoder::arena(&sim.spec))?;
-        Self::with_encoding(Encoding::Inline(encoder), sim)
-    }
-
-    /// As [`RunRecorder::start`], but JSON encoding, compression and I/O run
-    /// on a writer thread fed with snapshots (what `corral run` uses).
-    pub fn start_threaded(sink: S, sim: &Simulation) -> Result<Self> {
-        let encoder =
-            FrameEncoder::start(sink, sim.robot_count(), &scene_encoder::arena(&sim.spec))?;
-        let (jobs, queue) = sync_channel(256);
-        let writer = std::thread::Builder::new()
-            .name("corral-log".to_owned())
-            .spawn(move || writer_loop(encoder, queue))
-            .expect("spawn the log writer thread");
-        Self::with_encoding(Encoding::Threaded { jobs, writer }, sim)
-    }
-
-    fn with_encoding(encoding: Encoding<S>, sim: &Simulation) -> Result<Self> {
         let rate = sim.spec.file.logging.rate_hz;
         let steps_per_frame = ((1.0 / (rate * sim.spec.dt_s())).round() as u64).max(1);
         let mut recorder = Self {
-            encoding: Some(encoding),
+            encoder,
             steps_per_frame,
         };
-        recorder.send(Job::Frame(Box::new(Frame::capture(sim))))?;
+        recorder.encoder.frame(&Frame::capture(sim))?;
         Ok(recorder)
-    }
-
-    fn send(&mut self, job: Job) -> Result<()> {
-        match self.encoding.as_mut().expect("recorder in use") {
-            Encoding::Inline(encoder) => match job {
-                Job::Frame(frame) => encoder.frame(&frame),
-                Job::Events(events) => encoder.events(&events),
-                Job::Finish(closing) => encoder.sink.finish(closing),
-            },
-            Encoding::Threaded { jobs, .. } => {
-                if jobs.send(job).is_err() {
-                    // The writer stopped on an error: collect it.
-                    return Err(self.join().err().unwrap_or_else(|| CorralError::Log {
-                        path: "log".into(),
-                        message: "log writer stopped".to_owned(),
-                    }));
-                }
-                Ok(())
-            }
-        }
-    }
-
-    fn join(&mut self) -> Result<S> {
-        match self.encoding.take().expect("recorder in use") {
-            Encoding::Inline(encoder) => Ok(encoder.sink),
-            Encoding::Threaded { jobs, writer } => {
-                drop(jobs);
-                writer.join().expect("log writer thread panicked")
-            }
-        }
     }
 
     /// Write the last frame and how the run ended, complete the log, return the sink.
     pub fn finish(mut self, sim: &Simulation, interrupted: bool) -> Result<S> {
         if !sim.steps().is_multiple_of(self.steps_per_frame) {
-            self.send(Job::Frame(Box::new(Frame::capture(sim))))?;
+            self.encoder.frame(&Frame::capture(sim))?;
         }
         let summary = sim.summary(0.0);
         let mut closing = BTreeMap::new();
@@ -259,18 +182,24 @@ impl<S: LogSink + 'static> RunRecorder<S> {
         closing.insert("sim_time_s".to_owned(), sim.time_s().to_string());
         closing.insert("steps".to_owned(), sim.steps().to_string());
         closing.insert("interrupted".to_owned(), interrupted.to_string());
-        self.send(Job::Finish(closing))?;
-        self.join()
+        self.encoder.sink.finish(closing)?;
+        Ok(self.encoder.sink)
+    }
+}
+
+impl<S: LogSink + 'static> RunRecorder<ThreadedSink<S>> {
+    /// As [`RunRecorder::start`], with compression and I/O on a writer
+    /// thread ([`ThreadedSink`]); what `corral run` uses.
+    pub fn start_threaded(sink: S, sim: &Simulation) -> Result<Self> {
+        Self::start(ThreadedSink::new(sink), sim)
     }
 }
 
 impl<S: LogSink + 'static> RunLog for RunRecorder<S> {
     fn record(&mut self, sim: &Simulation) -> Result<()> {
-        if !sim.step_events().is_empty() {
-            self.send(Job::Events(sim.step_events().to_vec()))?;
-        }
+        self.encoder.events(sim.step_events())?;
         if sim.steps().is_multiple_of(self.steps_per_frame) {
-            self.send(Job::Frame(Box::new(Frame::capture(sim))))?;
+            self.encoder.frame(&Frame::capture(sim))?;
         }
         Ok(())
     }
