@@ -23,6 +23,18 @@ pub trait LogSink: Send {
     fn add_channel(&mut self, topic: &str, schema_name: &str, schema_json: &str) -> Result<u16>;
     /// Write one message; `log_time_ns` is simulation time.
     fn write(&mut self, channel: u16, log_time_ns: u64, data: &[u8]) -> Result<()>;
+    /// Write the message `encode` appends to the (empty) buffer it is given,
+    /// so that a sink can have it encoded in place instead of copied.
+    fn write_encoded(
+        &mut self,
+        channel: u16,
+        log_time_ns: u64,
+        encode: &mut dyn FnMut(&mut Vec<u8>),
+    ) -> Result<()> {
+        let mut data = Vec::new();
+        encode(&mut data);
+        self.write(channel, log_time_ns, &data)
+    }
     /// Write `closing` (how the run ended) and complete the log.
     fn finish(&mut self, closing: BTreeMap<String, String>) -> Result<()>;
 }
@@ -59,6 +71,18 @@ impl LogSink for MemorySink {
         Ok(())
     }
 
+    fn write_encoded(
+        &mut self,
+        channel: u16,
+        log_time_ns: u64,
+        encode: &mut dyn FnMut(&mut Vec<u8>),
+    ) -> Result<()> {
+        let mut data = Vec::new();
+        encode(&mut data);
+        self.messages.push((channel, log_time_ns, data));
+        Ok(())
+    }
+
     fn finish(&mut self, closing: BTreeMap<String, String>) -> Result<()> {
         self.closing = Some(closing);
         Ok(())
@@ -70,6 +94,8 @@ pub struct McapSink {
     path: PathBuf,
     writer: Option<mcap::Writer<BufWriter<File>>>,
     sequence: u32,
+    /// Reused for messages encoded in place.
+    scratch: Vec<u8>,
 }
 
 impl McapSink {
@@ -120,6 +146,7 @@ impl McapSink {
             path: path.to_owned(),
             writer: Some(writer),
             sequence: 0,
+            scratch: Vec::new(),
         })
     }
 
@@ -158,6 +185,20 @@ impl LogSink for McapSink {
         };
         let result = self.writer()?.write_to_known_channel(&header, data);
         result.map_err(|e| self.error(e))
+    }
+
+    fn write_encoded(
+        &mut self,
+        channel: u16,
+        log_time_ns: u64,
+        encode: &mut dyn FnMut(&mut Vec<u8>),
+    ) -> Result<()> {
+        let mut data = std::mem::take(&mut self.scratch);
+        data.clear();
+        encode(&mut data);
+        let result = self.write(channel, log_time_ns, &data);
+        self.scratch = data;
+        result
     }
 
     fn finish(&mut self, closing: BTreeMap<String, String>) -> Result<()> {

@@ -30,7 +30,6 @@ struct Channels {
 struct FrameEncoder<S: LogSink> {
     sink: S,
     channels: Channels,
-    buffer: Vec<u8>,
     frame_writer: FrameWriter,
 }
 
@@ -71,7 +70,6 @@ impl<S: LogSink> FrameEncoder<S> {
                 metrics,
                 robot_states,
             },
-            buffer: Vec::with_capacity(1 << 16),
             frame_writer: FrameWriter::default(),
         };
         encoder.write(arena_channel, 0, arena)?;
@@ -79,27 +77,21 @@ impl<S: LogSink> FrameEncoder<S> {
     }
 
     fn write<T: Serialize>(&mut self, channel: u16, log_time_ns: u64, message: &T) -> Result<()> {
-        self.buffer.clear();
-        serde_json::to_writer(&mut self.buffer, message).expect("log messages serialise");
-        self.sink.write(channel, log_time_ns, &self.buffer)
+        self.sink.write_encoded(channel, log_time_ns, &mut |out| {
+            serde_json::to_writer(out, message).expect("log messages serialise")
+        })
     }
 
     fn frame(&mut self, frame: &Frame) -> Result<()> {
         let t = frame.time_ns;
-        let (writer, buffer, sink) = (&mut self.frame_writer, &mut self.buffer, &mut self.sink);
-        buffer.clear();
-        writer.robots(frame, buffer);
-        sink.write(self.channels.robots, t, buffer)?;
-        buffer.clear();
-        writer.formation(frame, buffer);
-        sink.write(self.channels.formation, t, buffer)?;
-        buffer.clear();
-        writer.transforms(frame, buffer);
-        sink.write(self.channels.tf, t, buffer)?;
-        for (state, &channel) in frame.robots.iter().zip(&self.channels.robot_states) {
-            buffer.clear();
-            writer.robot_state(state, buffer);
-            sink.write(channel, t, buffer)?;
+        let (writer, sink, channels) = (&mut self.frame_writer, &mut self.sink, &self.channels);
+        sink.write_encoded(channels.robots, t, &mut |out| writer.robots(frame, out))?;
+        sink.write_encoded(channels.formation, t, &mut |out| {
+            writer.formation(frame, out)
+        })?;
+        sink.write_encoded(channels.tf, t, &mut |out| writer.transforms(frame, out))?;
+        for (state, &channel) in frame.robots.iter().zip(&channels.robot_states) {
+            sink.write_encoded(channel, t, &mut |out| writer.robot_state(state, out))?;
         }
         self.write(self.channels.metrics, t, &frame.metrics)
     }

@@ -9,7 +9,6 @@ use crate::error::{CorralError, Result};
 use crate::logging::log_sink::LogSink;
 
 /// Encoded messages on their way to the writer thread.
-#[derive(Default)]
 struct Batch {
     data: Vec<u8>,
     /// (channel, log time, end of the message in `data`).
@@ -20,13 +19,28 @@ struct Batch {
 
 /// Bytes a batch collects before it is sent (a few frames of the paper world).
 const BATCH_BYTES: usize = 64 * 1024;
-/// Batches in flight before the simulation waits for the writer.
-const BATCHES_IN_FLIGHT: usize = 64;
+
+impl Batch {
+    fn new() -> Self {
+        Self {
+            // Room for the message that crosses the threshold, so it rarely grows.
+            data: Vec::with_capacity(2 * BATCH_BYTES),
+            messages: Vec::with_capacity(1024),
+            closing: None,
+        }
+    }
+}
+/// Batches in use at once: when all are queued the simulation waits for the
+/// writer. A small pool is reused while it is hot in cache; fresh batches
+/// would cost a page fault per 4 KiB.
+const BATCH_POOL: usize = 6;
 
 struct Writer<S> {
     batches: SyncSender<Batch>,
     /// Emptied batches coming back, so their buffers are reused.
     spare: Receiver<Batch>,
+    /// Batches made so far (at most [`BATCH_POOL`]).
+    made: usize,
     thread: JoinHandle<(S, Result<()>)>,
 }
 
@@ -70,7 +84,7 @@ impl<S: LogSink + 'static> ThreadedSink<S> {
         Self {
             sink: Some(sink),
             writer: None,
-            batch: Batch::default(),
+            batch: Batch::new(),
         }
     }
 
@@ -83,8 +97,8 @@ impl<S: LogSink + 'static> ThreadedSink<S> {
     fn start(&mut self) -> &mut Writer<S> {
         if self.writer.is_none() {
             let sink = self.sink.take().expect("a sink until the writer starts");
-            let (batches, queue) = sync_channel(BATCHES_IN_FLIGHT);
-            let (give_back, spare) = sync_channel(BATCHES_IN_FLIGHT);
+            let (batches, queue) = sync_channel(BATCH_POOL);
+            let (give_back, spare) = sync_channel(BATCH_POOL);
             let thread = std::thread::Builder::new()
                 .name("corral-log".to_owned())
                 .spawn(move || write_batches(sink, queue, give_back))
@@ -92,6 +106,7 @@ impl<S: LogSink + 'static> ThreadedSink<S> {
             self.writer = Some(Writer {
                 batches,
                 spare,
+                made: 1,
                 thread,
             });
         }
@@ -101,8 +116,16 @@ impl<S: LogSink + 'static> ThreadedSink<S> {
     /// Send the current batch; a closed queue means the writer stopped on an error.
     fn send(&mut self) -> Result<()> {
         let writer = self.start();
-        let next = writer.spare.try_recv().unwrap_or_default();
-        let batch = std::mem::replace(&mut self.batch, next);
+        let next = match writer.spare.try_recv() {
+            Ok(batch) => Some(batch),
+            Err(_) if writer.made < BATCH_POOL => {
+                writer.made += 1;
+                Some(Batch::new())
+            }
+            // Wait for the writer to hand one back (none if it stopped).
+            Err(_) => writer.spare.recv().ok(),
+        };
+        let batch = std::mem::replace(&mut self.batch, next.unwrap_or_else(Batch::new));
         if self
             .writer
             .as_ref()
@@ -145,7 +168,17 @@ impl<S: LogSink + 'static> LogSink for ThreadedSink<S> {
     }
 
     fn write(&mut self, channel: u16, log_time_ns: u64, data: &[u8]) -> Result<()> {
-        self.batch.data.extend_from_slice(data);
+        self.write_encoded(channel, log_time_ns, &mut |out| out.extend_from_slice(data))
+    }
+
+    /// Encodes straight into the batch.
+    fn write_encoded(
+        &mut self,
+        channel: u16,
+        log_time_ns: u64,
+        encode: &mut dyn FnMut(&mut Vec<u8>),
+    ) -> Result<()> {
+        encode(&mut self.batch.data);
         self.batch
             .messages
             .push((channel, log_time_ns, self.batch.data.len()));
