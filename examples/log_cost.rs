@@ -10,7 +10,7 @@ use corral::logging::{Frame, LogSink, McapSink, RunRecorder, run_info};
 use corral::simulation::RunLog;
 
 /// Counts bytes and drops them.
-struct NullSink(usize);
+struct NullSink(usize, Vec<u8>);
 
 impl LogSink for NullSink {
     fn add_channel(&mut self, _: &str, _: &str, _: &str) -> corral::Result<u16> {
@@ -18,6 +18,17 @@ impl LogSink for NullSink {
     }
     fn write(&mut self, _: u16, _: u64, data: &[u8]) -> corral::Result<()> {
         self.0 += data.len();
+        Ok(())
+    }
+    fn write_encoded(
+        &mut self,
+        _: u16,
+        _: u64,
+        encode: &mut dyn FnMut(&mut Vec<u8>),
+    ) -> corral::Result<()> {
+        self.1.clear();
+        encode(&mut self.1);
+        self.0 += self.1.len();
         Ok(())
     }
     fn finish(&mut self, _: BTreeMap<String, String>) -> corral::Result<()> {
@@ -61,7 +72,7 @@ fn main() {
 
         let t = Instant::now();
         let mut sim = corral::Simulation::new(&spec, None, None).unwrap();
-        let mut recorder = RunRecorder::start(NullSink(0), &sim).unwrap();
+        let mut recorder = RunRecorder::start(NullSink(0, Vec::new()), &sim).unwrap();
         while sim.step_with(&mut recorder).unwrap().is_none() {}
         bytes = recorder.finish(&sim, false).unwrap().0;
         times[2].push(t.elapsed().as_secs_f64() * 1e3);
