@@ -164,3 +164,28 @@ fn memory_and_file_sinks_carry_the_same_messages() {
     assert_eq!(tf[10].1["transforms"].as_array().unwrap().len(), 5);
     assert!(inline.closing.as_ref().unwrap().contains_key("outcome"));
 }
+
+/// A recorder dropped mid-run (an error unwinding `corral run`) still lets
+/// the writer thread drain and complete the file.
+#[test]
+fn a_threaded_log_dropped_without_finish_is_complete_and_readable() {
+    let spec = WorldSpec::load(Path::new("worlds/paper.toml")).unwrap();
+    let path = temp("dropped.mcap");
+    let mut sim = Simulation::new(&spec, Some(3), None).unwrap();
+    let mut recorder =
+        RunRecorder::start_threaded(McapSink::create(&path, &run_info(&sim)).unwrap(), &sim)
+            .unwrap();
+    for _ in 0..600 {
+        sim.step_with(&mut recorder).unwrap();
+    }
+    drop(recorder);
+    let bytes = std::fs::read(&path).unwrap();
+    let summary = mcap::Summary::read(&bytes)
+        .unwrap()
+        .expect("a finished file has a summary");
+    let states = LogFile::open(&path).unwrap().robot_states().unwrap();
+    // Every frame up to the last step reached the file: 301 frames of 11 robots.
+    assert_eq!(states.len(), 301 * sim.robot_count());
+    assert_eq!(states.last().unwrap().0, time_ns(sim.time_s()));
+    assert!(summary.stats.unwrap().message_count > 0);
+}

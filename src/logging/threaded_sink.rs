@@ -196,7 +196,12 @@ impl<S: LogSink + 'static> LogSink for ThreadedSink<S> {
 }
 
 impl<S: LogSink + 'static> Drop for ThreadedSink<S> {
+    /// Hand over what is still batched, then let the writer drain.
     fn drop(&mut self) {
+        let sink_present = self.writer.is_some() || self.sink.is_some();
+        if sink_present && !self.batch.messages.is_empty() {
+            let _ = self.send();
+        }
         let _ = self.stop();
     }
 }
