@@ -71,18 +71,6 @@ impl LogSink for MemorySink {
         Ok(())
     }
 
-    fn write_encoded(
-        &mut self,
-        channel: u16,
-        log_time_ns: u64,
-        encode: &mut dyn FnMut(&mut Vec<u8>),
-    ) -> Result<()> {
-        let mut data = Vec::new();
-        encode(&mut data);
-        self.messages.push((channel, log_time_ns, data));
-        Ok(())
-    }
-
     fn finish(&mut self, closing: BTreeMap<String, String>) -> Result<()> {
         self.closing = Some(closing);
         Ok(())

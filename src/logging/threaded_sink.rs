@@ -30,6 +30,7 @@ impl Batch {
         }
     }
 }
+
 /// Batches in use at once: when all are queued the simulation waits for the
 /// writer. A small pool is reused while it is hot in cache; fresh batches
 /// would cost a page fault per 4 KiB.
