@@ -2,9 +2,9 @@
 
 use std::collections::BTreeMap;
 use std::fs::File;
-use std::io::BufWriter;
 use std::path::{Path, PathBuf};
 
+use super::positioned_writer::PositionedWriter;
 use crate::error::{CorralError, Result};
 
 /// What a run log says about itself before the first message.
@@ -80,7 +80,7 @@ impl LogSink for MemorySink {
 /// An MCAP file: zstd chunks, message and chunk indexes, statistics.
 pub struct McapSink {
     path: PathBuf,
-    writer: Option<mcap::Writer<BufWriter<File>>>,
+    writer: Option<mcap::Writer<PositionedWriter<File>>>,
     sequence: u32,
     /// Reused for messages encoded in place.
     scratch: Vec<u8>,
@@ -113,7 +113,14 @@ impl McapSink {
             .compression_threads(0)
             .profile("")
             .library(format!("corral {}", env!("CARGO_PKG_VERSION")))
-            .create(BufWriter::with_capacity(1 << 20, file))
+            .create(
+                PositionedWriter::with_capacity(1 << 20, file).map_err(|source| {
+                    CorralError::Write {
+                        path: path.to_owned(),
+                        source,
+                    }
+                })?,
+            )
             .map_err(|e| error(e.to_string()))?;
         writer
             .write_metadata(&mcap::records::Metadata {
@@ -138,7 +145,7 @@ impl McapSink {
         })
     }
 
-    fn writer(&mut self) -> Result<&mut mcap::Writer<BufWriter<File>>> {
+    fn writer(&mut self) -> Result<&mut mcap::Writer<PositionedWriter<File>>> {
         let path = self.path.clone();
         self.writer.as_mut().ok_or_else(|| CorralError::Log {
             path,

@@ -8,6 +8,7 @@ mod layout;
 mod log_reader;
 mod log_sink;
 mod log_verifier;
+mod positioned_writer;
 mod run_recorder;
 mod scene_encoder;
 pub mod schema_text;

@@ -1,0 +1,134 @@
+//! A buffered file writer that knows its own position, so asking for it costs no system call.
+//!
+//! The MCAP writer asks for the stream position before and after nearly
+//! every record outside the chunks (one message index per channel per
+//! chunk, the summary), and `std::io::BufWriter` answers each question by
+//! flushing and calling `lseek`. On the paper world that was ~650 system
+//! calls per 10 s run on the writer thread. Here only a real move (the MCAP
+//! writer going back to fill in a chunk header) flushes and seeks.
+
+use std::io::{self, Seek, SeekFrom, Write};
+
+/// Buffers writes to `inner` and tracks the logical position itself.
+pub struct PositionedWriter<W: Write + Seek> {
+    inner: W,
+    buffer: Vec<u8>,
+    capacity: usize,
+    /// Position in `inner` where `buffer` starts.
+    buffer_start: u64,
+}
+
+impl<W: Write + Seek> PositionedWriter<W> {
+    /// `inner` must be at its start position (a freshly created file).
+    pub fn with_capacity(capacity: usize, mut inner: W) -> io::Result<Self> {
+        let buffer_start = inner.stream_position()?;
+        Ok(Self {
+            inner,
+            buffer: Vec::with_capacity(capacity),
+            capacity,
+            buffer_start,
+        })
+    }
+
+    fn position(&self) -> u64 {
+        self.buffer_start + self.buffer.len() as u64
+    }
+
+    /// Write the buffer out; the inner writer's position becomes `position()`.
+    fn flush_buffer(&mut self) -> io::Result<()> {
+        self.inner.write_all(&self.buffer)?;
+        self.buffer_start += self.buffer.len() as u64;
+        self.buffer.clear();
+        Ok(())
+    }
+
+    /// Flush and hand back the inner writer.
+    #[cfg(test)]
+    fn into_inner(mut self) -> io::Result<W>
+    where
+        W: Default,
+    {
+        self.flush_buffer()?;
+        Ok(std::mem::replace(&mut self.inner, W::default()))
+    }
+}
+
+impl<W: Write + Seek> Drop for PositionedWriter<W> {
+    /// Like `BufWriter`: what was written reaches the file even when the
+    /// owner goes away without flushing (errors here have nowhere to go;
+    /// the MCAP writer's `finish` flushes and reports them).
+    fn drop(&mut self) {
+        let _ = self.flush_buffer();
+    }
+}
+
+impl<W: Write + Seek> Write for PositionedWriter<W> {
+    fn write(&mut self, data: &[u8]) -> io::Result<usize> {
+        if self.buffer.len() + data.len() > self.capacity {
+            self.flush_buffer()?;
+            if data.len() >= self.capacity {
+                let written = self.inner.write(data)?;
+                self.buffer_start += written as u64;
+                return Ok(written);
+            }
+        }
+        self.buffer.extend_from_slice(data);
+        Ok(data.len())
+    }
+
+    fn flush(&mut self) -> io::Result<()> {
+        self.flush_buffer()?;
+        self.inner.flush()
+    }
+}
+
+impl<W: Write + Seek> Seek for PositionedWriter<W> {
+    fn seek(&mut self, target: SeekFrom) -> io::Result<u64> {
+        if target == SeekFrom::Current(0) {
+            return Ok(self.position());
+        }
+        self.flush_buffer()?;
+        self.buffer_start = self.inner.seek(target)?;
+        Ok(self.buffer_start)
+    }
+
+    fn stream_position(&mut self) -> io::Result<u64> {
+        Ok(self.position())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::io::Cursor;
+
+    /// The same writes and seeks through `PositionedWriter` and straight
+    /// into a cursor give the same bytes and the same positions.
+    #[test]
+    fn behaves_like_the_unbuffered_writer() {
+        let mut plain = Cursor::new(Vec::new());
+        let mut buffered = PositionedWriter::with_capacity(16, Cursor::new(Vec::new())).unwrap();
+        let chunk: Vec<u8> = (0u8..40).collect();
+        for step in 0..60usize {
+            let n = (step * 7) % 23;
+            let data = &chunk[..n];
+            assert_eq!(plain.write(data).unwrap(), n);
+            buffered.write_all(data).unwrap();
+            assert_eq!(
+                buffered.stream_position().unwrap(),
+                plain.stream_position().unwrap()
+            );
+            if step % 9 == 4 {
+                // Go back and overwrite, as MCAP does with a chunk header.
+                let end = plain.stream_position().unwrap();
+                let back = SeekFrom::Start(end / 2);
+                assert_eq!(buffered.seek(back).unwrap(), plain.seek(back).unwrap());
+                plain.write_all(b"HEAD").unwrap();
+                buffered.write_all(b"HEAD").unwrap();
+                let forward = SeekFrom::Start(end.max(end / 2 + 4));
+                assert_eq!(buffered.seek(forward).unwrap(), plain.seek(forward).unwrap());
+            }
+        }
+        assert_eq!(buffered.into_inner().unwrap().into_inner(), plain.into_inner());
+    }
+}
