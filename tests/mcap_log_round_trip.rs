@@ -1,10 +1,14 @@
 //! A run's MCAP log read back with the mcap crate: channels, schemas, counts,
-//! time range, and poses identical to the simulation's.
+//! time range, poses identical to the simulation's, and plotted quantities
+//! within their logging step of it.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use corral::logging::{LogFile, McapSink, MemorySink, RunRecorder, run_info, time_ns};
+use corral::logging::{
+    ANGULAR_STEP, ENERGY_STEP, LogFile, McapSink, MemorySink, RunRecorder, SPEED_STEP, run_info,
+    time_ns,
+};
 use corral::{Simulation, WorldSpec};
 
 fn temp(name: &str) -> PathBuf {
@@ -14,16 +18,18 @@ fn temp(name: &str) -> PathBuf {
 }
 
 #[test]
-fn log_has_expected_channels_counts_time_range_and_exact_poses() {
+fn log_has_expected_channels_counts_time_range_exact_poses_and_rounded_plots() {
     let spec = WorldSpec::load(Path::new("worlds/paper.toml")).unwrap();
     let path = temp("round-trip.mcap");
     let mut sim = Simulation::new(&spec, Some(2), None).unwrap();
     let mut recorder =
         RunRecorder::start_threaded(McapSink::create(&path, &run_info(&sim)).unwrap(), &sim)
             .unwrap();
-    // The simulation's own poses at every logged frame (30 Hz at dt 1/60: every 2 steps).
-    let mut truth: BTreeMap<(u64, usize), [u64; 3]> = BTreeMap::new();
-    let record = |sim: &Simulation, truth: &mut BTreeMap<(u64, usize), [u64; 3]>| {
+    // The simulation's own poses at every logged frame (30 Hz at dt 1/60:
+    // every 2 steps), and its velocities and energy for the plotted values.
+    type Truth = BTreeMap<(u64, usize), ([u64; 3], [f64; 4])>;
+    let mut truth: Truth = BTreeMap::new();
+    let record = |sim: &Simulation, truth: &mut Truth| {
         for i in 0..sim.robot_count() {
             let body = sim.scene.body(i);
             let p = body.translation();
@@ -32,7 +38,17 @@ fn log_has_expected_channels_counts_time_range_and_exact_poses() {
                 f64::from(p.y),
                 f64::from(body.rotation().angle()),
             ];
-            truth.insert((time_ns(sim.time_s()), i), pose.map(f64::to_bits));
+            let v = body.linvel();
+            let plotted = [
+                f64::from(v.x),
+                f64::from(v.y),
+                f64::from(body.angvel()),
+                sim.energy_used(i),
+            ];
+            truth.insert(
+                (time_ns(sim.time_s()), i),
+                (pose.map(f64::to_bits), plotted),
+            );
         }
     };
     record(&sim, &mut truth);
@@ -125,10 +141,28 @@ fn log_has_expected_channels_counts_time_range_and_exact_poses() {
             .unwrap_or_else(|| panic!("no truth at {time} for {}", state.id));
         assert_eq!(
             [state.x_cm, state.y_cm, state.heading_rad].map(|v| f64::from(v).to_bits()),
-            *expected,
+            expected.0,
             "robot {} at {time}",
             state.id
         );
+        let logged = [
+            state.vx_cm_s,
+            state.vy_cm_s,
+            state.omega_rad_s,
+            state.energy_used,
+        ];
+        for ((value, truth), step) in
+            logged
+                .iter()
+                .zip(expected.1)
+                .zip([SPEED_STEP, SPEED_STEP, ANGULAR_STEP, ENERGY_STEP])
+        {
+            assert!(
+                (value - truth).abs() <= 0.5 * step + 1e-12 * truth.abs(),
+                "robot {} at {time}: logged {value}, simulated {truth}",
+                state.id
+            );
+        }
     }
 }
 

@@ -7,12 +7,16 @@ use serde::{Deserialize, Serialize};
 
 use crate::control::tracking::wrap_angle;
 use crate::control::{Command, FormationView};
+use crate::logging::foxglove_types::round_to;
 use crate::physics::RobotKind;
 use crate::simulation::Simulation;
 
 /// One robot's state as written on `/robot/<id>/state` (corral.RobotState).
-/// Physics quantities keep the simulator's own f32 values: written in their
-/// shortest form they read back bit for bit, at half the digits of an f64.
+/// The pose keeps the simulator's own f32 values: written in their shortest
+/// form they read back bit for bit, so `corral verify` can replay against
+/// them. The rest is for plotting and is rounded to a step far below what a
+/// plot shows ([`SPEED_STEP`], [`ANGULAR_STEP`], [`ENERGY_STEP`]): short
+/// numbers are cheaper to write and to compress.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RobotState {
     pub id: usize,
@@ -21,17 +25,28 @@ pub struct RobotState {
     pub x_cm: f32,
     pub y_cm: f32,
     pub heading_rad: f32,
-    pub vx_cm_s: f32,
-    pub vy_cm_s: f32,
-    pub speed_cm_s: f32,
-    pub omega_rad_s: f32,
+    pub vx_cm_s: f64,
+    pub vy_cm_s: f64,
+    pub speed_cm_s: f64,
+    pub omega_rad_s: f64,
     pub cmd_v_cm_s: Option<f64>,
     pub cmd_omega_rad_s: Option<f64>,
-    pub wheel_left_cm_s: f32,
-    pub wheel_right_cm_s: f32,
+    pub wheel_left_cm_s: f64,
+    pub wheel_right_cm_s: f64,
     pub energy_used: f64,
     pub target: Option<usize>,
     pub leader: Option<usize>,
+}
+
+/// Logged speeds are rounded to 1 µm/s (in cm/s).
+pub const SPEED_STEP: f64 = 1e-4;
+/// Logged angular speeds are rounded to 1e-5 rad/s.
+pub const ANGULAR_STEP: f64 = 1e-5;
+/// Logged energy is rounded to 1e-7 of the budget.
+pub const ENERGY_STEP: f64 = 1e-7;
+
+fn speed(value_cm_s: f64) -> f64 {
+    round_to(value_cm_s, SPEED_STEP)
 }
 
 /// Per-frame totals as written on `/metrics` (corral.Metrics).
@@ -88,9 +103,10 @@ impl Frame {
                 sim.controller(i).role()
             };
             let (cmd_v, cmd_omega) = match command {
-                Command::Drive(t) if sim.stats(i).exhausted_at_s.is_none() => {
-                    (Some(t.v_cm_s), Some(t.omega_rad_s))
-                }
+                Command::Drive(t) if sim.stats(i).exhausted_at_s.is_none() => (
+                    Some(speed(t.v_cm_s)),
+                    Some(round_to(t.omega_rad_s, ANGULAR_STEP)),
+                ),
                 _ => (None, None),
             };
             robots.push(RobotState {
@@ -100,15 +116,15 @@ impl Frame {
                 x_cm: p.x,
                 y_cm: p.y,
                 heading_rad: body.rotation().angle(),
-                vx_cm_s: v.x,
-                vy_cm_s: v.y,
-                speed_cm_s: v.length(),
-                omega_rad_s: body.angvel(),
+                vx_cm_s: speed(v.x.into()),
+                vy_cm_s: speed(v.y.into()),
+                speed_cm_s: speed(v.length().into()),
+                omega_rad_s: round_to(body.angvel().into(), ANGULAR_STEP),
                 cmd_v_cm_s: cmd_v,
                 cmd_omega_rad_s: cmd_omega,
-                wheel_left_cm_s: robot.drive.wheel_speed_cm_s[0],
-                wheel_right_cm_s: robot.drive.wheel_speed_cm_s[1],
-                energy_used: sim.energy_used(i),
+                wheel_left_cm_s: speed(robot.drive.wheel_speed_cm_s[0].into()),
+                wheel_right_cm_s: speed(robot.drive.wheel_speed_cm_s[1].into()),
+                energy_used: round_to(sim.energy_used(i), ENERGY_STEP),
                 target: status.map(|s| s.target),
                 leader: status.and_then(|s| s.leader),
             });

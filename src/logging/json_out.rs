@@ -58,6 +58,15 @@ impl<'a> JsonOut<'a> {
 
     /// `null` or the number.
     #[inline]
+    pub fn optional_f64(&mut self, value: Option<f64>) -> &mut Self {
+        match value {
+            Some(v) => self.f64(v),
+            None => self.raw("null"),
+        }
+    }
+
+    /// `null` or the number.
+    #[inline]
     pub fn optional_uint(&mut self, value: Option<usize>) -> &mut Self {
         match value {
             Some(v) => self.uint(v as u64),

@@ -15,7 +15,7 @@ pub mod schema_text;
 mod threaded_sink;
 
 pub use foxglove_types::*;
-pub use frame::{Frame, Metrics, RobotState, time_ns};
+pub use frame::{ANGULAR_STEP, ENERGY_STEP, Frame, Metrics, RobotState, SPEED_STEP, time_ns};
 pub use layout::foxglove_layout;
 pub use log_reader::{LogFile, LogOverview};
 pub use log_sink::{LogSink, McapSink, MemorySink, RunInfo};

@@ -126,9 +126,15 @@ mod tests {
                 plain.write_all(b"HEAD").unwrap();
                 buffered.write_all(b"HEAD").unwrap();
                 let forward = SeekFrom::Start(end.max(end / 2 + 4));
-                assert_eq!(buffered.seek(forward).unwrap(), plain.seek(forward).unwrap());
+                assert_eq!(
+                    buffered.seek(forward).unwrap(),
+                    plain.seek(forward).unwrap()
+                );
             }
         }
-        assert_eq!(buffered.into_inner().unwrap().into_inner(), plain.into_inner());
+        assert_eq!(
+            buffered.into_inner().unwrap().into_inner(),
+            plain.into_inner()
+        );
     }
 }
