@@ -3,9 +3,10 @@
 //! The MCAP writer asks for the stream position before and after nearly
 //! every record outside the chunks (one message index per channel per
 //! chunk, the summary), and `std::io::BufWriter` answers each question by
-//! flushing and calling `lseek`. On the paper world that was ~650 system
-//! calls per 10 s run on the writer thread. Here only a real move (the MCAP
-//! writer going back to fill in a chunk header) flushes and seeks.
+//! flushing and calling `lseek`. With it a 10 s paper run made 867 system
+//! calls and a 10 s swarm run 620,693; with this writer 331 and 4,867
+//! (`strace -f -c`). Only a real move (the MCAP writer going back to fill
+//! in a chunk header) flushes and seeks.
 
 use std::io::{self, Seek, SeekFrom, Write};
 
