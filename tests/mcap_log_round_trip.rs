@@ -57,12 +57,12 @@ fn log_has_expected_channels_counts_time_range_exact_poses_and_rounded_plots() {
         if sim.step_with(&mut recorder).unwrap().is_some() {
             break;
         }
-        if sim.steps() % 2 == 0 {
+        if sim.steps().is_multiple_of(2) {
             record(&sim, &mut truth);
         }
     }
     // The recorder closes with a frame at the last step too.
-    if sim.steps() % 2 != 0 {
+    if !sim.steps().is_multiple_of(2) {
         record(&sim, &mut truth);
     }
     recorder.finish(&sim, false).unwrap();

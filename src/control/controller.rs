@@ -4,7 +4,7 @@ use std::sync::Arc;
 
 use rand_chacha::ChaCha8Rng;
 
-use crate::control::hunter::FormationView;
+use crate::control::formation_view::FormationView;
 use crate::control::twist::Command;
 use crate::mission::{Mailbox, MissionEvent, StaticMap};
 use crate::sensing::Observation;

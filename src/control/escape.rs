@@ -72,8 +72,8 @@ impl Controller for Escape {
         let me = observation.position_cm();
         let radius = context.map.robot_radius_cm;
         if observation.hunters.is_empty() {
-            if self.alliance {
-                if let Some(ally) = observation.targets.first() {
+            if self.alliance
+                && let Some(ally) = observation.targets.first() {
                     let to_ally = ally.position_cm - me;
                     if to_ally.norm() > 6.0 * radius {
                         return Command::Drive(follow_velocity(
@@ -83,7 +83,6 @@ impl Controller for Escape {
                         ));
                     }
                 }
-            }
             return self.wander.decide(observation, context);
         }
         let mut flee = Vector2::zeros();
@@ -113,14 +112,13 @@ impl Controller for Escape {
             0.5
         };
         let mut direction = flee + gap_direction * gap_weight + walls;
-        if self.alliance {
-            if let Some(ally) = observation.targets.first() {
+        if self.alliance
+            && let Some(ally) = observation.targets.first() {
                 let to_ally = ally.position_cm - me;
                 if to_ally.norm() > 4.0 * radius {
                     direction += to_ally.normalize() * 0.5;
                 }
             }
-        }
         if direction.norm() < 1e-9 {
             direction = gap_direction;
         }

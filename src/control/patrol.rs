@@ -71,8 +71,8 @@ impl Patrol {
                 }
             }
         }
-        if let Some((wall_point, distance)) = observation.nearest_surface() {
-            if distance < WALL_MARGIN_RADII * context.map.robot_radius_cm {
+        if let Some((wall_point, distance)) = observation.nearest_surface()
+            && distance < WALL_MARGIN_RADII * context.map.robot_radius_cm {
                 let away = position - wall_point;
                 let away_heading = away.y.atan2(away.x);
                 if wrap_angle(away_heading - heading).abs() > std::f64::consts::FRAC_PI_2 * 0.9 {
@@ -83,7 +83,6 @@ impl Patrol {
                     heading = reflected.y.atan2(reflected.x);
                 }
             }
-        }
         self.heading_rad = Some(heading);
         heading
     }

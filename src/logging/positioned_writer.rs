@@ -50,7 +50,7 @@ impl<W: Write + Seek> PositionedWriter<W> {
         W: Default,
     {
         self.flush_buffer()?;
-        Ok(std::mem::replace(&mut self.inner, W::default()))
+        Ok(std::mem::take(&mut self.inner))
     }
 }
 

@@ -117,8 +117,10 @@ impl PhysicsScene {
     /// Build walls, obstacles and robots at their spawn poses.
     pub fn build(spec: &WorldSpec, spawn: &SpawnPlan) -> Self {
         let file = &spec.file;
-        let mut world = PhysicsWorld::default();
-        world.gravity = Vector::ZERO;
+        let mut world = PhysicsWorld {
+            gravity: Vector::ZERO,
+            ..PhysicsWorld::default()
+        };
         world.integration_parameters.dt = spec.dt_s() as f32;
         world.integration_parameters.length_unit = (2.0 * file.hunters.model.radius_cm) as f32;
 

@@ -1,0 +1,17 @@
+//! What a leader shows of its formation: center, radius, location and slots with holders (for logs).
+
+use nalgebra::Point2;
+
+use crate::control::formation::Slot;
+use crate::mission::Location;
+
+/// What a leader shows of its formation (for the log's `/formation` topic).
+#[derive(Debug, Clone, PartialEq)]
+pub struct FormationView {
+    pub target: usize,
+    pub center_cm: Point2<f64>,
+    pub radius_cm: f64,
+    pub location: Location,
+    /// Every slot with its holder (virtual slots have none).
+    pub slots: Vec<(Slot, Option<usize>)>,
+}

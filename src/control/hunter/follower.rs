@@ -1,0 +1,95 @@
+//! A follower's duties: joining a leader and, when it sees the target, claiming its own best slot.
+
+use nalgebra::{Point2, Vector2};
+
+use crate::control::controller::DecisionContext;
+use crate::control::formation::Formation;
+use crate::mission::{MessageBody, choose_own_slot};
+use crate::sensing::Observation;
+
+use super::{Hunter, Role};
+
+#[derive(Debug, Clone, PartialEq)]
+pub(super) struct FollowerState {
+    pub(super) target: usize,
+    pub(super) leader: usize,
+    pub(super) table: Vec<(f64, Option<usize>)>,
+    pub(super) radius_cm: f64,
+    pub(super) seq: u64,
+    pub(super) last_heard_s: f64,
+    pub(super) last_claim_s: f64,
+}
+
+impl<F: Formation> Hunter<F> {
+    pub(super) fn become_follower(
+        &mut self,
+        target: usize,
+        leader: usize,
+        now: f64,
+        me: usize,
+        context: &mut DecisionContext<'_>,
+    ) {
+        self.role = Role::Follower(FollowerState {
+            target,
+            leader,
+            table: Vec::new(),
+            radius_cm: self.settings.layout.radius_cm,
+            seq: 0,
+            last_heard_s: now,
+            last_claim_s: f64::NEG_INFINITY,
+        });
+        Self::send(context, me, Some(leader), now, MessageBody::Join { target });
+    }
+
+
+    /// A follower that sees the target picks the nearer of its own best slot
+    /// and the leader's, or the next free one (the paper's 3.3), and claims it.
+    pub(super) fn claim_own_slot(
+        &mut self,
+        observation: &Observation,
+        center: Point2<f64>,
+        context: &mut DecisionContext<'_>,
+    ) {
+        let me = observation.index;
+        let now = observation.time_s;
+        let position = observation.position_cm();
+        let resend_period_s = self.settings.resend_period_s;
+        let Role::Follower(state) = &mut self.role else {
+            return;
+        };
+        if state.table.is_empty() {
+            return;
+        }
+        let positions: Vec<Point2<f64>> = state
+            .table
+            .iter()
+            .map(|(a, _)| center + Vector2::new(a.cos(), a.sin()) * state.radius_cm)
+            .collect();
+        let holders: Vec<Option<usize>> = state.table.iter().map(|e| e.1).collect();
+        let assigned = holders.iter().position(|h| *h == Some(me));
+        let Some(choice) = choose_own_slot(me, position, &positions, &holders, assigned) else {
+            return;
+        };
+        if Some(choice) == assigned || now - state.last_claim_s < resend_period_s {
+            return;
+        }
+        state.last_claim_s = now;
+        for entry in state.table.iter_mut() {
+            if entry.1 == Some(me) {
+                entry.1 = None;
+            }
+        }
+        state.table[choice].1 = Some(me);
+        let (target, leader) = (state.target, state.leader);
+        Self::send(
+            context,
+            me,
+            Some(leader),
+            now,
+            MessageBody::Claim {
+                target,
+                slot: choice,
+            },
+        );
+    }
+}

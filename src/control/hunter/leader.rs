@@ -1,0 +1,184 @@
+//! The leader's duties: location, slots, recruitment, conflict-free assignment and re-sending the table.
+
+use nalgebra::Point2;
+
+use crate::control::controller::DecisionContext;
+use crate::control::formation::{Formation, Slot};
+use crate::mission::{EventKind, Location, Message, MessageBody, assign_slots, classify};
+use crate::sensing::Observation;
+
+use super::{Hunter, Role};
+
+#[derive(Debug, Clone, PartialEq)]
+pub(super) struct Member {
+    pub(super) id: usize,
+    pub(super) position_cm: Point2<f64>,
+    pub(super) acked_seq: u64,
+    pub(super) last_sent_s: f64,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub(super) struct LeaderState {
+    pub(super) target: usize,
+    pub(super) since_s: f64,
+    pub(super) members: Vec<Member>,
+    /// Real slots: (angle, holder).
+    pub(super) table: Vec<(f64, Option<usize>)>,
+    /// Every slot of the last layout, virtual ones included (for logs).
+    pub(super) layout_slots: Vec<Slot>,
+    pub(super) seq: u64,
+    pub(super) last_recruit_s: f64,
+    pub(super) location: Location,
+    pub(super) extent_cm: f64,
+}
+
+impl<F: Formation> Hunter<F> {
+    /// The leader's duties for this tick: location, slots, recruitment,
+    /// assignment and (re-)sending the table until acknowledged.
+    pub(super) fn lead(
+        &mut self,
+        observation: &Observation,
+        center: Point2<f64>,
+        context: &mut DecisionContext<'_>,
+    ) {
+        let me = observation.index;
+        let now = observation.time_s;
+        let settings = self.settings;
+        let Role::Leader(state) = &mut self.role else {
+            return;
+        };
+        let mut layout = settings.layout;
+        layout.radius_cm += state.extent_cm;
+        let team_size = 1 + state.members.len();
+        let slots = self
+            .formation
+            .slots(center, team_size, &layout, &context.map.static_map);
+        let location = classify(
+            center,
+            context.map.width_cm,
+            context.map.height_cm,
+            layout.radius_cm,
+            layout.hunter_radius_cm,
+        );
+        let needed = self.formation.team_needed(location, &slots, &layout);
+        if location != state.location {
+            state.location = location;
+            state.last_recruit_s = f64::NEG_INFINITY;
+        }
+        if team_size < needed && now - state.last_recruit_s >= settings.resend_period_s {
+            if state.last_recruit_s == f64::NEG_INFINITY {
+                Self::event(
+                    context,
+                    now,
+                    me,
+                    EventKind::Recruitment,
+                    format!(
+                        "leader {me} recruits {} for target {} at the {}",
+                        needed - team_size,
+                        state.target,
+                        location.name()
+                    ),
+                );
+            }
+            state.last_recruit_s = now;
+            Self::send(
+                context,
+                me,
+                None,
+                now,
+                MessageBody::Recruit {
+                    target: state.target,
+                    leader: me,
+                    needed: needed - team_size,
+                    location,
+                    position_cm: center,
+                    hops: 0,
+                },
+            );
+        }
+        // Conflict-free assignment of the team to the real slots.
+        let real: Vec<&Slot> = slots.iter().filter(|s| !s.is_virtual).collect();
+        let reassigns = self.formation.reassigns();
+        let previous: Vec<Option<usize>> = real
+            .iter()
+            .enumerate()
+            .map(|(k, slot)| {
+                if reassigns {
+                    state
+                        .table
+                        .iter()
+                        .find(|(angle, _)| (angle - slot.angle_rad).abs() < 1e-9)
+                        .and_then(|e| e.1)
+                } else {
+                    state.table.get(k).and_then(|e| e.1)
+                }
+            })
+            .collect();
+        let mut team: Vec<(usize, Point2<f64>)> = vec![(me, observation.position_cm())];
+        for member in &state.members {
+            let position = observation
+                .hunters
+                .iter()
+                .find(|h| h.index == member.id)
+                .map_or(member.position_cm, |h| h.position_cm);
+            team.push((member.id, position));
+        }
+        let positions: Vec<Point2<f64>> = real.iter().map(|s| s.position_cm).collect();
+        // The rigid formation keeps its table while the polygon stays the same.
+        let keep_rigid = !reassigns
+            && state.table.len() == real.len()
+            && previous.iter().flatten().count() == team.len().min(real.len());
+        let holders = if keep_rigid {
+            previous.clone()
+        } else {
+            assign_slots(center, &positions, &team, &previous)
+        };
+        let table: Vec<(f64, Option<usize>)> = real
+            .iter()
+            .zip(holders)
+            .map(|(s, h)| (s.angle_rad, h))
+            .collect();
+        if table != state.table {
+            state.seq += 1;
+            state.table = table;
+            Self::event(
+                context,
+                now,
+                me,
+                EventKind::SlotAssignment,
+                format!(
+                    "leader {me}: target {} {} slots {:?}",
+                    state.target,
+                    state.table.len(),
+                    state
+                        .table
+                        .iter()
+                        .map(|(a, h)| (format!("{:.0}deg", a.to_degrees()), *h))
+                        .collect::<Vec<_>>()
+                ),
+            );
+        }
+        state.layout_slots = slots;
+        let angles: Vec<f64> = state.table.iter().map(|e| e.0).collect();
+        let holders: Vec<Option<usize>> = state.table.iter().map(|e| e.1).collect();
+        for member in state.members.iter_mut() {
+            if member.acked_seq < state.seq && now - member.last_sent_s >= settings.resend_period_s
+            {
+                member.last_sent_s = now;
+                context.mailbox.outbox.push(Message {
+                    from: me,
+                    to: Some(member.id),
+                    sent_s: now,
+                    body: MessageBody::Assign {
+                        target: state.target,
+                        seq: state.seq,
+                        slot_angles_rad: angles.clone(),
+                        table: holders.clone(),
+                        radius_cm: layout.radius_cm,
+                    },
+                });
+            }
+        }
+    }
+
+}

@@ -1,0 +1,198 @@
+//! How a hunter handles what it hears: sightings, recruitments (relayed), joins, tables, acks, claims, dismissals.
+
+use crate::control::controller::DecisionContext;
+use crate::control::formation::Formation;
+use crate::mission::{EventKind, Message, MessageBody};
+use crate::sensing::Observation;
+
+use super::leader::Member;
+use super::{Hunter, MAX_RECRUIT_HOPS, Role};
+use crate::control::prediction::TargetTrack;
+
+impl<F: Formation> Hunter<F> {
+    /// Pass a recruitment on (one hop further), at most once per resend period.
+    pub(super) fn relay_recruit(
+        &mut self,
+        context: &mut DecisionContext<'_>,
+        me: usize,
+        now: f64,
+        recruit: MessageBody,
+    ) {
+        let MessageBody::Recruit { hops, .. } = &recruit else {
+            return;
+        };
+        if *hops >= MAX_RECRUIT_HOPS || now - self.last_relay_s < self.settings.resend_period_s {
+            return;
+        }
+        self.last_relay_s = now;
+        let mut relayed = recruit;
+        if let MessageBody::Recruit { hops, .. } = &mut relayed {
+            *hops += 1;
+        }
+        Self::send(context, me, None, now, relayed);
+    }
+
+    pub(super) fn handle_message(
+        &mut self,
+        message: Message,
+        observation: &Observation,
+        context: &mut DecisionContext<'_>,
+    ) {
+        let me = observation.index;
+        let now = observation.time_s;
+        let position = observation.position_cm();
+        match message.body {
+            MessageBody::Sighting {
+                target,
+                position_cm,
+                velocity_cm_s,
+                stamp_s,
+                leader,
+                leader_since_s,
+            } => {
+                self.remember_leader(target, leader, leader_since_s, now);
+                let relevant = match &self.role {
+                    Role::Patrolling => false,
+                    Role::Leader(state) => state.target == target,
+                    Role::Follower(state) => state.target == target,
+                };
+                if relevant {
+                    self.update_track(TargetTrack {
+                        target,
+                        position_cm,
+                        velocity_cm_s,
+                        stamp_s,
+                    });
+                }
+                if let Role::Follower(state) = &mut self.role
+                    && state.leader == message.from {
+                        state.last_heard_s = now;
+                    }
+                // Deterministic tie-break between two leaders of one target:
+                // the earlier claim wins, then the lower index.
+                if let Role::Leader(state) = &self.role
+                    && state.target == target && (leader_since_s, leader) < (state.since_s, me) {
+                        Self::event(
+                            context,
+                            now,
+                            me,
+                            EventKind::LeaderYielded,
+                            format!("hunter {me} yields target {target} to leader {leader}"),
+                        );
+                        self.become_follower(target, leader, now, me, context);
+                    }
+            }
+            MessageBody::Recruit {
+                target,
+                leader,
+                needed,
+                location,
+                position_cm,
+                hops,
+            } => {
+                let direct = message.from == leader;
+                let relay = match &self.role {
+                    Role::Patrolling => !direct,
+                    Role::Follower(state) => state.leader == leader,
+                    Role::Leader(_) => false,
+                };
+                if self.role == Role::Patrolling {
+                    if direct {
+                        self.become_follower(target, leader, now, me, context);
+                    } else {
+                        // Heard second-hand: head for the hunt until the leader is in range.
+                        self.summoned = Some((position_cm, now + self.settings.lost_after_s));
+                    }
+                }
+                if relay {
+                    let recruit = MessageBody::Recruit {
+                        target,
+                        leader,
+                        needed,
+                        location,
+                        position_cm,
+                        hops,
+                    };
+                    self.relay_recruit(context, me, now, recruit);
+                }
+            }
+            MessageBody::Join { target } => {
+                if let Role::Leader(state) = &mut self.role {
+                    if state.target == target && !state.members.iter().any(|m| m.id == message.from)
+                    {
+                        state.members.push(Member {
+                            id: message.from,
+                            position_cm: position,
+                            acked_seq: 0,
+                            last_sent_s: f64::NEG_INFINITY,
+                        });
+                    }
+                } else {
+                    // Not (or no longer) leading it: send the hunter back to patrol.
+                    Self::send(
+                        context,
+                        me,
+                        Some(message.from),
+                        now,
+                        MessageBody::Dismiss { target },
+                    );
+                }
+            }
+            MessageBody::Assign {
+                target,
+                seq,
+                slot_angles_rad,
+                table,
+                radius_cm,
+            } => {
+                if let Role::Follower(state) = &mut self.role
+                    && state.target == target && state.leader == message.from {
+                        if seq >= state.seq {
+                            state.seq = seq;
+                            state.table = slot_angles_rad.into_iter().zip(table).collect();
+                            state.radius_cm = radius_cm;
+                        }
+                        state.last_heard_s = now;
+                        Self::send(
+                            context,
+                            me,
+                            Some(message.from),
+                            now,
+                            MessageBody::Ack { target, seq },
+                        );
+                    }
+            }
+            MessageBody::Ack { target, seq } => {
+                if let Role::Leader(state) = &mut self.role
+                    && state.target == target
+                        && let Some(member) =
+                            state.members.iter_mut().find(|m| m.id == message.from)
+                        {
+                            member.acked_seq = member.acked_seq.max(seq);
+                        }
+            }
+            MessageBody::Claim { target, slot } => {
+                if let Role::Leader(state) = &mut self.role
+                    && state.target == target && slot < state.table.len() {
+                        let holder = state.table[slot].1;
+                        if holder.is_none() {
+                            for entry in state.table.iter_mut() {
+                                if entry.1 == Some(message.from) {
+                                    entry.1 = None;
+                                }
+                            }
+                            state.table[slot].1 = Some(message.from);
+                            state.seq += 1;
+                        }
+                    }
+            }
+            MessageBody::Dismiss { target } => {
+                if let Role::Follower(state) = &self.role
+                    && state.target == target && state.leader == message.from {
+                        self.role = Role::Patrolling;
+                        self.track = None;
+                    }
+            }
+        }
+    }
+}

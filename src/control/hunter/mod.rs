@@ -1,0 +1,309 @@
+//! A hunter's controller: patrol, leader election, recruitment, slot assignment,
+//! prediction and formation control, over any [`Formation`] strategy. Each
+//! role has its own file: the leader's duties, the follower's, message
+//! handling and motion.
+
+mod follower;
+mod leader;
+mod messages;
+mod motion;
+mod target_group;
+
+use nalgebra::Point2;
+
+use crate::control::controller::{Controller, DecisionContext, HuntStatus};
+use crate::control::formation::{Formation, FormationLayout};
+use crate::control::formation_control::CenterController;
+use crate::control::formation_view::FormationView;
+use crate::control::patrol::Patrol;
+use crate::control::prediction::TargetTrack;
+use crate::control::twist::Command;
+use crate::mission::{EventKind, Location, Message, MessageBody, MissionEvent};
+use crate::sensing::Observation;
+
+use follower::FollowerState;
+use leader::LeaderState;
+use target_group::group_targets;
+
+/// Mission parameters every hunter shares.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HuntSettings {
+    pub layout: FormationLayout,
+    /// Targets closer than this to each other are hunted as one group.
+    pub group_distance_cm: f64,
+    pub resend_period_s: f64,
+    /// A leader that has not seen its target, or a follower that has not
+    /// heard its leader, for this long goes back to patrol.
+    pub lost_after_s: f64,
+    pub patrol_speed_cm_s: f64,
+}
+
+/// What a hunter is doing in the hunt.
+#[derive(Debug, Clone, PartialEq)]
+enum Role {
+    Patrolling,
+    Leader(LeaderState),
+    Follower(FollowerState),
+}
+
+/// A hunter running the paper's algorithm with formation strategy `F`.
+pub struct Hunter<F: Formation> {
+    formation: F,
+    settings: HuntSettings,
+    patrol: Patrol,
+    role: Role,
+    track: Option<TargetTrack>,
+    center: CenterController,
+    /// Latest leader heard of per target: (target, leader, leader since, heard at).
+    known_leaders: Vec<(usize, usize, f64, f64)>,
+    /// A relayed recruitment: where the hunt is, and until when to head there.
+    summoned: Option<(Point2<f64>, f64)>,
+    last_relay_s: f64,
+}
+
+/// How many times followers and free hunters pass a recruitment on.
+const MAX_RECRUIT_HOPS: u8 = 3;
+
+impl<F: Formation> Hunter<F> {
+    pub fn new(formation: F, settings: HuntSettings) -> Self {
+        Self {
+            formation,
+            patrol: Patrol::new(settings.patrol_speed_cm_s, true),
+            settings,
+            role: Role::Patrolling,
+            track: None,
+            center: CenterController::default(),
+            known_leaders: Vec::new(),
+            summoned: None,
+            last_relay_s: f64::NEG_INFINITY,
+        }
+    }
+
+    fn send(
+        context: &mut DecisionContext<'_>,
+        from: usize,
+        to: Option<usize>,
+        now: f64,
+        body: MessageBody,
+    ) {
+        context.mailbox.outbox.push(Message {
+            from,
+            to,
+            sent_s: now,
+            body,
+        });
+    }
+
+    fn event(
+        context: &mut DecisionContext<'_>,
+        now: f64,
+        me: usize,
+        kind: EventKind,
+        text: String,
+    ) {
+        context.events.push(MissionEvent {
+            time_s: now,
+            robot: Some(me),
+            kind,
+            text,
+        });
+    }
+
+    fn known_leader(&self, target: usize, now: f64) -> Option<usize> {
+        self.known_leaders
+            .iter()
+            .find(|(t, _, _, heard)| *t == target && now - heard <= self.settings.lost_after_s)
+            .map(|(_, leader, _, _)| *leader)
+    }
+
+    fn remember_leader(&mut self, target: usize, leader: usize, since: f64, now: f64) {
+        match self.known_leaders.iter_mut().find(|(t, ..)| *t == target) {
+            Some(entry) => *entry = (target, leader, since, now),
+            None => self.known_leaders.push((target, leader, since, now)),
+        }
+    }
+
+    fn update_track(&mut self, track: TargetTrack) {
+        let newer = self
+            .track
+            .is_none_or(|old| old.target != track.target || track.stamp_s >= old.stamp_s);
+        if newer {
+            self.track = Some(track);
+        }
+    }
+
+}
+
+impl<F: Formation> Controller for Hunter<F> {
+    fn name(&self) -> &'static str {
+        self.formation.name()
+    }
+
+    fn decide(&mut self, observation: &Observation, context: &mut DecisionContext<'_>) -> Command {
+        let me = observation.index;
+        let now = observation.time_s;
+        let position = observation.position_cm();
+        let groups = group_targets(&observation.targets, self.settings.group_distance_cm);
+
+        for message in std::mem::take(&mut context.mailbox.inbox) {
+            self.handle_message(message, observation, context);
+        }
+
+        // Own sightings.
+        let committed = match &self.role {
+            Role::Leader(state) => Some(state.target),
+            Role::Follower(state) => Some(state.target),
+            Role::Patrolling => None,
+        };
+        let seen = match committed {
+            Some(target) => groups
+                .iter()
+                .find(|g| g.id == target || g.members.contains(&target)),
+            None => groups.iter().min_by(|a, b| {
+                (a.centroid_cm - position)
+                    .norm_squared()
+                    .total_cmp(&(b.centroid_cm - position).norm_squared())
+            }),
+        };
+        if let Some(group) = seen {
+            let target = committed.unwrap_or(group.id);
+            self.update_track(TargetTrack {
+                target,
+                position_cm: group.centroid_cm,
+                velocity_cm_s: group.velocity_cm_s,
+                stamp_s: now,
+            });
+            if let Role::Leader(state) = &mut self.role {
+                state.extent_cm = group.extent_cm;
+            }
+            if self.role == Role::Patrolling {
+                Self::event(
+                    context,
+                    now,
+                    me,
+                    EventKind::Detection,
+                    format!("hunter {me} detects target {target}"),
+                );
+                match self.known_leader(target, now) {
+                    Some(leader) if leader != me => {
+                        self.become_follower(target, leader, now, me, context)
+                    }
+                    _ => {
+                        Self::event(
+                            context,
+                            now,
+                            me,
+                            EventKind::LeaderElected,
+                            format!("hunter {me} leads target {target}"),
+                        );
+                        self.center.reset();
+                        self.role = Role::Leader(LeaderState {
+                            target,
+                            since_s: now,
+                            members: Vec::new(),
+                            table: Vec::new(),
+                            layout_slots: Vec::new(),
+                            seq: 0,
+                            last_recruit_s: f64::NEG_INFINITY,
+                            location: Location::Center,
+                            extent_cm: group.extent_cm,
+                        });
+                    }
+                }
+            }
+        }
+
+        // Losing the target or the leader sends a hunter back to patrol.
+        let lost = match &self.role {
+            Role::Leader(_) => self
+                .track
+                .is_none_or(|t| now - t.stamp_s > self.settings.lost_after_s),
+            Role::Follower(state) => {
+                now - state.last_heard_s > self.settings.lost_after_s && seen.is_none()
+            }
+            Role::Patrolling => false,
+        };
+        if lost {
+            self.role = Role::Patrolling;
+            self.track = None;
+            self.center.reset();
+        }
+
+        let center = self.track.map(|t| self.center.update(t.predict(now)));
+        if let (Role::Leader(state), Some(track)) = (&self.role, self.track)
+            && track.stamp_s >= now - 1e-9 {
+                Self::send(
+                    context,
+                    me,
+                    None,
+                    now,
+                    MessageBody::Sighting {
+                        target: state.target,
+                        position_cm: track.position_cm,
+                        velocity_cm_s: track.velocity_cm_s,
+                        stamp_s: track.stamp_s,
+                        leader: me,
+                        leader_since_s: state.since_s,
+                    },
+                );
+            }
+        if let Some(center) = center {
+            if matches!(self.role, Role::Leader(_)) {
+                self.lead(observation, center, context);
+            }
+            // A follower that sees the target picks its own slot (adaptive only).
+            if self.formation.reassigns() && seen.is_some() {
+                self.claim_own_slot(observation, center, context);
+            }
+        }
+        self.motion(observation, center, context)
+    }
+
+    fn role(&self) -> &'static str {
+        match self.role {
+            Role::Patrolling => "patrolling",
+            Role::Leader(_) => "leader",
+            Role::Follower(_) => "follower",
+        }
+    }
+
+    fn hunt_status(&self) -> Option<HuntStatus> {
+        match &self.role {
+            Role::Patrolling => None,
+            Role::Leader(state) => Some(HuntStatus {
+                target: state.target,
+                leader: None,
+            }),
+            Role::Follower(state) => Some(HuntStatus {
+                target: state.target,
+                leader: Some(state.leader),
+            }),
+        }
+    }
+
+    fn formation_view(&self) -> Option<FormationView> {
+        let Role::Leader(state) = &self.role else {
+            return None;
+        };
+        let center = self.center.center()?;
+        let slots = state
+            .layout_slots
+            .iter()
+            .map(|slot| {
+                let holder = state
+                    .table
+                    .iter()
+                    .find(|(a, _)| (a - slot.angle_rad).abs() < 1e-9)
+                    .and_then(|e| e.1);
+                (*slot, if slot.is_virtual { None } else { holder })
+            })
+            .collect();
+        Some(FormationView {
+            target: state.target,
+            center_cm: center,
+            radius_cm: self.settings.layout.radius_cm + state.extent_cm,
+            location: state.location,
+            slots,
+        })
+    }
+}

@@ -1,0 +1,145 @@
+//! How a hunter moves: to its slot through f2/f3 once near, intercepting or chasing before, patrolling otherwise.
+
+use nalgebra::{Point2, Vector2};
+
+use crate::control::controller::{Controller, DecisionContext, MapKnowledge};
+use crate::control::formation::Formation;
+use crate::control::formation_control::formation_goal;
+use crate::control::prediction::{interception_point, target_approaches};
+use crate::control::tracking::{follow_velocity, pursuit_velocity};
+use crate::control::twist::Command;
+use crate::sensing::Observation;
+
+use super::{Hunter, Role};
+
+impl<F: Formation> Hunter<F> {
+    /// Slot angle and the f2 neighbour (theta_next, preset) for `me` in `table`.
+    fn my_slot(
+        table: &[(f64, Option<usize>)],
+        me: usize,
+        center: Point2<f64>,
+        observation: &Observation,
+    ) -> Option<(f64, Option<(f64, f64)>)> {
+        let k = table.iter().position(|e| e.1 == Some(me))?;
+        let angle = table[k].0;
+        // Clockwise neighbour: the held slot with the largest angle below mine (wrapping).
+        let neighbour = table
+            .iter()
+            .filter(|(a, h)| h.is_some() && *h != Some(me) && (a - angle).abs() > 1e-9)
+            .map(|(a, h)| {
+                (
+                    (angle - a).rem_euclid(std::f64::consts::TAU),
+                    *a,
+                    h.unwrap(),
+                )
+            })
+            .min_by(|x, y| x.0.total_cmp(&y.0))
+            .map(|(preset, slot_angle, holder)| {
+                let theta_next = observation
+                    .hunters
+                    .iter()
+                    .find(|h| h.index == holder)
+                    .map(|h| {
+                        let d = h.position_cm - center;
+                        d.y.atan2(d.x)
+                    })
+                    .unwrap_or(slot_angle);
+                (theta_next, preset)
+            });
+        Some((angle, neighbour))
+    }
+
+    /// Drive towards a wanted velocity, sliding along walls instead of into them.
+    fn drive(observation: &Observation, wanted: Vector2<f64>, map: &MapKnowledge) -> Command {
+        let mut wanted = wanted;
+        if let Some((wall, distance)) = observation.nearest_surface() {
+            let normal = observation.position_cm() - wall;
+            if distance < 2.0 * map.robot_radius_cm && normal.norm() > 1e-9 {
+                let normal = normal / normal.norm();
+                let into = wanted.dot(&normal);
+                if into < 0.0 {
+                    wanted -= normal * into;
+                }
+            }
+        }
+        Command::Drive(follow_velocity(&observation.pose_in_world, wanted, map))
+    }
+
+    pub(super) fn motion(
+        &mut self,
+        observation: &Observation,
+        center: Option<Point2<f64>>,
+        context: &mut DecisionContext<'_>,
+    ) -> Command {
+        let me = observation.index;
+        let now = observation.time_s;
+        let position = observation.position_cm();
+        let (Some(track), Some(center)) = (self.track, center) else {
+            if let Some((place, until_s)) = self.summoned {
+                if now < until_s && self.role == Role::Patrolling {
+                    let wanted = pursuit_velocity(
+                        &observation.pose_in_world,
+                        place,
+                        Vector2::zeros(),
+                        context.map.max_speed_cm_s,
+                    );
+                    return Self::drive(observation, wanted, context.map);
+                }
+                self.summoned = None;
+            }
+            return self.patrol.decide(observation, context);
+        };
+        let estimate = track.predict(now);
+        let max_speed = context.map.max_speed_cm_s;
+        let (table, radius) = match &self.role {
+            Role::Leader(state) => (
+                state.table.clone(),
+                self.settings.layout.radius_cm + state.extent_cm,
+            ),
+            Role::Follower(state) => (state.table.clone(), state.radius_cm),
+            Role::Patrolling => return self.patrol.decide(observation, context),
+        };
+        let distance = (position - estimate).norm();
+        let slot = Self::my_slot(&table, me, center, observation);
+        let wanted = match slot {
+            Some((angle, neighbour)) if distance <= 3.0 * radius => {
+                let goal = formation_goal(position, center, radius, angle, neighbour);
+                pursuit_velocity(
+                    &observation.pose_in_world,
+                    goal,
+                    track.velocity_cm_s,
+                    max_speed,
+                )
+            }
+            _ => {
+                // Approach: the follower the target runs towards intercepts;
+                // the others chase its (predicted) position.
+                let slot_point = slot.map_or_else(
+                    || {
+                        let away = position - estimate;
+                        let away = if away.norm() > 1e-9 {
+                            away / away.norm()
+                        } else {
+                            Vector2::x()
+                        };
+                        estimate + away * 2.0 * radius
+                    },
+                    |(angle, _)| center + Vector2::new(angle.cos(), angle.sin()) * radius,
+                );
+                let aim = if target_approaches(position, estimate, track.velocity_cm_s) {
+                    interception_point(position, max_speed, estimate, track.velocity_cm_s)
+                        .unwrap_or(slot_point)
+                } else {
+                    slot_point
+                };
+                pursuit_velocity(
+                    &observation.pose_in_world,
+                    aim,
+                    track.velocity_cm_s,
+                    max_speed,
+                )
+            }
+        };
+        Self::drive(observation, wanted, context.map)
+    }
+}
