@@ -68,7 +68,12 @@ pub fn formation_goal(
     let offset = hunter_cm - center_cm;
     let theta_i = offset.y.atan2(offset.x);
     let to_slot = wrap_angle(slot_angle_rad - theta_i);
-    let delta_theta = match neighbour {
+    // f2 applies while the neighbour is behind this hunter by less than two
+    // preset angles; a hunter on the wrong side of it goes to its slot first.
+    let spaced = neighbour.filter(|(theta_next, preset)| {
+        wrap_angle(theta_i - theta_next).rem_euclid(std::f64::consts::TAU) < 2.0 * preset
+    });
+    let delta_theta = match spaced {
         // (theta_next, preset angle between the two slots)
         Some((theta_next, preset)) => {
             0.5 * to_slot + 0.5 * angle_correction(theta_i, theta_next, preset).clamp(-1.0, 1.0)

@@ -342,7 +342,7 @@ mod tests {
     fn written_messages_equal_the_serde_ones() {
         for (world, seed) in [
             ("worlds/paper.toml", 2),
-            ("worlds/two_targets.toml", 1),
+            ("worlds/two_targets.toml", 5),
             ("worlds/corner.toml", 3),
         ] {
             let spec = WorldSpec::load(std::path::Path::new(world)).unwrap();

@@ -1,20 +1,122 @@
 //! The capture predicate: is a target enclosed so that no gap lets it pass?
 
 use nalgebra::Point2;
-use rapier2d::parry::query::{ShapeCastOptions, cast_shapes};
-use rapier2d::parry::shape::Ball;
 use rapier2d::prelude::*;
 
 use crate::mission::static_map::StaticMap;
 
-/// Directions tried around the target.
-const ESCAPE_DIRECTIONS: usize = 120;
+/// How far inside a blocker's reach the target's centre is kept when bodies
+/// overlap (a hard push): an overlapping hunter counts as touching, cm.
+const CONTACT_EPSILON_CM: f64 = 1e-6;
 
-/// A target is enclosed when a disc of its size, swept outwards in every
-/// direction for `capture_distance_cm` plus its diameter, hits a hunter or a
-/// wall or obstacle: every escape direction is blocked, so no gap between
-/// neighbouring blockers is wide enough for it to pass. Only hunters whose
-/// bodies lie within `capture_distance_cm` of the target's body count.
+/// Alternating projections that find a point common to two walls or obstacles.
+const PROJECTION_ROUNDS: usize = 32;
+
+/// What stands in the target's way, in the target's configuration space:
+/// the set of places its centre cannot take. A hunter is the disc of its
+/// body grown by the target's radius; a wall or obstacle is its shape grown
+/// by the target's radius. Both are convex.
+#[derive(Debug, Clone, Copy)]
+struct Blocker<'a> {
+    core: Core<'a>,
+    /// How far the blocked set reaches beyond the core, cm. Clamped to stop
+    /// just short of the target's centre, so a body pressed into the target
+    /// counts exactly as one touching it.
+    reach_cm: f64,
+    /// A point of the core: where paths through this blocker start.
+    anchor_cm: Point2<f64>,
+}
+
+#[derive(Debug, Clone, Copy)]
+enum Core<'a> {
+    /// A hunter's centre.
+    Point(Point2<f64>),
+    /// A wall or obstacle.
+    Shape(&'a Pose, &'a SharedShape),
+}
+
+fn to_f32(p: Point2<f64>) -> Vector {
+    Vector::new(p.x as f32, p.y as f32)
+}
+
+fn to_f64(v: Vector) -> Point2<f64> {
+    Point2::new(f64::from(v.x), f64::from(v.y))
+}
+
+/// The point of a solid shape nearest to `point_cm` (the point itself inside).
+fn project(pose: &Pose, shape: &SharedShape, point_cm: Point2<f64>) -> Point2<f64> {
+    let projection = shape.project_point(pose, to_f32(point_cm), true);
+    if projection.is_inside {
+        point_cm
+    } else {
+        to_f64(projection.point)
+    }
+}
+
+impl Blocker<'_> {
+    fn nearest_core_point(&self, point_cm: Point2<f64>) -> Point2<f64> {
+        match self.core {
+            Core::Point(p) => p,
+            Core::Shape(pose, shape) => project(pose, shape, point_cm),
+        }
+    }
+}
+
+/// A point in both blocked sets, if they overlap: the target cannot pass
+/// between the two. `None` when the gap between them lets it through.
+fn common_point(a: &Blocker<'_>, b: &Blocker<'_>, start_cm: Point2<f64>) -> Option<Point2<f64>> {
+    let (on_a, on_b) = match (a.core, b.core) {
+        (Core::Point(pa), Core::Point(pb)) => (pa, pb),
+        (Core::Point(pa), Core::Shape(..)) => (pa, b.nearest_core_point(pa)),
+        (Core::Shape(..), Core::Point(pb)) => (a.nearest_core_point(pb), pb),
+        (Core::Shape(..), Core::Shape(..)) => {
+            // Alternating projections converge to a common point of two
+            // intersecting convex sets, or to their nearest pair, starting
+            // from the target so the point found is near it.
+            let mut on_a = a.nearest_core_point(start_cm);
+            let mut on_b = b.nearest_core_point(on_a);
+            for _ in 0..PROJECTION_ROUNDS {
+                let next_a = a.nearest_core_point(on_b);
+                let next_b = b.nearest_core_point(next_a);
+                let settled = (next_a - on_a).norm() < 1e-9 && (next_b - on_b).norm() < 1e-9;
+                (on_a, on_b) = (next_a, next_b);
+                if settled {
+                    break;
+                }
+            }
+            (on_a, on_b)
+        }
+    };
+    let gap_cm = (on_b - on_a).norm();
+    let reach_cm = a.reach_cm + b.reach_cm;
+    (gap_cm < reach_cm).then(|| on_a + (on_b - on_a) * (a.reach_cm / reach_cm))
+}
+
+/// Signed angle swept, as seen from `eye`, going straight from `from` to `to`.
+fn swept_angle(eye: Point2<f64>, from: Point2<f64>, to: Point2<f64>) -> f64 {
+    let (u, v) = (from - eye, to - eye);
+    (u.x * v.y - u.y * v.x).atan2(u.dot(&v))
+}
+
+/// Is the target enclosed: is there no gap, between hunters' bodies and
+/// walls or obstacles, wide enough for its body to pass?
+///
+/// A hunter blocks only with its body, whether it touches the target or
+/// not, and a body pressed into the target counts as touching it. Two
+/// blockers close a gap when the target's diameter does not fit between
+/// them. The target is enclosed when blockers that close the gaps between
+/// each other form a loop around it. In configuration space (each blocker
+/// grown by the target's radius, all convex) that is a cycle of overlapping
+/// blockers whose winding number about the target's centre is not zero; it
+/// is found exactly with one pass over a spanning forest of the overlap
+/// graph, each blocker carrying the angle accumulated along the forest.
+/// Convex blockers cannot loop by themselves, so one or two hunters never
+/// enclose a target in open space.
+///
+/// Only hunters whose bodies lie within `capture_distance_cm` of the
+/// target's body count, and walls and obstacles within
+/// `capture_distance_cm` plus the target's diameter (the old sweep's reach);
+/// two walls or obstacles join only where they meet that close to the target.
 pub fn is_enclosed(
     target_cm: Point2<f64>,
     target_radius_cm: f64,
@@ -22,64 +124,91 @@ pub fn is_enclosed(
     map: &StaticMap,
     capture_distance_cm: f64,
 ) -> bool {
-    let sweep_cm = capture_distance_cm + 2.0 * target_radius_cm;
-    // Hunters are discs: sweeping the target's disc against one is a ray
-    // against a disc of the summed radius, solved exactly here.
-    let hunters: Vec<(nalgebra::Vector2<f64>, f64)> = hunters_cm
-        .iter()
-        .filter(|(p, r)| (p - target_cm).norm() - r - target_radius_cm <= capture_distance_cm)
-        .map(|(p, r)| (p - target_cm, r + target_radius_cm))
-        .collect();
-    // Walls and obstacles go through parry's shape cast.
-    let target_shape = Ball::new(target_radius_cm as f32);
-    let target_pose = Pose::translation(target_cm.x as f32, target_cm.y as f32);
-    let reach = sweep_cm + target_radius_cm;
-    let statics: Vec<&(Pose, SharedShape)> = map
-        .shapes
-        .iter()
-        .filter(|(pose, shape)| {
-            f64::from(shape.distance_to_point(pose, target_pose.translation, true)) <= reach
-        })
-        .collect();
-    if hunters.is_empty() && statics.is_empty() {
+    let reach_cm = capture_distance_cm + 2.0 * target_radius_cm;
+    let mut blockers: Vec<Blocker<'_>> = Vec::new();
+    for &(centre, radius) in hunters_cm {
+        let distance = (centre - target_cm).norm();
+        if distance - radius - target_radius_cm > capture_distance_cm {
+            continue;
+        }
+        let reach = (radius + target_radius_cm).min(distance - CONTACT_EPSILON_CM);
+        if reach > 0.0 {
+            blockers.push(Blocker {
+                core: Core::Point(centre),
+                reach_cm: reach,
+                anchor_cm: centre,
+            });
+        }
+    }
+    for (pose, shape) in &map.shapes {
+        let nearest = project(pose, shape, target_cm);
+        let distance = (nearest - target_cm).norm();
+        if distance > reach_cm {
+            continue;
+        }
+        let reach = target_radius_cm.min(distance - CONTACT_EPSILON_CM);
+        if reach > 0.0 {
+            blockers.push(Blocker {
+                core: Core::Shape(pose, shape),
+                reach_cm: reach,
+                anchor_cm: nearest,
+            });
+        }
+    }
+    if blockers.len() < 3 {
         return false;
     }
-    let options = ShapeCastOptions {
-        max_time_of_impact: sweep_cm as f32,
-        stop_at_penetration: true,
-        ..ShapeCastOptions::default()
-    };
-    (0..ESCAPE_DIRECTIONS).all(|k| {
-        let angle = std::f64::consts::TAU * k as f64 / ESCAPE_DIRECTIONS as f64;
-        let direction = nalgebra::Vector2::new(angle.cos(), angle.sin());
-        let hunter_blocks = hunters.iter().any(|(offset, radius)| {
-            let distance_sq = offset.norm_squared();
-            if distance_sq <= radius * radius {
-                return true;
+    // Edges of the overlap graph, each with the angle swept going from one
+    // anchor through the common point to the other (inside the two convex
+    // blocked sets, which the target's centre is outside of).
+    let n = blockers.len();
+    let mut edges: Vec<Vec<(usize, f64)>> = vec![Vec::new(); n];
+    for a in 0..n {
+        for b in a + 1..n {
+            let Some(common) = common_point(&blockers[a], &blockers[b], target_cm) else {
+                continue;
+            };
+            let both_static = matches!(
+                (blockers[a].core, blockers[b].core),
+                (Core::Shape(..), Core::Shape(..))
+            );
+            if both_static && (common - target_cm).norm() > reach_cm {
+                continue;
             }
-            let along = offset.dot(&direction);
-            let miss_sq = distance_sq - along * along;
-            along > 0.0
-                && miss_sq <= radius * radius
-                && along - (radius * radius - miss_sq).sqrt() <= sweep_cm
-        });
-        hunter_blocks
-            || statics.iter().any(|(pose, shape)| {
-                let velocity = Vector::new(direction.x as f32, direction.y as f32);
-                matches!(
-                    cast_shapes(
-                        &target_pose,
-                        velocity,
-                        &target_shape,
-                        pose,
-                        Vector::ZERO,
-                        shape.as_ref(),
-                        options
-                    ),
-                    Ok(Some(_))
-                )
-            })
-    })
+            let angle = swept_angle(target_cm, blockers[a].anchor_cm, common)
+                + swept_angle(target_cm, common, blockers[b].anchor_cm);
+            edges[a].push((b, angle));
+            edges[b].push((a, -angle));
+        }
+    }
+    // Walk a spanning forest; a non-forest edge whose angle disagrees with
+    // the accumulated ones by a full turn closes a loop around the target.
+    let mut winding: Vec<Option<f64>> = vec![None; n];
+    let mut queue = std::collections::VecDeque::new();
+    for root in 0..n {
+        if winding[root].is_some() {
+            continue;
+        }
+        winding[root] = Some(0.0);
+        queue.push_back(root);
+        while let Some(u) = queue.pop_front() {
+            let at_u = winding[u].expect("queued blockers have a winding");
+            for &(v, angle) in &edges[u] {
+                match winding[v] {
+                    None => {
+                        winding[v] = Some(at_u + angle);
+                        queue.push_back(v);
+                    }
+                    Some(at_v) => {
+                        if (at_u + angle - at_v).abs() > std::f64::consts::PI {
+                            return true;
+                        }
+                    }
+                }
+            }
+        }
+    }
+    false
 }
 
 /// Keeps the referee's view of each target: enclosed since when, captured when.
@@ -204,89 +333,182 @@ mod tests {
         let c = Point2::new(300.0, 140.0);
         let hunters = ring(c, 20.0, &[0.0, 45.0, 90.0, 135.0, 180.0]);
         assert!(!is_enclosed(c, 5.0, &hunters, &map(), 30.0));
-        let slab = (
-            Pose::translation(300.0, 118.0),
-            SharedShape::cuboid(40.0, 5.0),
-        );
-        let with_obstacle = StaticMap::new(600.0, 280.0, 20.0, vec![slab]);
-        assert!(is_enclosed(c, 5.0, &hunters, &with_obstacle, 30.0));
+        // A slab under the target whose top is 9 cm below the outer hunters'
+        // bodies closes the gap; 12 cm below, the target slips between.
+        let slab = |y: f32| {
+            let slab = (Pose::translation(300.0, y), SharedShape::cuboid(40.0, 5.0));
+            StaticMap::new(600.0, 280.0, 20.0, vec![slab])
+        };
+        assert!(is_enclosed(c, 5.0, &hunters, &slab(121.0), 30.0));
+        assert!(!is_enclosed(c, 5.0, &hunters, &slab(118.0), 30.0));
     }
 
-    /// The predicate with every blocker, hunters included, swept by parry.
-    fn enclosed_by_parry(
+    /// Hunters at `distance_cm` from the target's centre at the given bearings.
+    fn at(c: Point2<f64>, distance_cm: f64, angles_deg: &[f64]) -> Vec<(Point2<f64>, f64)> {
+        ring(c, distance_cm, angles_deg)
+    }
+
+    #[test]
+    fn one_hunter_touching_or_pressing_never_encloses() {
+        let c = Point2::new(300.0, 140.0);
+        // Touching (centres 10 apart), and pressed 2 cm into the target.
+        assert!(!is_enclosed(c, 5.0, &at(c, 10.0, &[0.0]), &map(), 30.0));
+        assert!(!is_enclosed(c, 5.0, &at(c, 8.0, &[0.0]), &map(), 30.0));
+    }
+
+    #[test]
+    fn two_opposite_hunters_touching_or_pressing_never_enclose() {
+        let c = Point2::new(300.0, 140.0);
+        for distance in [10.0, 9.0, 6.0] {
+            for bearing in [0.0, 33.0, 90.0] {
+                let hunters = at(c, distance, &[bearing, bearing + 180.0]);
+                assert!(
+                    !is_enclosed(c, 5.0, &hunters, &map(), 30.0),
+                    "{distance} cm at {bearing} deg"
+                );
+            }
+        }
+        // Two hunters side by side, touching each other and the target.
+        assert!(!is_enclosed(c, 5.0, &at(c, 10.0, &[0.0, 60.0]), &map(), 30.0));
+    }
+
+    #[test]
+    fn three_hunters_pressing_in_close_the_gaps_between_them() {
+        // 120 degrees apart at contact the gaps between bodies are 7.3 cm, less
+        // than the target's 10 cm: it cannot get out.
+        let c = Point2::new(300.0, 140.0);
+        assert!(is_enclosed(c, 5.0, &at(c, 10.0, &[0.0, 120.0, 240.0]), &map(), 30.0));
+        assert!(is_enclosed(c, 5.0, &at(c, 8.0, &[0.0, 120.0, 240.0]), &map(), 30.0));
+        // Four at 90 degrees, 30 cm out: gaps of 32 cm let it through.
+        assert!(!is_enclosed(c, 5.0, &at(c, 30.0, &[0.0, 90.0, 180.0, 270.0]), &map(), 30.0));
+    }
+
+    #[test]
+    fn a_gap_wider_than_the_target_lets_it_out() {
+        let c = Point2::new(300.0, 140.0);
+        // Eight slots at 45 degrees on radius 20: 5.3 cm gaps between bodies.
+        let full: Vec<f64> = (0..8).map(|k| 45.0 * f64::from(k)).collect();
+        assert!(is_enclosed(c, 5.0, &at(c, 20.0, &full), &map(), 30.0));
+        // Seven hunters, six gaps of equal width and one that is just over
+        // the target's diameter between bodies (centres 20.2 apart), then
+        // just under (19.8).
+        let with_gap = |chord_cm: f64| {
+            let gap_deg = 2.0 * (chord_cm / 40.0_f64).asin().to_degrees();
+            let spacing = (360.0 - gap_deg) / 6.0;
+            let angles: Vec<f64> = (0..7).map(|k| f64::from(k) * spacing).collect();
+            at(c, 20.0, &angles)
+        };
+        assert!(!is_enclosed(c, 5.0, &with_gap(20.2), &map(), 30.0));
+        assert!(is_enclosed(c, 5.0, &with_gap(19.8), &map(), 30.0));
+    }
+
+    #[test]
+    fn a_ring_is_closed_by_a_wall_only_where_the_wall_is_near() {
+        // Target 9 cm above the bottom wall: hunters at 0 and 180 deg are 9 cm
+        // from it, so the wall closes the gap under each.
+        let c = Point2::new(300.0, 9.0);
+        let arc = [0.0, 45.0, 90.0, 135.0, 180.0];
+        assert!(is_enclosed(c, 5.0, &at(c, 20.0, &arc), &map(), 30.0));
+        // Lifted 12 cm further from the wall, a 10 cm target slips under.
+        let lifted = Point2::new(300.0, 21.0);
+        assert!(!is_enclosed(lifted, 5.0, &at(lifted, 20.0, &arc), &map(), 30.0));
+        // One hunter touching a target against the wall is not a capture.
+        assert!(!is_enclosed(c, 5.0, &at(c, 10.0, &[90.0]), &map(), 30.0));
+        // Nor two pressing on either side along the wall.
+        assert!(!is_enclosed(Point2::new(300.0, 5.5), 5.0, &at(Point2::new(300.0, 5.5), 9.0, &[0.0, 180.0]), &map(), 30.0));
+    }
+
+    #[test]
+    fn a_corner_is_closed_by_three_hunters_even_pressed_in() {
+        let c = Point2::new(9.0, 9.0);
+        assert!(is_enclosed(c, 5.0, &at(c, 20.0, &[0.0, 45.0, 90.0]), &map(), 30.0));
+        assert!(is_enclosed(c, 5.0, &at(c, 9.0, &[0.0, 45.0, 90.0]), &map(), 30.0));
+        // Without the middle one the diagonal is open.
+        assert!(!is_enclosed(c, 5.0, &at(c, 20.0, &[0.0, 90.0]), &map(), 30.0));
+        // Thick walls meet far from the target: the corner still counts.
+        let thick = StaticMap::new(600.0, 280.0, 200.0, Vec::new());
+        assert!(is_enclosed(c, 5.0, &at(c, 20.0, &[0.0, 45.0, 90.0]), &thick, 30.0));
+    }
+
+    /// Reference: flood-fill the target's free configuration space on a fine
+    /// grid and see whether its centre reaches the edge of a box that holds
+    /// every blocker near it. Independent of the loop-finding above.
+    fn escapes_by_flood_fill(
         target: Point2<f64>,
         r_t: f64,
         hunters: &[(Point2<f64>, f64)],
         map: &StaticMap,
-        d_cap: f64,
+        cell_cm: f64,
+        half_box_cm: f64,
     ) -> bool {
-        let sweep = (d_cap + 2.0 * r_t) as f32;
-        let pose = Pose::translation(target.x as f32, target.y as f32);
-        let mut blockers: Vec<(Pose, SharedShape)> = hunters
-            .iter()
-            .filter(|(p, r)| (p - target).norm() - r - r_t <= d_cap)
-            .map(|(p, r)| {
-                (
-                    Pose::translation(p.x as f32, p.y as f32),
-                    SharedShape::ball(*r as f32),
-                )
-            })
-            .collect();
-        blockers.extend(map.shapes.iter().cloned());
-        let options = ShapeCastOptions {
-            max_time_of_impact: sweep,
-            stop_at_penetration: true,
-            ..ShapeCastOptions::default()
+        let n = (2.0 * half_box_cm / cell_cm) as i64;
+        // The start cell's centre is the target's centre.
+        let half = half_box_cm - 0.5 * cell_cm;
+        let origin = target - nalgebra::Vector2::new(half, half);
+        let point = |i: i64, j: i64| origin + nalgebra::Vector2::new(i as f64 + 0.5, j as f64 + 0.5) * cell_cm;
+        let free = |p: Point2<f64>| {
+            hunters.iter().all(|(h, r)| (p - h).norm() >= r + r_t)
+                && map.clearance_cm(p) >= r_t
         };
-        (0..ESCAPE_DIRECTIONS).all(|k| {
-            let a = std::f64::consts::TAU * k as f64 / ESCAPE_DIRECTIONS as f64;
-            let v = Vector::new(a.cos() as f32, a.sin() as f32);
-            blockers.iter().any(|(p, s)| {
-                matches!(
-                    cast_shapes(
-                        &pose,
-                        v,
-                        &Ball::new(r_t as f32),
-                        p,
-                        Vector::ZERO,
-                        s.as_ref(),
-                        options
-                    ),
-                    Ok(Some(_))
-                )
-            })
-        })
+        let start = ((target - origin) / cell_cm).map(|x| x.floor() as i64);
+        assert!((point(start.x, start.y) - target).norm() < 1e-9);
+        let mut seen = vec![false; (n * n) as usize];
+        let mut stack = vec![(start.x, start.y)];
+        seen[(start.y * n + start.x) as usize] = true;
+        while let Some((i, j)) = stack.pop() {
+            if i == 0 || j == 0 || i == n - 1 || j == n - 1 {
+                return true;
+            }
+            for (di, dj) in [(1, 0), (-1, 0), (0, 1), (0, -1)] {
+                let (a, b) = (i + di, j + dj);
+                let k = (b * n + a) as usize;
+                if !seen[k] && free(point(a, b)) {
+                    seen[k] = true;
+                    stack.push((a, b));
+                }
+            }
+        }
+        false
     }
 
     #[test]
-    fn exact_disc_sweep_agrees_with_parry() {
+    fn agrees_with_a_flood_fill_of_free_space() {
         use rand::{Rng, SeedableRng};
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
         let map = map();
-        let mut enclosed = 0;
-        for _ in 0..400 {
-            let target = Point2::new(rng.random_range(6.0..594.0), rng.random_range(6.0..274.0));
-            let n = rng.random_range(3..11);
+        let (r_t, r_h, cell) = (5.0, 5.0, 0.1);
+        let (mut enclosed, mut compared) = (0, 0);
+        while compared < 150 {
+            // In open space, or against the bottom wall (far from corners).
+            let y = if rng.random_bool(0.5) { 140.0 } else { rng.random_range(5.5..20.0) };
+            let target = Point2::new(300.0, y);
+            let n = rng.random_range(1..10);
             let hunters: Vec<(Point2<f64>, f64)> = (0..n)
                 .map(|k| {
-                    let a =
-                        std::f64::consts::TAU * k as f64 / n as f64 + rng.random_range(-0.3..0.3);
-                    let d = rng.random_range(10.5..32.0);
-                    (target + nalgebra::Vector2::new(a.cos(), a.sin()) * d, 5.0)
+                    let a = std::f64::consts::TAU * k as f64 / n as f64 + rng.random_range(-0.4..0.4);
+                    let d = rng.random_range(10.5..24.0);
+                    (target + nalgebra::Vector2::new(a.cos(), a.sin()) * d, r_h)
                 })
+                .filter(|(p, _)| map.clearance_cm(*p) >= r_h - 1.0)
                 .collect();
-            let fast = is_enclosed(target, 5.0, &hunters, &map, 30.0);
-            assert_eq!(
-                fast,
-                enclosed_by_parry(target, 5.0, &hunters, &map, 30.0),
-                "{target} {hunters:?}"
-            );
+            let reference_hunters = &hunters;
+            // Skip configurations a grid cannot decide: gaps within a few
+            // cells of the target's diameter.
+            let margin = 3.0 * cell;
+            let ambiguous = reference_hunters.iter().enumerate().any(|(i, (a, _))| {
+                reference_hunters[i + 1..].iter().any(|(b, _)| ((a - b).norm() - 2.0 * (r_h + r_t)).abs() < margin)
+                    || (map.clearance_cm(*a) - r_h - 2.0 * r_t).abs() < margin
+            });
+            if ambiguous {
+                continue;
+            }
+            let fast = is_enclosed(target, r_t, &hunters, &map, 30.0);
+            let reference = !escapes_by_flood_fill(target, r_t, reference_hunters, &map, cell, 60.0);
+            assert_eq!(fast, reference, "{target} {hunters:?}");
+            compared += 1;
             enclosed += usize::from(fast);
         }
-        assert!(
-            enclosed > 20 && enclosed < 380,
-            "both cases exercised: {enclosed}"
-        );
+        assert!(enclosed > 15 && enclosed < 135, "both cases exercised: {enclosed}");
     }
 
     #[test]

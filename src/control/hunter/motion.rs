@@ -6,7 +6,7 @@ use crate::control::controller::{Controller, DecisionContext, MapKnowledge};
 use crate::control::formation::Formation;
 use crate::control::formation_control::formation_goal;
 use crate::control::prediction::{interception_point, target_approaches};
-use crate::control::tracking::{follow_velocity, pursuit_velocity};
+use crate::control::tracking::{follow_velocity, pursuit_velocity, wrap_angle};
 use crate::control::twist::Command;
 use crate::sensing::Observation;
 
@@ -18,6 +18,7 @@ impl<F: Formation> Hunter<F> {
         table: &[(f64, Option<usize>)],
         me: usize,
         center: Point2<f64>,
+        radius_cm: f64,
         observation: &Observation,
     ) -> Option<(f64, Option<(f64, f64)>)> {
         let k = table.iter().position(|e| e.1 == Some(me))?;
@@ -35,10 +36,15 @@ impl<F: Formation> Hunter<F> {
             })
             .min_by(|x, y| x.0.total_cmp(&y.0))
             .map(|(preset, slot_angle, holder)| {
+                // f2 spaces a hunter from its neighbour once the neighbour
+                // is on the circle; one still on its way (or passing in the
+                // outer lane) counts as at its slot, or the two would wait
+                // for each other.
                 let theta_next = observation
                     .hunters
                     .iter()
                     .find(|h| h.index == holder)
+                    .filter(|h| ((h.position_cm - center).norm() - radius_cm).abs() < radius_cm * 0.25)
                     .map(|h| {
                         let d = h.position_cm - center;
                         d.y.atan2(d.x)
@@ -63,6 +69,39 @@ impl<F: Formation> Hunter<F> {
             }
         }
         Command::Drive(follow_velocity(&observation.pose_in_world, wanted, map))
+    }
+
+    /// The circle a hunter orbits on towards its slot: the formation circle,
+    /// or an outer lane while another hunter on the circle stands between it
+    /// and its slot (or on the slot), so hunters pass each other instead of
+    /// jamming nose to tail on the ring.
+    fn lane_radius(
+        observation: &Observation,
+        center: Point2<f64>,
+        radius_cm: f64,
+        slot_angle_rad: f64,
+        map: &MapKnowledge,
+    ) -> f64 {
+        let offset = observation.position_cm() - center;
+        let theta = offset.y.atan2(offset.x);
+        let to_slot = wrap_angle(slot_angle_rad - theta);
+        let body_cm = 2.0 * map.robot_radius_cm;
+        // Angle one body width subtends on the circle.
+        let body_rad = body_cm / radius_cm.max(body_cm);
+        if to_slot.abs() < 0.5 * body_rad {
+            return radius_cm;
+        }
+        let blocked = observation.hunters.iter().any(|other| {
+            let relative = other.position_cm - center;
+            let on_circle = (relative.norm() - radius_cm).abs() < body_cm + 1.0;
+            let ahead = wrap_angle(relative.y.atan2(relative.x) - theta);
+            on_circle && ahead * to_slot > 0.0 && ahead.abs() < to_slot.abs() + body_rad
+        });
+        if blocked {
+            radius_cm + 1.5 * body_cm
+        } else {
+            radius_cm
+        }
     }
 
     pub(super) fn motion(
@@ -100,10 +139,13 @@ impl<F: Formation> Hunter<F> {
             Role::Patrolling => return self.patrol.decide(observation, context),
         };
         let distance = (position - estimate).norm();
-        let slot = Self::my_slot(&table, me, center, observation);
+        let slot = Self::my_slot(&table, me, center, radius, observation);
         let wanted = match slot {
             Some((angle, neighbour)) if distance <= 3.0 * radius => {
-                let goal = formation_goal(position, center, radius, angle, neighbour);
+                let lane = Self::lane_radius(observation, center, radius, angle, context.map);
+                // Passing in the lane, spacing from the neighbour waits.
+                let neighbour = neighbour.filter(|_| lane == radius);
+                let goal = formation_goal(position, center, lane, angle, neighbour);
                 pursuit_velocity(
                     &observation.pose_in_world,
                     goal,
