@@ -96,6 +96,38 @@ fn exhausted_robot_stops_driving_and_is_reported() {
     let summary = sim.summary(0.0);
     assert!(summary.robots[0].energy_exhausted_at_s.is_some());
     // Coasting with rolling resistance: the robot comes to rest and draws nothing more.
+    // The step that crossed the budget is the last one charged (this budget
+    // is tiny: one step at speed is about 2% of it).
     let used = sim.energy_used(0);
-    assert!((1.0..1.01).contains(&used), "used {used}");
+    assert!((1.0..1.03).contains(&used), "used {used}");
+    sim.run_for(10.0);
+    assert_eq!(sim.energy_used(0), used, "nothing drawn after exhaustion");
+}
+
+#[test]
+fn rolling_resistance_on_a_circle_is_charged_per_wheel_once() {
+    // 20 cm/s on a 40 cm circle (omega = 1 rad/s): the wheels, 8 cm apart,
+    // roll at 16 and 24 cm/s, both forwards. At steady speed the motors make
+    // up exactly each wheel's rolling resistance, c * m * g / 2 per wheel,
+    // over its own distance: c * m * g * v per second in all. (Charging
+    // forward motion and spin separately on top of each other added
+    // c * m * g * omega * b / 2, 20% more here.)
+    let (rolling, mass, efficiency) = (0.05, 0.5, 0.8);
+    let toml = scripted_world(
+        "[[500.0, 500.0, 0.0]]",
+        "[{ duration_s = 100.0, v_cm_s = 20.0, omega_rad_s = 1.0 }]",
+        &format!(
+            "[hunters.model]\nmass_kg = {mass}\nrolling_resistance = {rolling}\ndrive_efficiency = {efficiency}\n[energy]\nbudget = 1.0e6"
+        ),
+    );
+    let mut sim = simulation(&toml);
+    sim.run_for(3.0);
+    let before = joules(&sim);
+    sim.run_for(10.0);
+    let used = joules(&sim) - before;
+    let expected = rolling * mass * 9.81 * 0.20 * 10.0 / efficiency;
+    assert!(
+        (used - expected).abs() / expected < 0.05,
+        "used {used} J over 10 s, per-wheel rolling resistance predicts {expected} J"
+    );
 }

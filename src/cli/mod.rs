@@ -437,9 +437,10 @@ fn default_log_path(world: &Path, algorithm: Algorithm, seed: u64) -> PathBuf {
 
 fn run_world(args: RunArgs) -> anyhow::Result<ExitCode> {
     if let Some(duration) = args.duration
-        && !(duration.is_finite() && duration > 0.0) {
-            anyhow::bail!("--duration: must be a positive number of seconds, got {duration}");
-        }
+        && !(duration.is_finite() && duration > 0.0)
+    {
+        anyhow::bail!("--duration: must be a positive number of seconds, got {duration}");
+    }
     let mut spec = WorldSpec::load(&args.world)?;
     if let Some(duration) = args.duration {
         // --duration is this run's time limit, replacing timing.max_time_s.

@@ -24,6 +24,7 @@ impl Formation for AdaptiveFormation {
     fn slots(
         &mut self,
         center_cm: Point2<f64>,
+        _leader_cm: Point2<f64>,
         _team_size: usize,
         layout: &FormationLayout,
         map: &StaticMap,
@@ -75,10 +76,22 @@ mod tests {
         let map = StaticMap::new(600.0, 280.0, 20.0, Vec::new());
         let mut formation = AdaptiveFormation;
         assert_eq!(
-            real(&formation.slots(Point2::new(300.0, 140.0), 8, &layout(), &map)),
+            real(&formation.slots(
+                Point2::new(300.0, 140.0),
+                Point2::origin(),
+                8,
+                &layout(),
+                &map
+            )),
             8
         );
-        let border = formation.slots(Point2::new(300.0, 10.0), 8, &layout(), &map);
+        let border = formation.slots(
+            Point2::new(300.0, 10.0),
+            Point2::origin(),
+            8,
+            &layout(),
+            &map,
+        );
         assert_eq!(real(&border), 5);
         // The virtual ones face the wall (below the target).
         assert!(
@@ -88,7 +101,13 @@ mod tests {
                 .all(|s| s.position_cm.y < 10.0)
         );
         assert_eq!(
-            real(&formation.slots(Point2::new(10.0, 10.0), 8, &layout(), &map)),
+            real(&formation.slots(
+                Point2::new(10.0, 10.0),
+                Point2::origin(),
+                8,
+                &layout(),
+                &map
+            )),
             3
         );
         assert_eq!(
@@ -101,7 +120,13 @@ mod tests {
     fn obstacles_make_slots_virtual() {
         let rock = (Pose::translation(325.0, 140.0), SharedShape::ball(8.0));
         let map = StaticMap::new(600.0, 280.0, 20.0, vec![rock]);
-        let slots = AdaptiveFormation.slots(Point2::new(300.0, 140.0), 8, &layout(), &map);
+        let slots = AdaptiveFormation.slots(
+            Point2::new(300.0, 140.0),
+            Point2::origin(),
+            8,
+            &layout(),
+            &map,
+        );
         assert!(slots[0].is_virtual, "slot towards the rock");
         assert_eq!(real(&slots), 7);
     }

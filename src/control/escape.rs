@@ -73,16 +73,17 @@ impl Controller for Escape {
         let radius = context.map.robot_radius_cm;
         if observation.hunters.is_empty() {
             if self.alliance
-                && let Some(ally) = observation.targets.first() {
-                    let to_ally = ally.position_cm - me;
-                    if to_ally.norm() > 6.0 * radius {
-                        return Command::Drive(follow_velocity(
-                            &observation.pose_in_world,
-                            to_ally.normalize() * self.wander.speed_cm_s,
-                            context.map,
-                        ));
-                    }
+                && let Some(ally) = observation.targets.first()
+            {
+                let to_ally = ally.position_cm - me;
+                if to_ally.norm() > 6.0 * radius {
+                    return Command::Drive(follow_velocity(
+                        &observation.pose_in_world,
+                        to_ally.normalize() * self.wander.speed_cm_s,
+                        context.map,
+                    ));
                 }
+            }
             return self.wander.decide(observation, context);
         }
         let mut flee = Vector2::zeros();
@@ -113,12 +114,13 @@ impl Controller for Escape {
         };
         let mut direction = flee + gap_direction * gap_weight + walls;
         if self.alliance
-            && let Some(ally) = observation.targets.first() {
-                let to_ally = ally.position_cm - me;
-                if to_ally.norm() > 4.0 * radius {
-                    direction += to_ally.normalize() * 0.5;
-                }
+            && let Some(ally) = observation.targets.first()
+        {
+            let to_ally = ally.position_cm - me;
+            if to_ally.norm() > 4.0 * radius {
+                direction += to_ally.normalize() * 0.5;
             }
+        }
         if direction.norm() < 1e-9 {
             direction = gap_direction;
         }

@@ -47,10 +47,12 @@ impl FormationLayout {
 pub trait Formation: Send {
     fn name(&self) -> &'static str;
 
-    /// The slots around `center_cm` for a team of `team_size` hunters.
+    /// The slots around `center_cm` for a team of `team_size` hunters led
+    /// by the hunter at `leader_cm`.
     fn slots(
         &mut self,
         center_cm: Point2<f64>,
+        leader_cm: Point2<f64>,
         team_size: usize,
         layout: &FormationLayout,
         map: &StaticMap,
@@ -58,6 +60,9 @@ pub trait Formation: Send {
 
     /// How many hunters (leader included) the leader recruits.
     fn team_needed(&self, location: Location, slots: &[Slot], layout: &FormationLayout) -> usize;
+
+    /// Forget the last hunt's layout: called when a hunter takes the lead.
+    fn reset(&mut self) {}
 
     /// Whether holders may move to other slots as the target moves (adaptive)
     /// or keep the slot they were first given (rigid).

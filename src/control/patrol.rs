@@ -72,17 +72,18 @@ impl Patrol {
             }
         }
         if let Some((wall_point, distance)) = observation.nearest_surface()
-            && distance < WALL_MARGIN_RADII * context.map.robot_radius_cm {
-                let away = position - wall_point;
-                let away_heading = away.y.atan2(away.x);
-                if wrap_angle(away_heading - heading).abs() > std::f64::consts::FRAC_PI_2 * 0.9 {
-                    // Reflect off the wall: keep the tangential part, flip the normal part.
-                    let incoming = nalgebra::Vector2::new(heading.cos(), heading.sin());
-                    let normal = away / away.norm().max(1e-9);
-                    let reflected = incoming - normal * 2.0 * incoming.dot(&normal);
-                    heading = reflected.y.atan2(reflected.x);
-                }
+            && distance < WALL_MARGIN_RADII * context.map.robot_radius_cm
+        {
+            let away = position - wall_point;
+            let away_heading = away.y.atan2(away.x);
+            if wrap_angle(away_heading - heading).abs() > std::f64::consts::FRAC_PI_2 * 0.9 {
+                // Reflect off the wall: keep the tangential part, flip the normal part.
+                let incoming = nalgebra::Vector2::new(heading.cos(), heading.sin());
+                let normal = away / away.norm().max(1e-9);
+                let reflected = incoming - normal * 2.0 * incoming.dot(&normal);
+                heading = reflected.y.atan2(reflected.x);
             }
+        }
         self.heading_rad = Some(heading);
         heading
     }

@@ -76,9 +76,12 @@ pub fn with_setting(spec: &WorldSpec, settings: &[(String, String)]) -> Result<W
         // Integers go where the world has floats (`targets.max_speed_cm_s=15`).
         if let (toml::Value::Integer(i), Some(toml::Value::Float(_)) | None) =
             (&parsed, table.get(parts[parts.len() - 1]))
-            && !key.ends_with("count") && !key.ends_with("seed") && !key.contains("min_hunters") {
-                parsed = toml::Value::Float(*i as f64);
-            }
+            && !key.ends_with("count")
+            && !key.ends_with("seed")
+            && !key.contains("min_hunters")
+        {
+            parsed = toml::Value::Float(*i as f64);
+        }
         table.insert(parts[parts.len() - 1].to_owned(), parsed);
     }
     let text = toml::to_string(&document).expect("a TOML table serialises");

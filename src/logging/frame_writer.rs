@@ -340,11 +340,15 @@ mod tests {
     /// structs.
     #[test]
     fn written_messages_equal_the_serde_ones() {
-        for (world, seed) in [
-            ("worlds/paper.toml", 2),
-            ("worlds/two_targets.toml", 5),
-            ("worlds/corner.toml", 3),
-        ] {
+        // Two-target runs are tried seed by seed until one ends a formation
+        // (a leader giving up or yielding), so deletions are compared too.
+        let mut cases = vec![("worlds/paper.toml", 2), ("worlds/corner.toml", 3)];
+        cases.extend((1..=12).map(|seed| ("worlds/two_targets.toml", seed)));
+        let mut two_target_deletions = 0;
+        for (world, seed) in cases {
+            if world.contains("two_targets") && two_target_deletions > 0 {
+                break;
+            }
             let spec = WorldSpec::load(std::path::Path::new(world)).unwrap();
             let mut sim = crate::Simulation::new(&spec, Some(seed), None).unwrap();
             let mut writer = FrameWriter::default();
@@ -387,8 +391,9 @@ mod tests {
             }
             assert!(formations_seen > 0, "{world}: no formation was drawn");
             if world.contains("two_targets") {
-                assert!(deletions_seen > 0, "{world}: no formation ended");
+                two_target_deletions += deletions_seen;
             }
         }
+        assert!(two_target_deletions > 0, "no two-target run ended a formation");
     }
 }

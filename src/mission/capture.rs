@@ -369,7 +369,13 @@ mod tests {
             }
         }
         // Two hunters side by side, touching each other and the target.
-        assert!(!is_enclosed(c, 5.0, &at(c, 10.0, &[0.0, 60.0]), &map(), 30.0));
+        assert!(!is_enclosed(
+            c,
+            5.0,
+            &at(c, 10.0, &[0.0, 60.0]),
+            &map(),
+            30.0
+        ));
     }
 
     #[test]
@@ -377,10 +383,28 @@ mod tests {
         // 120 degrees apart at contact the gaps between bodies are 7.3 cm, less
         // than the target's 10 cm: it cannot get out.
         let c = Point2::new(300.0, 140.0);
-        assert!(is_enclosed(c, 5.0, &at(c, 10.0, &[0.0, 120.0, 240.0]), &map(), 30.0));
-        assert!(is_enclosed(c, 5.0, &at(c, 8.0, &[0.0, 120.0, 240.0]), &map(), 30.0));
+        assert!(is_enclosed(
+            c,
+            5.0,
+            &at(c, 10.0, &[0.0, 120.0, 240.0]),
+            &map(),
+            30.0
+        ));
+        assert!(is_enclosed(
+            c,
+            5.0,
+            &at(c, 8.0, &[0.0, 120.0, 240.0]),
+            &map(),
+            30.0
+        ));
         // Four at 90 degrees, 30 cm out: gaps of 32 cm let it through.
-        assert!(!is_enclosed(c, 5.0, &at(c, 30.0, &[0.0, 90.0, 180.0, 270.0]), &map(), 30.0));
+        assert!(!is_enclosed(
+            c,
+            5.0,
+            &at(c, 30.0, &[0.0, 90.0, 180.0, 270.0]),
+            &map(),
+            30.0
+        ));
     }
 
     #[test]
@@ -411,23 +435,59 @@ mod tests {
         assert!(is_enclosed(c, 5.0, &at(c, 20.0, &arc), &map(), 30.0));
         // Lifted 12 cm further from the wall, a 10 cm target slips under.
         let lifted = Point2::new(300.0, 21.0);
-        assert!(!is_enclosed(lifted, 5.0, &at(lifted, 20.0, &arc), &map(), 30.0));
+        assert!(!is_enclosed(
+            lifted,
+            5.0,
+            &at(lifted, 20.0, &arc),
+            &map(),
+            30.0
+        ));
         // One hunter touching a target against the wall is not a capture.
         assert!(!is_enclosed(c, 5.0, &at(c, 10.0, &[90.0]), &map(), 30.0));
         // Nor two pressing on either side along the wall.
-        assert!(!is_enclosed(Point2::new(300.0, 5.5), 5.0, &at(Point2::new(300.0, 5.5), 9.0, &[0.0, 180.0]), &map(), 30.0));
+        assert!(!is_enclosed(
+            Point2::new(300.0, 5.5),
+            5.0,
+            &at(Point2::new(300.0, 5.5), 9.0, &[0.0, 180.0]),
+            &map(),
+            30.0
+        ));
     }
 
     #[test]
     fn a_corner_is_closed_by_three_hunters_even_pressed_in() {
         let c = Point2::new(9.0, 9.0);
-        assert!(is_enclosed(c, 5.0, &at(c, 20.0, &[0.0, 45.0, 90.0]), &map(), 30.0));
-        assert!(is_enclosed(c, 5.0, &at(c, 9.0, &[0.0, 45.0, 90.0]), &map(), 30.0));
+        assert!(is_enclosed(
+            c,
+            5.0,
+            &at(c, 20.0, &[0.0, 45.0, 90.0]),
+            &map(),
+            30.0
+        ));
+        assert!(is_enclosed(
+            c,
+            5.0,
+            &at(c, 9.0, &[0.0, 45.0, 90.0]),
+            &map(),
+            30.0
+        ));
         // Without the middle one the diagonal is open.
-        assert!(!is_enclosed(c, 5.0, &at(c, 20.0, &[0.0, 90.0]), &map(), 30.0));
+        assert!(!is_enclosed(
+            c,
+            5.0,
+            &at(c, 20.0, &[0.0, 90.0]),
+            &map(),
+            30.0
+        ));
         // Thick walls meet far from the target: the corner still counts.
         let thick = StaticMap::new(600.0, 280.0, 200.0, Vec::new());
-        assert!(is_enclosed(c, 5.0, &at(c, 20.0, &[0.0, 45.0, 90.0]), &thick, 30.0));
+        assert!(is_enclosed(
+            c,
+            5.0,
+            &at(c, 20.0, &[0.0, 45.0, 90.0]),
+            &thick,
+            30.0
+        ));
     }
 
     /// Reference: flood-fill the target's free configuration space on a fine
@@ -445,10 +505,11 @@ mod tests {
         // The start cell's centre is the target's centre.
         let half = half_box_cm - 0.5 * cell_cm;
         let origin = target - nalgebra::Vector2::new(half, half);
-        let point = |i: i64, j: i64| origin + nalgebra::Vector2::new(i as f64 + 0.5, j as f64 + 0.5) * cell_cm;
+        let point = |i: i64, j: i64| {
+            origin + nalgebra::Vector2::new(i as f64 + 0.5, j as f64 + 0.5) * cell_cm
+        };
         let free = |p: Point2<f64>| {
-            hunters.iter().all(|(h, r)| (p - h).norm() >= r + r_t)
-                && map.clearance_cm(p) >= r_t
+            hunters.iter().all(|(h, r)| (p - h).norm() >= r + r_t) && map.clearance_cm(p) >= r_t
         };
         let start = ((target - origin) / cell_cm).map(|x| x.floor() as i64);
         assert!((point(start.x, start.y) - target).norm() < 1e-9);
@@ -480,12 +541,17 @@ mod tests {
         let (mut enclosed, mut compared) = (0, 0);
         while compared < 150 {
             // In open space, or against the bottom wall (far from corners).
-            let y = if rng.random_bool(0.5) { 140.0 } else { rng.random_range(5.5..20.0) };
+            let y = if rng.random_bool(0.5) {
+                140.0
+            } else {
+                rng.random_range(5.5..20.0)
+            };
             let target = Point2::new(300.0, y);
             let n = rng.random_range(1..10);
             let hunters: Vec<(Point2<f64>, f64)> = (0..n)
                 .map(|k| {
-                    let a = std::f64::consts::TAU * k as f64 / n as f64 + rng.random_range(-0.4..0.4);
+                    let a =
+                        std::f64::consts::TAU * k as f64 / n as f64 + rng.random_range(-0.4..0.4);
                     let d = rng.random_range(10.5..24.0);
                     (target + nalgebra::Vector2::new(a.cos(), a.sin()) * d, r_h)
                 })
@@ -496,19 +562,25 @@ mod tests {
             // cells of the target's diameter.
             let margin = 3.0 * cell;
             let ambiguous = reference_hunters.iter().enumerate().any(|(i, (a, _))| {
-                reference_hunters[i + 1..].iter().any(|(b, _)| ((a - b).norm() - 2.0 * (r_h + r_t)).abs() < margin)
+                reference_hunters[i + 1..]
+                    .iter()
+                    .any(|(b, _)| ((a - b).norm() - 2.0 * (r_h + r_t)).abs() < margin)
                     || (map.clearance_cm(*a) - r_h - 2.0 * r_t).abs() < margin
             });
             if ambiguous {
                 continue;
             }
             let fast = is_enclosed(target, r_t, &hunters, &map, 30.0);
-            let reference = !escapes_by_flood_fill(target, r_t, reference_hunters, &map, cell, 60.0);
+            let reference =
+                !escapes_by_flood_fill(target, r_t, reference_hunters, &map, cell, 60.0);
             assert_eq!(fast, reference, "{target} {hunters:?}");
             compared += 1;
             enclosed += usize::from(fast);
         }
-        assert!(enclosed > 15 && enclosed < 135, "both cases exercised: {enclosed}");
+        assert!(
+            enclosed > 15 && enclosed < 135,
+            "both cases exercised: {enclosed}"
+        );
     }
 
     #[test]

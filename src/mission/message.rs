@@ -11,6 +11,9 @@ pub struct Message {
     pub to: Option<usize>,
     pub sent_s: f64,
     pub body: MessageBody,
+    /// Where the sender was when the message went on the air: stamped by
+    /// the radio (senders leave it at the origin).
+    pub sender_position_cm: Point2<f64>,
 }
 
 /// Targets are named by the lowest robot index in their group.

@@ -45,7 +45,8 @@ impl Radio {
     ) {
         for sender in 0..mailboxes.len() {
             let outgoing = std::mem::take(&mut mailboxes[sender].outbox);
-            for message in outgoing {
+            for mut message in outgoing {
+                message.sender_position_cm = positions_cm[sender];
                 let recipients: Vec<usize> = match message.to {
                     Some(to) => vec![to],
                     None => (0..positions_cm.len())
@@ -97,6 +98,7 @@ mod tests {
 
     fn sighting(from: usize) -> Message {
         Message {
+            sender_position_cm: Point2::origin(),
             from,
             to: None,
             sent_s: 0.0,

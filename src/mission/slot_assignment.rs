@@ -47,7 +47,9 @@ pub fn assign_slots(
         });
     if let Some(table) = previous_table {
         let filled = table.iter().flatten().count();
-        if filled == best.iter().flatten().count() {
+        if filled == best.iter().flatten().count()
+            && keeps_circular_order(&table, &slot_angles, &hunter_angles)
+        {
             let cost: f64 = table
                 .iter()
                 .enumerate()
@@ -59,6 +61,27 @@ pub fn assign_slots(
         }
     }
     best.iter().map(|k| k.map(|k| hunters[k].0)).collect()
+}
+
+/// True when the holders in `table` (per slot, an index into
+/// `hunter_angles`) stand in the same circular order as their slots: walking
+/// the held slots counter-clockwise meets the hunters counter-clockwise, so
+/// none has to pass another to reach its slot.
+fn keeps_circular_order(
+    table: &[Option<usize>],
+    slot_angles: &[f64],
+    hunter_angles: &[f64],
+) -> bool {
+    let mut held: Vec<(f64, f64)> = table
+        .iter()
+        .enumerate()
+        .filter_map(|(s, k)| k.map(|k| (slot_angles[s], hunter_angles[k])))
+        .collect();
+    held.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let descents = (0..held.len())
+        .filter(|&i| held[(i + 1) % held.len()].1 < held[i].1)
+        .count();
+    descents <= 1
 }
 
 /// Largest team or slot count matched exactly (order-preserving search).

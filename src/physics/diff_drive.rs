@@ -36,6 +36,14 @@ impl DriveLimits {
         }
     }
 
+    /// Largest traction force of one wheel, internal units: the motor's
+    /// force limit, or tyre-ground friction (the grip coefficient times the
+    /// wheel's half of the weight), whichever is lower.
+    pub fn traction_limit(&self) -> f32 {
+        self.max_force
+            .min(self.lateral_grip * 0.5 * self.mass_kg * GRAVITY_CM_S2)
+    }
+
     /// Yaw inertia of a uniform disc, kg*cm^2.
     pub fn inertia(&self) -> f32 {
         0.5 * self.mass_kg * self.radius_cm * self.radius_cm
@@ -74,7 +82,20 @@ pub struct DiffDrive {
     /// Current wheel speed setpoints (left, right), cm/s.
     pub wheel_speed_cm_s: [f32; 2],
     pub last_step: DriveStep,
+    /// The speed servo's integral term per wheel (internal force units).
+    pub integral_force: [f32; 2],
 }
+
+/// Gauss-Seidel sweeps over the two wheels' rolling resistance.
+const ROLLING_ITERATIONS: usize = 4;
+
+/// Integral gain of the wheel-speed servo, 1/s^2 (per kg on the wheel): a
+/// stalled wheel 30 cm/s below its setpoint winds up to a 1 N limit in
+/// about 0.2 s on a 0.3 kg robot.
+const DRIVE_INTEGRAL_GAIN_PER_S2: f32 = 100.0;
+
+/// Wheel-speed shortfall the servo's integral ignores, cm/s.
+const SERVO_DEAD_BAND_CM_S: f32 = 0.1;
 
 /// Heading unit vector and its left normal for a body.
 fn body_axes(body: &RigidBody) -> (Vector, Vector) {
@@ -96,11 +117,13 @@ impl DiffDrive {
         Self {
             limits,
             wheel_speed_cm_s: [0.0; 2],
+            integral_force: [0.0; 2],
             last_step: DriveStep::default(),
         }
     }
 
-    /// Apply one step of ground contact and traction to `body` as impulses.
+    /// Apply one step of rolling resistance and traction to `body` as a force
+    /// and a torque held over the step.
     ///
     /// `command` is `None` when the motors are off: the wheels roll freely and
     /// only rolling resistance and lateral grip act. Otherwise the wheel
@@ -117,17 +140,30 @@ impl DiffDrive {
         let mass = limits.mass_kg;
         let inertia = limits.inertia();
         let half_base = 0.5 * limits.wheel_base_cm;
-        let (heading, left_normal) = body_axes(body);
+        let (heading, _) = body_axes(body);
         let velocity = body.linvel();
         let angular = body.angvel();
         let forward = velocity.dot(heading);
-        let sideways = velocity.dot(left_normal);
 
-        // Rolling resistance: opposes forward motion and spin, never reverses it.
-        let rolling_impulse = limits.rolling_resistance * mass * GRAVITY_CM_S2 * dt_s;
-        let forward_rolling = -forward.signum() * rolling_impulse.min(mass * forward.abs());
-        let spin_rolling =
-            -angular.signum() * (rolling_impulse * half_base).min(inertia * angular.abs());
+        // Rolling resistance acts at each wheel against that wheel's own
+        // ground speed, c * m * g / 2 per wheel, and never reverses it (a
+        // projected Gauss-Seidel solve of the two coupled wheels, as for
+        // friction). On a circle both wheels roll forwards and no spin
+        // resistance is charged on top of the forward one.
+        let wheel_load = 0.5 * mass * GRAVITY_CM_S2;
+        let rolling_cap = limits.rolling_resistance * wheel_load * dt_s;
+        let own = 1.0 / mass + half_base * half_base / inertia;
+        let cross = 1.0 / mass - half_base * half_base / inertia;
+        let speeds = [forward - angular * half_base, forward + angular * half_base];
+        let mut rolling = [0.0_f32; 2];
+        for _ in 0..ROLLING_ITERATIONS {
+            for i in 0..2 {
+                let now = speeds[i] + own * rolling[i] + cross * rolling[1 - i];
+                rolling[i] = (rolling[i] - now / own).clamp(-rolling_cap, rolling_cap);
+            }
+        }
+        let forward_rolling = rolling[0] + rolling[1];
+        let spin_rolling = (rolling[1] - rolling[0]) * half_base;
         let forward_after_rolling = forward + forward_rolling / mass;
         let angular_after_rolling = angular + spin_rolling / inertia;
         let ground_speed_before_cm_s = [
@@ -139,10 +175,17 @@ impl DiffDrive {
             None => {
                 // Free-rolling wheels follow the body.
                 self.wheel_speed_cm_s = ground_speed_before_cm_s;
+                self.integral_force = [0.0; 2];
                 [0.0, 0.0]
             }
             Some(twist) => {
                 let wanted = limits.wheel_speeds_for(twist);
+                // What the wheels fell short of last step's setpoints.
+                // (Below a small dead band a free robot's rounding is not a load.)
+                let shortfall = [0, 1].map(|i| {
+                    let short = self.wheel_speed_cm_s[i] - speeds[i];
+                    short - short.clamp(-SERVO_DEAD_BAND_CM_S, SERVO_DEAD_BAND_CM_S)
+                });
                 let max_change = limits.max_wheel_accel_cm_s2 * dt_s;
                 for (setpoint, wanted) in self.wheel_speed_cm_s.iter_mut().zip(wanted) {
                     *setpoint += (wanted - *setpoint).clamp(-max_change, max_change);
@@ -153,24 +196,40 @@ impl DiffDrive {
                 let force_sum = mass * (forward_set - forward_after_rolling) / dt_s;
                 let torque = inertia * (angular_set - angular_after_rolling) / dt_s;
                 let force_difference = torque / half_base;
-                let max_force = limits.max_force;
-                [
-                    (0.5 * (force_sum - force_difference)).clamp(-max_force, max_force),
-                    (0.5 * (force_sum + force_difference)).clamp(-max_force, max_force),
-                ]
+                let max_force = limits.traction_limit();
+                let proportional = [
+                    0.5 * (force_sum - force_difference),
+                    0.5 * (force_sum + force_difference),
+                ];
+                // The speed servo: the proportional part meets the setpoint
+                // in one step when the robot is free; the integral part winds
+                // up on what a steady load (a push, a wall) kept it from, so a loaded wheel
+                // ends at its force limit or its setpoint whatever the step.
+                let mut force = [0.0; 2];
+                for i in 0..2 {
+                    self.integral_force[i] = (self.integral_force[i]
+                        + DRIVE_INTEGRAL_GAIN_PER_S2 * 0.5 * mass * shortfall[i] * dt_s)
+                        .clamp(-max_force, max_force);
+                    force[i] =
+                        (proportional[i] + self.integral_force[i]).clamp(-max_force, max_force);
+                }
+                force
             }
         };
 
-        // Lateral grip: the tyres resist sideways slip up to Coulomb friction.
-        let grip_limit = limits.lateral_grip * mass * GRAVITY_CM_S2 * dt_s;
-        let lateral_impulse = (-mass * sideways).clamp(-grip_limit, grip_limit);
-
+        // Sideways grip is not applied here: it is a joint motor solved
+        // together with the contacts (see `PhysicsScene::build`).
         let traction_impulse = (force[0] + force[1]) * dt_s;
-        let impulse =
-            heading * (forward_rolling + traction_impulse) + left_normal * lateral_impulse;
+        let impulse = heading * (forward_rolling + traction_impulse);
         let torque_impulse = spin_rolling + (force[1] - force[0]) * half_base * dt_s;
-        body.apply_impulse(impulse, true);
-        body.apply_torque_impulse(torque_impulse, true);
+        // Applied as a force and torque held over the step, so rapier spreads
+        // them over its substeps like the contact and grip forces they meet.
+        // (One impulse at the start of the step kicked a pushing robot ahead
+        // of the contact solve, and the pair crept forward every step.)
+        body.reset_forces(false);
+        body.reset_torques(false);
+        body.add_force(impulse / dt_s, true);
+        body.add_torque(torque_impulse / dt_s, true);
         self.last_step = DriveStep {
             force,
             ground_speed_before_cm_s,

@@ -5,6 +5,7 @@ use std::sync::Mutex;
 use rapier2d::prelude::*;
 
 use crate::physics::diff_drive::{DiffDrive, DriveLimits};
+use crate::physics::units::GRAVITY_CM_S2;
 use crate::world::{RobotModelFile, SpawnPlan, SpawnPose, WorldSpec, obstacle_shape};
 
 /// What a robot is in the hunt.
@@ -55,8 +56,15 @@ pub struct RobotBody {
     pub kind: RobotKind,
     pub body: RigidBodyHandle,
     pub collider: ColliderHandle,
+    /// The tyres' sideways grip on the floor (see [`PhysicsScene::build`]).
+    pub grip: ImpulseJointHandle,
     pub drive: DiffDrive,
 }
+
+/// Damping of the grip motor, internal units (kg/s): high enough that the
+/// motor is a hard velocity constraint (its softness, 1/(dt * damping), is
+/// about 1e-4 of a robot's inverse mass at dt 1/60) until its force bound.
+const GRIP_DAMPING: f32 = 1.0e6;
 
 /// Contact starts counted during one physics step.
 #[derive(Debug, Default, Clone, Copy, PartialEq, Eq)]
@@ -110,11 +118,23 @@ impl EventHandler for ContactCounter {
 pub struct PhysicsScene {
     pub world: PhysicsWorld,
     pub robots: Vec<RobotBody>,
+    /// The floor: a fixed body the tyres grip.
+    floor: RigidBodyHandle,
     counter: ContactCounter,
 }
 
 impl PhysicsScene {
     /// Build walls, obstacles and robots at their spawn poses.
+    ///
+    /// Sideways tyre grip is a joint motor between each robot and the
+    /// floor, on the robot's lateral axis, driving the sideways speed to
+    /// zero with a force of at most `lateral_grip * m * g` (Coulomb
+    /// friction). It is solved in the same velocity solver as the contacts,
+    /// so a push from another robot or a wall meets the grip inside the
+    /// step: below the limit nothing slides whatever the step, above it the
+    /// robot slides against kinetic friction. (An impulse computed from the
+    /// velocity before the solve, as before, never saw the contact force and
+    /// let a steady push slide a robot at a speed set by dt.)
     pub fn build(spec: &WorldSpec, spawn: &SpawnPlan) -> Self {
         let file = &spec.file;
         let mut world = PhysicsWorld {
@@ -122,6 +142,10 @@ impl PhysicsScene {
             ..PhysicsWorld::default()
         };
         world.integration_parameters.dt = spec.dt_s() as f32;
+        // The grip motors start each step from the last step's impulse, as
+        // the contacts do, so a steady push is balanced from the first
+        // solver iteration.
+        world.integration_parameters.warmstart_joints = true;
         world.integration_parameters.length_unit = (2.0 * file.hunters.model.radius_cm) as f32;
 
         let (w, h) = (file.arena.width_cm as f32, file.arena.height_cm as f32);
@@ -152,7 +176,9 @@ impl PhysicsScene {
             );
         }
 
+        let floor = world.insert_body(RigidBodyBuilder::fixed());
         let mut scene = Self {
+            floor,
             world,
             robots: Vec::with_capacity(spawn.hunters.len() + spawn.targets.len()),
             counter: ContactCounter::default(),
@@ -192,11 +218,24 @@ impl PhysicsScene {
                 .user_data(ColliderRole::Robot(index).encode()),
             Some(body),
         );
+        let limits = DriveLimits::from_model(model);
+        let grip_force = limits.lateral_grip * limits.mass_kg * GRAVITY_CM_S2;
+        let grip = self.world.impulse_joints.insert(
+            body,
+            self.floor,
+            GenericJointBuilder::new(JointAxesMask::empty())
+                .local_frame2(Pose::translation(pose.x_cm as f32, pose.y_cm as f32))
+                .motor_model(JointAxis::LinY, MotorModel::ForceBased)
+                .motor_velocity(JointAxis::LinY, 0.0, GRIP_DAMPING)
+                .motor_max_force(JointAxis::LinY, grip_force),
+            true,
+        );
         self.robots.push(RobotBody {
             kind,
             body,
             collider,
-            drive: DiffDrive::new(DriveLimits::from_model(model)),
+            grip,
+            drive: DiffDrive::new(limits),
         });
     }
 
@@ -210,6 +249,15 @@ impl PhysicsScene {
         let robot = &mut self.robots[index];
         let body = &mut self.world.bodies[robot.body];
         robot.drive.actuate(body, command, dt);
+        // The floor's end of the grip joint sits under the robot (where it
+        // will be half-way through the step), so the grip acts at the
+        // robot's centre (rapier applies a joint's free axes at the second
+        // frame) and only on its sideways motion.
+        let under = body.translation() + body.linvel() * (0.5 * dt);
+        if let Some(grip) = self.world.impulse_joints.get_mut(robot.grip, false) {
+            grip.data
+                .set_local_frame2(Pose::translation(under.x, under.y));
+        }
     }
 
     /// Advance rapier by one step and return the contacts that started in it.

@@ -4,6 +4,7 @@ use nalgebra::{Point2, Vector2};
 
 use crate::control::controller::DecisionContext;
 use crate::control::formation::Formation;
+use crate::control::tracking::wrap_angle;
 use crate::mission::{MessageBody, choose_own_slot};
 use crate::sensing::Observation;
 
@@ -41,7 +42,6 @@ impl<F: Formation> Hunter<F> {
         Self::send(context, me, Some(leader), now, MessageBody::Join { target });
     }
 
-
     /// A follower that sees the target picks the nearer of its own best slot
     /// and the leader's, or the next free one (the paper's 3.3), and claims it.
     pub(super) fn claim_own_slot(
@@ -71,6 +71,21 @@ impl<F: Formation> Hunter<F> {
             return;
         };
         if Some(choice) == assigned || now - state.last_claim_s < resend_period_s {
+            return;
+        }
+        // A claim that would take this hunter past a slot another hunter
+        // holds would make the two cross on the ring: keep the leader's
+        // (order-preserving) assignment instead.
+        let offset = position - center;
+        let theta = offset.y.atan2(offset.x);
+        let to_choice = wrap_angle(state.table[choice].0 - theta);
+        let crosses = state.table.iter().any(|(angle, holder)| {
+            let ahead = wrap_angle(angle - theta);
+            holder.is_some_and(|h| h != me)
+                && ahead * to_choice > 0.0
+                && ahead.abs() < to_choice.abs()
+        });
+        if crosses {
             return;
         }
         state.last_claim_s = now;

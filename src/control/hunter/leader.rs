@@ -33,6 +33,32 @@ pub(super) struct LeaderState {
 }
 
 impl<F: Formation> Hunter<F> {
+    /// Become the leader of `target`'s hunt, announced as `text`.
+    pub(super) fn take_lead(
+        &mut self,
+        target: usize,
+        extent_cm: f64,
+        now: f64,
+        me: usize,
+        context: &mut DecisionContext<'_>,
+        text: String,
+    ) {
+        Self::event(context, now, me, EventKind::LeaderElected, text);
+        self.center.reset();
+        self.formation.reset();
+        self.role = Role::Leader(LeaderState {
+            target,
+            since_s: now,
+            members: Vec::new(),
+            table: Vec::new(),
+            layout_slots: Vec::new(),
+            seq: 0,
+            last_recruit_s: f64::NEG_INFINITY,
+            location: Location::Center,
+            extent_cm,
+        });
+    }
+
     /// The leader's duties for this tick: location, slots, recruitment,
     /// assignment and (re-)sending the table until acknowledged.
     pub(super) fn lead(
@@ -50,9 +76,13 @@ impl<F: Formation> Hunter<F> {
         let mut layout = settings.layout;
         layout.radius_cm += state.extent_cm;
         let team_size = 1 + state.members.len();
-        let slots = self
-            .formation
-            .slots(center, team_size, &layout, &context.map.static_map);
+        let slots = self.formation.slots(
+            center,
+            observation.position_cm(),
+            team_size,
+            &layout,
+            &context.map.static_map,
+        );
         let location = classify(
             center,
             context.map.width_cm,
@@ -166,6 +196,7 @@ impl<F: Formation> Hunter<F> {
             {
                 member.last_sent_s = now;
                 context.mailbox.outbox.push(Message {
+                    sender_position_cm: Point2::origin(),
                     from: me,
                     to: Some(member.id),
                     sent_s: now,
@@ -180,5 +211,4 @@ impl<F: Formation> Hunter<F> {
             }
         }
     }
-
 }

@@ -41,6 +41,12 @@ impl<F: Formation> Hunter<F> {
         let me = observation.index;
         let now = observation.time_s;
         let position = observation.position_cm();
+        // A leader keeps track of where its members are from what they send.
+        if let Role::Leader(state) = &mut self.role
+            && let Some(member) = state.members.iter_mut().find(|m| m.id == message.from)
+        {
+            member.position_cm = message.sender_position_cm;
+        }
         match message.body {
             MessageBody::Sighting {
                 target,
@@ -65,22 +71,25 @@ impl<F: Formation> Hunter<F> {
                     });
                 }
                 if let Role::Follower(state) = &mut self.role
-                    && state.leader == message.from {
-                        state.last_heard_s = now;
-                    }
+                    && state.leader == message.from
+                {
+                    state.last_heard_s = now;
+                }
                 // Deterministic tie-break between two leaders of one target:
                 // the earlier claim wins, then the lower index.
                 if let Role::Leader(state) = &self.role
-                    && state.target == target && (leader_since_s, leader) < (state.since_s, me) {
-                        Self::event(
-                            context,
-                            now,
-                            me,
-                            EventKind::LeaderYielded,
-                            format!("hunter {me} yields target {target} to leader {leader}"),
-                        );
-                        self.become_follower(target, leader, now, me, context);
-                    }
+                    && state.target == target
+                    && (leader_since_s, leader) < (state.since_s, me)
+                {
+                    Self::event(
+                        context,
+                        now,
+                        me,
+                        EventKind::LeaderYielded,
+                        format!("hunter {me} yields target {target} to leader {leader}"),
+                    );
+                    self.become_follower(target, leader, now, me, context);
+                }
             }
             MessageBody::Recruit {
                 target,
@@ -146,52 +155,57 @@ impl<F: Formation> Hunter<F> {
                 radius_cm,
             } => {
                 if let Role::Follower(state) = &mut self.role
-                    && state.target == target && state.leader == message.from {
-                        if seq >= state.seq {
-                            state.seq = seq;
-                            state.table = slot_angles_rad.into_iter().zip(table).collect();
-                            state.radius_cm = radius_cm;
-                        }
-                        state.last_heard_s = now;
-                        Self::send(
-                            context,
-                            me,
-                            Some(message.from),
-                            now,
-                            MessageBody::Ack { target, seq },
-                        );
+                    && state.target == target
+                    && state.leader == message.from
+                {
+                    if seq >= state.seq {
+                        state.seq = seq;
+                        state.table = slot_angles_rad.into_iter().zip(table).collect();
+                        state.radius_cm = radius_cm;
                     }
+                    state.last_heard_s = now;
+                    Self::send(
+                        context,
+                        me,
+                        Some(message.from),
+                        now,
+                        MessageBody::Ack { target, seq },
+                    );
+                }
             }
             MessageBody::Ack { target, seq } => {
                 if let Role::Leader(state) = &mut self.role
                     && state.target == target
-                        && let Some(member) =
-                            state.members.iter_mut().find(|m| m.id == message.from)
-                        {
-                            member.acked_seq = member.acked_seq.max(seq);
-                        }
+                    && let Some(member) = state.members.iter_mut().find(|m| m.id == message.from)
+                {
+                    member.acked_seq = member.acked_seq.max(seq);
+                }
             }
             MessageBody::Claim { target, slot } => {
                 if let Role::Leader(state) = &mut self.role
-                    && state.target == target && slot < state.table.len() {
-                        let holder = state.table[slot].1;
-                        if holder.is_none() {
-                            for entry in state.table.iter_mut() {
-                                if entry.1 == Some(message.from) {
-                                    entry.1 = None;
-                                }
+                    && state.target == target
+                    && slot < state.table.len()
+                {
+                    let holder = state.table[slot].1;
+                    if holder.is_none() {
+                        for entry in state.table.iter_mut() {
+                            if entry.1 == Some(message.from) {
+                                entry.1 = None;
                             }
-                            state.table[slot].1 = Some(message.from);
-                            state.seq += 1;
                         }
+                        state.table[slot].1 = Some(message.from);
+                        state.seq += 1;
                     }
+                }
             }
             MessageBody::Dismiss { target } => {
                 if let Role::Follower(state) = &self.role
-                    && state.target == target && state.leader == message.from {
-                        self.role = Role::Patrolling;
-                        self.track = None;
-                    }
+                    && state.target == target
+                    && state.leader == message.from
+                {
+                    self.role = Role::Patrolling;
+                    self.track = None;
+                }
             }
         }
     }

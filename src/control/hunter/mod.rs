@@ -18,7 +18,7 @@ use crate::control::formation_view::FormationView;
 use crate::control::patrol::Patrol;
 use crate::control::prediction::TargetTrack;
 use crate::control::twist::Command;
-use crate::mission::{EventKind, Location, Message, MessageBody, MissionEvent};
+use crate::mission::{EventKind, Message, MessageBody, MissionEvent};
 use crate::sensing::Observation;
 
 use follower::FollowerState;
@@ -87,6 +87,7 @@ impl<F: Formation> Hunter<F> {
         body: MessageBody,
     ) {
         context.mailbox.outbox.push(Message {
+            sender_position_cm: Point2::origin(),
             from,
             to,
             sent_s: now,
@@ -131,7 +132,6 @@ impl<F: Formation> Hunter<F> {
             self.track = Some(track);
         }
     }
-
 }
 
 impl<F: Formation> Controller for Hunter<F> {
@@ -188,29 +188,33 @@ impl<F: Formation> Controller for Hunter<F> {
                     Some(leader) if leader != me => {
                         self.become_follower(target, leader, now, me, context)
                     }
-                    _ => {
-                        Self::event(
-                            context,
-                            now,
-                            me,
-                            EventKind::LeaderElected,
-                            format!("hunter {me} leads target {target}"),
-                        );
-                        self.center.reset();
-                        self.role = Role::Leader(LeaderState {
-                            target,
-                            since_s: now,
-                            members: Vec::new(),
-                            table: Vec::new(),
-                            layout_slots: Vec::new(),
-                            seq: 0,
-                            last_recruit_s: f64::NEG_INFINITY,
-                            location: Location::Center,
-                            extent_cm: group.extent_cm,
-                        });
-                    }
+                    _ => self.take_lead(
+                        target,
+                        group.extent_cm,
+                        now,
+                        me,
+                        context,
+                        format!("hunter {me} leads target {target}"),
+                    ),
                 }
             }
+        }
+
+        // A follower that still sees the target but has not heard its leader
+        // for a while takes the lead (the paper's first-to-see rule), so a
+        // team whose leader dropped out is not left without one.
+        if let (Role::Follower(state), Some(group)) = (&self.role, seen)
+            && now - state.last_heard_s > self.settings.lost_after_s
+        {
+            let (target, silent) = (state.target, state.leader);
+            self.take_lead(
+                target,
+                group.extent_cm,
+                now,
+                me,
+                context,
+                format!("hunter {me} takes over target {target}: leader {silent} is silent"),
+            );
         }
 
         // Losing the target or the leader sends a hunter back to patrol.
@@ -231,22 +235,23 @@ impl<F: Formation> Controller for Hunter<F> {
 
         let center = self.track.map(|t| self.center.update(t.predict(now)));
         if let (Role::Leader(state), Some(track)) = (&self.role, self.track)
-            && track.stamp_s >= now - 1e-9 {
-                Self::send(
-                    context,
-                    me,
-                    None,
-                    now,
-                    MessageBody::Sighting {
-                        target: state.target,
-                        position_cm: track.position_cm,
-                        velocity_cm_s: track.velocity_cm_s,
-                        stamp_s: track.stamp_s,
-                        leader: me,
-                        leader_since_s: state.since_s,
-                    },
-                );
-            }
+            && track.stamp_s >= now - 1e-9
+        {
+            Self::send(
+                context,
+                me,
+                None,
+                now,
+                MessageBody::Sighting {
+                    target: state.target,
+                    position_cm: track.position_cm,
+                    velocity_cm_s: track.velocity_cm_s,
+                    stamp_s: track.stamp_s,
+                    leader: me,
+                    leader_since_s: state.since_s,
+                },
+            );
+        }
         if let Some(center) = center {
             if matches!(self.role, Role::Leader(_)) {
                 self.lead(observation, center, context);

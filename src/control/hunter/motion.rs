@@ -44,7 +44,9 @@ impl<F: Formation> Hunter<F> {
                     .hunters
                     .iter()
                     .find(|h| h.index == holder)
-                    .filter(|h| ((h.position_cm - center).norm() - radius_cm).abs() < radius_cm * 0.25)
+                    .filter(|h| {
+                        ((h.position_cm - center).norm() - radius_cm).abs() < radius_cm * 0.25
+                    })
                     .map(|h| {
                         let d = h.position_cm - center;
                         d.y.atan2(d.x)
@@ -58,6 +60,7 @@ impl<F: Formation> Hunter<F> {
     /// Drive towards a wanted velocity, sliding along walls instead of into them.
     fn drive(observation: &Observation, wanted: Vector2<f64>, map: &MapKnowledge) -> Command {
         let mut wanted = wanted;
+        let mut facing_wall = false;
         if let Some((wall, distance)) = observation.nearest_surface() {
             let normal = observation.position_cm() - wall;
             if distance < 2.0 * map.robot_radius_cm && normal.norm() > 1e-9 {
@@ -66,9 +69,19 @@ impl<F: Formation> Hunter<F> {
                 if into < 0.0 {
                     wanted -= normal * into;
                 }
+                // Touching a wall nose first, the tyres cannot slide the
+                // robot along it and the push pins it by friction: turn on
+                // the spot until the heading leaves the wall.
+                let heading = observation.pose_in_world.heading_rad;
+                let ahead = Vector2::new(heading.cos(), heading.sin());
+                facing_wall = distance < map.robot_radius_cm + 1.0 && ahead.dot(&normal) < -0.05;
             }
         }
-        Command::Drive(follow_velocity(&observation.pose_in_world, wanted, map))
+        let mut twist = follow_velocity(&observation.pose_in_world, wanted, map);
+        if facing_wall {
+            twist.v_cm_s = 0.0;
+        }
+        Command::Drive(twist)
     }
 
     /// The circle a hunter orbits on towards its slot: the formation circle,
@@ -91,17 +104,22 @@ impl<F: Formation> Hunter<F> {
         if to_slot.abs() < 0.5 * body_rad {
             return radius_cm;
         }
-        let blocked = observation.hunters.iter().any(|other| {
-            let relative = other.position_cm - center;
-            let on_circle = (relative.norm() - radius_cm).abs() < body_cm + 1.0;
-            let ahead = wrap_angle(relative.y.atan2(relative.x) - theta);
-            on_circle && ahead * to_slot > 0.0 && ahead.abs() < to_slot.abs() + body_rad
-        });
-        if blocked {
+        // Counter-clockwise movers pass one body width outside the circle,
+        // clockwise movers two: two hunters passing each other in opposite
+        // directions do not meet head-on in the same lane.
+        let lane = if to_slot > 0.0 {
             radius_cm + 1.5 * body_cm
         } else {
-            radius_cm
-        }
+            radius_cm + 2.7 * body_cm
+        };
+        let blocked = observation.hunters.iter().any(|other| {
+            let relative = other.position_cm - center;
+            let distance = relative.norm();
+            let in_the_way = distance > radius_cm - body_cm && distance < radius_cm + body_cm + 1.0;
+            let ahead = wrap_angle(relative.y.atan2(relative.x) - theta);
+            in_the_way && ahead * to_slot > 0.0 && ahead.abs() < to_slot.abs() + body_rad
+        });
+        if blocked { lane } else { radius_cm }
     }
 
     pub(super) fn motion(
