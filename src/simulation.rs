@@ -487,6 +487,7 @@ fn hunt_settings(spec: &WorldSpec, map: &MapKnowledge) -> HuntSettings {
         resend_period_s: file.communication.resend_period_s,
         lost_after_s: LOST_AFTER_S,
         patrol_speed_cm_s: PATROL_SPEED_FRACTION * map.max_speed_cm_s,
+        center_time_constant_s: formation.center_time_constant_s,
     }
 }
 

@@ -4,39 +4,85 @@ use nalgebra::{Point2, Vector2};
 
 use crate::control::tracking::wrap_angle;
 
-/// f1: the formation center follows the target's displacement over each
-/// control period and converges to the target:
-/// `c(t+dt) = c(t) + [l_tar(t+dt) - l_tar(t)] + gain * (l_tar(t+dt) - c(t))`.
-#[derive(Debug, Clone, Default, PartialEq)]
+/// f1, the paper's center controller `f1 = U_avg(t) + [U_tar(t+dt) - U_tar(t)]`:
+/// the formation center starts from the team's mean position `l_avg`, follows
+/// the target's displacement every control tick and converges on it, so that
+/// `|l_avg - l_tar| -> 0` as the hunters take the slots laid around it:
+///
+/// `c(t+dt) = c(t) + [l_tar(t+dt) - l_tar(t)] + (1 - exp(-dt/tau)) * (l_tar(t+dt) - c(t) - [l_tar(t+dt) - l_tar(t)])`
+///
+/// The error to the target decays as `exp(-t/tau)` whatever the control
+/// period (`formation.center_time_constant_s` is tau).
+#[derive(Debug, Clone, PartialEq)]
 pub struct CenterController {
-    center_cm: Option<Point2<f64>>,
-    last_target_cm: Option<Point2<f64>>,
+    time_constant_s: f64,
+    state: Option<CenterState>,
 }
 
-/// Fraction of the center-to-target error removed per control period.
-const CENTER_GAIN: f64 = 0.5;
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct CenterState {
+    center_cm: Point2<f64>,
+    /// The target estimate at `time_s`.
+    target_cm: Point2<f64>,
+    time_s: f64,
+}
 
 impl CenterController {
-    pub fn update(&mut self, target_cm: Point2<f64>) -> Point2<f64> {
-        let center = match (self.center_cm, self.last_target_cm) {
-            (Some(center), Some(last)) => {
-                let followed = center + (target_cm - last);
-                followed + (target_cm - followed) * CENTER_GAIN
-            }
-            _ => target_cm,
+    pub fn new(time_constant_s: f64) -> Self {
+        Self {
+            time_constant_s,
+            state: None,
+        }
+    }
+
+    /// Whether the center has been started for the current hunt.
+    pub fn is_started(&self) -> bool {
+        self.state.is_some()
+    }
+
+    /// Start (or take over) the center at `center_cm` while the target is
+    /// at `target_cm` at `time_s`: the team's mean position when a leader
+    /// starts, the leader's broadcast center for a follower.
+    pub fn start(&mut self, center_cm: Point2<f64>, target_cm: Point2<f64>, time_s: f64) {
+        self.state = Some(CenterState {
+            center_cm,
+            target_cm,
+            time_s,
+        });
+    }
+
+    /// Advance to `time_s` with the target estimated at `target_cm`; returns
+    /// the new center. Not started yet: it starts on the target.
+    pub fn update(&mut self, target_cm: Point2<f64>, time_s: f64) -> Point2<f64> {
+        let state = self.state.get_or_insert(CenterState {
+            center_cm: target_cm,
+            target_cm,
+            time_s,
+        });
+        let dt = (time_s - state.time_s).max(0.0);
+        let followed = state.center_cm + (target_cm - state.target_cm);
+        let gain = 1.0 - (-dt / self.time_constant_s).exp();
+        let center = followed + (target_cm - followed) * gain;
+        *state = CenterState {
+            center_cm: center,
+            target_cm,
+            time_s,
         };
-        self.center_cm = Some(center);
-        self.last_target_cm = Some(target_cm);
         center
     }
 
-    /// The current formation center, once a target has been seen.
+    /// The current formation center, once started.
     pub fn center(&self) -> Option<Point2<f64>> {
-        self.center_cm
+        self.state.map(|s| s.center_cm)
+    }
+
+    /// The target estimate the center was last advanced with.
+    pub fn target(&self) -> Option<Point2<f64>> {
+        self.state.map(|s| s.target_cm)
     }
 
     pub fn reset(&mut self) {
-        *self = Self::default();
+        self.state = None;
     }
 }
 
@@ -91,16 +137,34 @@ mod tests {
     use super::*;
 
     #[test]
-    fn center_follows_and_converges() {
-        let mut f1 = CenterController::default();
-        let mut target = Point2::new(0.0, 0.0);
-        f1.update(target);
-        for _ in 0..30 {
-            target += Vector2::new(1.0, 0.5);
-            f1.update(target);
+    fn center_starts_at_the_team_follows_the_target_and_converges_at_its_rate() {
+        let tau = 0.5;
+        let mut f1 = CenterController::new(tau);
+        // The team gathers 30 cm to the left of a target moving right.
+        let mut target = Point2::new(100.0, 50.0);
+        f1.start(Point2::new(70.0, 50.0), target, 0.0);
+        let mut errors = Vec::new();
+        for tick in 1..=30 {
+            target += Vector2::new(2.0, 0.0);
+            let c = f1.update(target, 0.1 * f64::from(tick));
+            errors.push((c - target).norm());
         }
-        let c = f1.update(target);
-        assert!((c - target).norm() < 1e-6);
+        // It starts from the team (not on the target)...
+        assert!(
+            (errors[0] - 30.0 * (-0.1_f64 / tau).exp()).abs() < 1e-9,
+            "{}",
+            errors[0]
+        );
+        // ...keeps up with the target's motion and closes the rest as exp(-t/tau).
+        for (k, e) in errors.iter().enumerate() {
+            let t = 0.1 * (k + 1) as f64;
+            assert!((e - 30.0 * (-t / tau).exp()).abs() < 1e-9, "tick {k}: {e}");
+        }
+        // A slower law converges more slowly: the gain matters.
+        let mut slow = CenterController::new(5.0);
+        slow.start(Point2::new(70.0, 50.0), Point2::new(100.0, 50.0), 0.0);
+        let c = slow.update(Point2::new(100.0, 50.0), 1.0);
+        assert!(((Point2::new(100.0, 50.0) - c).norm() - 30.0 * (-0.2_f64).exp()).abs() < 1e-9);
     }
 
     #[test]

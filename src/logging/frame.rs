@@ -53,7 +53,11 @@ fn speed(value_cm_s: f64) -> f64 {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Metrics {
     pub time_s: f64,
+    /// The paper's capture criterion |l_avg - l_tar|: the team's mean
+    /// position against its target, averaged over formations.
     pub formation_center_error_cm: Option<f64>,
+    /// |c - l_tar|: the f1 formation center against the target.
+    pub center_controller_error_cm: Option<f64>,
     pub radius_error_cm: Option<f64>,
     pub angle_error_rad: Option<f64>,
     pub hunter_energy_used_mean: f64,
@@ -134,11 +138,24 @@ impl Frame {
             .filter_map(|i| sim.controller(i).formation_view())
             .collect();
         let position = |i: usize| Point2::new(f64::from(robots[i].x_cm), f64::from(robots[i].y_cm));
-        let (mut center_errors, mut radius_errors, mut angle_errors) =
-            (Vec::new(), Vec::new(), Vec::new());
+        let (mut team_errors, mut center_errors, mut radius_errors, mut angle_errors) =
+            (Vec::new(), Vec::new(), Vec::new(), Vec::new());
         for view in &formations {
             if view.target < robots.len() {
-                center_errors.push((view.center_cm - position(view.target)).norm());
+                let target = position(view.target);
+                center_errors.push((view.center_cm - target).norm());
+                let team: Vec<Point2<f64>> = (0..robots.len())
+                    .filter(|&i| robots[i].target == Some(view.target) && i != view.target)
+                    .map(position)
+                    .collect();
+                if !team.is_empty() {
+                    let mean = team
+                        .iter()
+                        .map(|p| p.coords)
+                        .sum::<nalgebra::Vector2<f64>>()
+                        / team.len() as f64;
+                    team_errors.push((Point2::from(mean) - target).norm());
+                }
             }
             for (slot, holder) in &view.slots {
                 if let Some(h) = holder {
@@ -156,7 +173,8 @@ impl Frame {
         let collisions = sim.collisions();
         let metrics = Metrics {
             time_s: sim.time_s(),
-            formation_center_error_cm: mean(&center_errors),
+            formation_center_error_cm: mean(&team_errors),
+            center_controller_error_cm: mean(&center_errors),
             radius_error_cm: mean(&radius_errors),
             angle_error_rad: mean(&angle_errors),
             hunter_energy_used_mean: mean(&hunters).unwrap_or(0.0),

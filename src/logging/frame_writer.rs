@@ -394,6 +394,9 @@ mod tests {
                 two_target_deletions += deletions_seen;
             }
         }
-        assert!(two_target_deletions > 0, "no two-target run ended a formation");
+        assert!(
+            two_target_deletions > 0,
+            "no two-target run ended a formation"
+        );
     }
 }

@@ -19,8 +19,10 @@ pub struct Message {
 /// Targets are named by the lowest robot index in their group.
 #[derive(Debug, Clone, PartialEq)]
 pub enum MessageBody {
-    /// A leader's sighting: where the target (group) was, how fast, when; and
-    /// who leads it since when (for the deterministic leader tie-break).
+    /// A leader's sighting: where the target (group) was, how fast, when;
+    /// who leads it since when (for the deterministic leader tie-break); and
+    /// the formation center (f1) at that time, which followers lay their
+    /// slots around.
     Sighting {
         target: usize,
         position_cm: Point2<f64>,
@@ -28,6 +30,7 @@ pub enum MessageBody {
         stamp_s: f64,
         leader: usize,
         leader_since_s: f64,
+        center_cm: Point2<f64>,
     },
     /// The leader asks for followers for a target at `location` near
     /// `position_cm`. Followers relay it (`hops` > 0) so that hunters beyond

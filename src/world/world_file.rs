@@ -284,6 +284,9 @@ pub struct FormationFile {
     pub min_hunters_corner: usize,
     /// Targets closer than this to each other are hunted as one group.
     pub group_distance_cm: f64,
+    /// f1: the time constant with which the formation center converges on
+    /// the target, while it also follows the target's displacement.
+    pub center_time_constant_s: f64,
 }
 
 impl Default for FormationFile {
@@ -295,6 +298,7 @@ impl Default for FormationFile {
             min_hunters_border: 5,
             min_hunters_corner: 3,
             group_distance_cm: 25.0,
+            center_time_constant_s: 0.5,
         }
     }
 }

@@ -189,6 +189,12 @@ impl WorldSpec {
             0.0,
             1e9,
         )?;
+        self.in_range(
+            "formation.center_time_constant_s",
+            w.formation.center_time_constant_s,
+            1e-3,
+            1e6,
+        )?;
         self.positive("capture.distance_cm", w.capture.distance_cm)?;
         self.in_range("capture.hold_s", w.capture.hold_s, 0.0, 1e9)?;
         self.positive("energy.budget", w.energy.budget)?;

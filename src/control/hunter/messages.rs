@@ -55,6 +55,7 @@ impl<F: Formation> Hunter<F> {
                 stamp_s,
                 leader,
                 leader_since_s,
+                center_cm,
             } => {
                 self.remember_leader(target, leader, leader_since_s, now);
                 let relevant = match &self.role {
@@ -72,8 +73,12 @@ impl<F: Formation> Hunter<F> {
                 }
                 if let Role::Follower(state) = &mut self.role
                     && state.leader == message.from
+                    && state.target == target
                 {
                     state.last_heard_s = now;
+                    // One formation center per team: the leader's, carried
+                    // forward from its time stamp like the target.
+                    self.center.start(center_cm, position_cm, stamp_s);
                 }
                 // Deterministic tie-break between two leaders of one target:
                 // the earlier claim wins, then the lower index.

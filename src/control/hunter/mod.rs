@@ -36,6 +36,8 @@ pub struct HuntSettings {
     /// heard its leader, for this long goes back to patrol.
     pub lost_after_s: f64,
     pub patrol_speed_cm_s: f64,
+    /// f1's convergence time constant (see [`CenterController`]).
+    pub center_time_constant_s: f64,
 }
 
 /// What a hunter is doing in the hunt.
@@ -72,7 +74,7 @@ impl<F: Formation> Hunter<F> {
             settings,
             role: Role::Patrolling,
             track: None,
-            center: CenterController::default(),
+            center: CenterController::new(settings.center_time_constant_s),
             known_leaders: Vec::new(),
             summoned: None,
             last_relay_s: f64::NEG_INFINITY,
@@ -233,8 +235,24 @@ impl<F: Formation> Controller for Hunter<F> {
             self.center.reset();
         }
 
-        let center = self.track.map(|t| self.center.update(t.predict(now)));
+        // f1: a leader starts the formation center from its team's mean
+        // position; a follower takes the leader's (from its sightings).
         if let (Role::Leader(state), Some(track)) = (&self.role, self.track)
+            && !self.center.is_started()
+        {
+            let team: Vec<Point2<f64>> = std::iter::once(position)
+                .chain(state.members.iter().map(|m| m.position_cm))
+                .collect();
+            let mean = Point2::from(
+                team.iter()
+                    .map(|p| p.coords)
+                    .sum::<nalgebra::Vector2<f64>>()
+                    / team.len() as f64,
+            );
+            self.center.start(mean, track.predict(now), now);
+        }
+        let center = self.track.map(|t| self.center.update(t.predict(now), now));
+        if let (Role::Leader(state), Some(track), Some(center)) = (&self.role, self.track, center)
             && track.stamp_s >= now - 1e-9
         {
             Self::send(
@@ -249,6 +267,7 @@ impl<F: Formation> Controller for Hunter<F> {
                     stamp_s: track.stamp_s,
                     leader: me,
                     leader_since_s: state.since_s,
+                    center_cm: center,
                 },
             );
         }
