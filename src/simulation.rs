@@ -338,6 +338,17 @@ impl Simulation {
         }
     }
 
+    /// Robot `index`'s role for logs and summaries: a target is `target`
+    /// (or `captured target`) whatever its policy; a hunter's role is its
+    /// controller's (`patrolling`, `leader`, `follower`, ...).
+    pub fn role(&self, index: usize) -> &'static str {
+        match self.scene.robots[index].kind {
+            RobotKind::Target if self.is_captured(index) => "captured target",
+            RobotKind::Target => "target",
+            RobotKind::Hunter => self.controllers[index].role(),
+        }
+    }
+
     /// True when robot `index` is a target that has been captured.
     pub fn is_captured(&self, index: usize) -> bool {
         self.target_indices
@@ -410,11 +421,7 @@ impl Simulation {
             .iter()
             .enumerate()
             .map(|(i, robot)| RobotSummary {
-                role: if self.is_captured(i) {
-                    "captured target".to_owned()
-                } else {
-                    self.controllers[i].role().to_owned()
-                },
+                role: self.role(i).to_owned(),
                 id: i,
                 kind: robot.kind.name().to_owned(),
                 energy_used: self.energy_used(i),

@@ -14,4 +14,8 @@ pub struct FormationView {
     pub location: Location,
     /// Every slot with its holder (virtual slots have none).
     pub slots: Vec<(Slot, Option<usize>)>,
+    /// The followers in the team (the leader not included).
+    pub members: Vec<usize>,
+    /// The team the target's location needs, leader included.
+    pub team_needed: usize,
 }

@@ -101,11 +101,7 @@ impl Frame {
             let v = body.linvel();
             let command = sim.command(i);
             let status = sim.controller(i).hunt_status();
-            let role = if sim.is_captured(i) {
-                "captured target"
-            } else {
-                sim.controller(i).role()
-            };
+            let role = sim.role(i);
             let (cmd_v, cmd_omega) = match command {
                 Command::Drive(t) if sim.stats(i).exhausted_at_s.is_none() => (
                     Some(speed(t.v_cm_s)),

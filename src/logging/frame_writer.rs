@@ -340,16 +340,36 @@ mod tests {
     /// structs.
     #[test]
     fn written_messages_equal_the_serde_ones() {
-        // Two-target runs are tried seed by seed until one ends a formation
-        // (a leader giving up or yielding), so deletions are compared too.
-        let mut cases = vec![("worlds/paper.toml", 2), ("worlds/corner.toml", 3)];
-        cases.extend((1..=12).map(|seed| ("worlds/two_targets.toml", seed)));
-        let mut two_target_deletions = 0;
+        // The last world ends a formation for sure: its target outruns the
+        // one slow hunter that leads it, so deletions are compared too.
+        let outrun = r#"
+[hunters]
+count = 1
+spawn.poses = [[280.0, 140.0, 0.0]]
+model.max_wheel_speed_cm_s = 5.0
+[targets]
+count = 1
+policy = "scripted"
+max_speed_cm_s = 60.0
+spawn.poses = [[300.0, 140.0, 0.0]]
+[scripted]
+segments = [{ duration_s = 1.0, v_cm_s = 0.0 }, { duration_s = 4.0, v_cm_s = 60.0 }]
+[timing]
+max_time_s = 20.0
+"#;
+        let cases = [
+            ("worlds/paper.toml", 2),
+            ("worlds/two_targets.toml", 1),
+            ("worlds/corner.toml", 3),
+            ("outrun", 1),
+        ];
+        let mut outrun_deletions = 0;
         for (world, seed) in cases {
-            if world.contains("two_targets") && two_target_deletions > 0 {
-                break;
-            }
-            let spec = WorldSpec::load(std::path::Path::new(world)).unwrap();
+            let spec = if world == "outrun" {
+                WorldSpec::from_toml(std::path::Path::new("outrun.toml"), outrun).unwrap()
+            } else {
+                WorldSpec::load(std::path::Path::new(world)).unwrap()
+            };
             let mut sim = crate::Simulation::new(&spec, Some(seed), None).unwrap();
             let mut writer = FrameWriter::default();
             let mut formation_ids = Vec::new();
@@ -390,13 +410,13 @@ mod tests {
                 }
             }
             assert!(formations_seen > 0, "{world}: no formation was drawn");
-            if world.contains("two_targets") {
-                two_target_deletions += deletions_seen;
+            if world == "outrun" {
+                outrun_deletions += deletions_seen;
             }
         }
         assert!(
-            two_target_deletions > 0,
-            "no two-target run ended a formation"
+            outrun_deletions > 0,
+            "the outrun leader's formation did not end"
         );
     }
 }

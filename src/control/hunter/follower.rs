@@ -19,6 +19,7 @@ pub(super) struct FollowerState {
     pub(super) seq: u64,
     pub(super) last_heard_s: f64,
     pub(super) last_claim_s: f64,
+    pub(super) last_join_s: f64,
 }
 
 impl<F: Formation> Hunter<F> {
@@ -38,7 +39,31 @@ impl<F: Formation> Hunter<F> {
             seq: 0,
             last_heard_s: now,
             last_claim_s: f64::NEG_INFINITY,
+            last_join_s: now,
         });
+        Self::send(context, me, Some(leader), now, MessageBody::Join { target });
+    }
+
+    /// A follower the leader has not given a slot offers itself again every
+    /// resend period, like the leader re-sends its table: the answer (a
+    /// table, or a dismissal from a complete team) may have been lost or
+    /// sent while it was out of range.
+    pub(super) fn rejoin_while_unassigned(
+        &mut self,
+        now: f64,
+        me: usize,
+        context: &mut DecisionContext<'_>,
+    ) {
+        let resend_period_s = self.settings.resend_period_s;
+        let Role::Follower(state) = &mut self.role else {
+            return;
+        };
+        let assigned = state.table.iter().any(|(_, holder)| *holder == Some(me));
+        if assigned || now - state.last_join_s < resend_period_s {
+            return;
+        }
+        state.last_join_s = now;
+        let (target, leader) = (state.target, state.leader);
         Self::send(context, me, Some(leader), now, MessageBody::Join { target });
     }
 

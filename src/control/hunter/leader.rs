@@ -30,6 +30,9 @@ pub(super) struct LeaderState {
     pub(super) last_recruit_s: f64,
     pub(super) location: Location,
     pub(super) extent_cm: f64,
+    /// The team the target's location needs, leader included (0 before the
+    /// first layout): joins beyond it are dismissed.
+    pub(super) needed: usize,
 }
 
 impl<F: Formation> Hunter<F> {
@@ -56,6 +59,7 @@ impl<F: Formation> Hunter<F> {
             last_recruit_s: f64::NEG_INFINITY,
             location: Location::Center,
             extent_cm,
+            needed: 0,
         });
     }
 
@@ -83,14 +87,59 @@ impl<F: Formation> Hunter<F> {
             &layout,
             &context.map.static_map,
         );
+        // The location, and so the team, are the target's: judged where the
+        // target is, not where the (converging) formation center is yet.
+        let target_cm = self.track.map_or(center, |t| t.predict(now));
         let location = classify(
-            center,
+            target_cm,
             context.map.width_cm,
             context.map.height_cm,
             layout.radius_cm,
             layout.hunter_radius_cm,
         );
-        let needed = self.formation.team_needed(location, &slots, &layout);
+        let slots_at_target = self.formation.slots(
+            target_cm,
+            observation.position_cm(),
+            team_size,
+            &layout,
+            &context.map.static_map,
+        );
+        let needed = self
+            .formation
+            .team_needed(location, &slots_at_target, &layout);
+        state.needed = needed;
+        // A team larger than the location needs (joins accepted while the
+        // location was still open space) sends its farthest members back to
+        // patrol, the paper's "the remaining hunters continue patrolling".
+        while 1 + state.members.len() > needed {
+            let farthest = state
+                .members
+                .iter()
+                .enumerate()
+                .max_by(|a, b| {
+                    let da = (a.1.position_cm - target_cm).norm_squared();
+                    let db = (b.1.position_cm - target_cm).norm_squared();
+                    da.total_cmp(&db).then(a.1.id.cmp(&b.1.id))
+                })
+                .map(|(k, _)| k)
+                .expect("members to release");
+            let released = state.members.remove(farthest);
+            for entry in state.table.iter_mut() {
+                if entry.1 == Some(released.id) {
+                    entry.1 = None;
+                }
+            }
+            context.mailbox.outbox.push(Message {
+                sender_position_cm: Point2::origin(),
+                from: me,
+                to: Some(released.id),
+                sent_s: now,
+                body: MessageBody::Dismiss {
+                    target: state.target,
+                },
+            });
+        }
+        let team_size = 1 + state.members.len();
         if location != state.location {
             state.location = location;
             state.last_recruit_s = f64::NEG_INFINITY;

@@ -40,7 +40,6 @@ impl<F: Formation> Hunter<F> {
     ) {
         let me = observation.index;
         let now = observation.time_s;
-        let position = observation.position_cm();
         // A leader keeps track of where its members are from what they send.
         if let Role::Leader(state) = &mut self.role
             && let Some(member) = state.members.iter_mut().find(|m| m.id == message.from)
@@ -110,7 +109,7 @@ impl<F: Formation> Hunter<F> {
                     Role::Follower(state) => state.leader == leader,
                     Role::Leader(_) => false,
                 };
-                if self.role == Role::Patrolling {
+                if self.role == Role::Patrolling && !self.was_dismissed(target, now) {
                     if direct {
                         self.become_follower(target, leader, now, me, context);
                     } else {
@@ -131,18 +130,33 @@ impl<F: Formation> Hunter<F> {
                 }
             }
             MessageBody::Join { target } => {
-                if let Role::Leader(state) = &mut self.role {
-                    if state.target == target && !state.members.iter().any(|m| m.id == message.from)
-                    {
-                        state.members.push(Member {
-                            id: message.from,
-                            position_cm: position,
-                            acked_seq: 0,
-                            last_sent_s: f64::NEG_INFINITY,
-                        });
-                    }
-                } else {
+                let leading = matches!(&self.role, Role::Leader(state) if state.target == target);
+                let Role::Leader(state) = &mut self.role else {
                     // Not (or no longer) leading it: send the hunter back to patrol.
+                    Self::send(
+                        context,
+                        me,
+                        Some(message.from),
+                        now,
+                        MessageBody::Dismiss { target },
+                    );
+                    return;
+                };
+                if let Some(member) = state.members.iter_mut().find(|m| m.id == message.from) {
+                    // A member joining again lost its table: send it anew.
+                    member.acked_seq = 0;
+                    member.last_sent_s = f64::NEG_INFINITY;
+                } else if leading && 1 + state.members.len() < state.needed.max(1) {
+                    state.members.push(Member {
+                        id: message.from,
+                        position_cm: message.sender_position_cm,
+                        acked_seq: 0,
+                        last_sent_s: f64::NEG_INFINITY,
+                    });
+                } else {
+                    // The team is complete for the target's location (the
+                    // paper's minimum team), or this is another target: the
+                    // hunter goes on patrolling.
                     Self::send(
                         context,
                         me,
@@ -210,6 +224,8 @@ impl<F: Formation> Hunter<F> {
                 {
                     self.role = Role::Patrolling;
                     self.track = None;
+                    self.center.reset();
+                    self.dismissed = Some((target, now + self.settings.lost_after_s));
                 }
             }
         }

@@ -61,6 +61,8 @@ pub struct Hunter<F: Formation> {
     /// A relayed recruitment: where the hunt is, and until when to head there.
     summoned: Option<(Point2<f64>, f64)>,
     last_relay_s: f64,
+    /// Dismissed from `target`'s complete team: do not offer again until then.
+    dismissed: Option<(usize, f64)>,
 }
 
 /// How many times followers and free hunters pass a recruitment on.
@@ -78,6 +80,7 @@ impl<F: Formation> Hunter<F> {
             known_leaders: Vec::new(),
             summoned: None,
             last_relay_s: f64::NEG_INFINITY,
+            dismissed: None,
         }
     }
 
@@ -110,6 +113,11 @@ impl<F: Formation> Hunter<F> {
             kind,
             text,
         });
+    }
+
+    fn was_dismissed(&self, target: usize, now: f64) -> bool {
+        self.dismissed
+            .is_some_and(|(t, until_s)| t == target && now < until_s)
     }
 
     fn known_leader(&self, target: usize, now: f64) -> Option<usize> {
@@ -150,6 +158,7 @@ impl<F: Formation> Controller for Hunter<F> {
         for message in std::mem::take(&mut context.mailbox.inbox) {
             self.handle_message(message, observation, context);
         }
+        self.rejoin_while_unassigned(now, me, context);
 
         // Own sightings.
         let committed = match &self.role {
@@ -187,6 +196,8 @@ impl<F: Formation> Controller for Hunter<F> {
                     format!("hunter {me} detects target {target}"),
                 );
                 match self.known_leader(target, now) {
+                    // Dismissed from a complete team: go on patrolling.
+                    Some(leader) if leader != me && self.was_dismissed(target, now) => {}
                     Some(leader) if leader != me => {
                         self.become_follower(target, leader, now, me, context)
                     }
@@ -328,6 +339,8 @@ impl<F: Formation> Controller for Hunter<F> {
             radius_cm: self.settings.layout.radius_cm + state.extent_cm,
             location: state.location,
             slots,
+            members: state.members.iter().map(|m| m.id).collect(),
+            team_needed: state.needed,
         })
     }
 }
