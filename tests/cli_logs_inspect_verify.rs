@@ -222,3 +222,76 @@ fn sigint_midway_leaves_a_finished_readable_log() {
     // Every message reads back, CRCs included.
     assert!(mcap::MessageStream::new(&bytes).unwrap().all(|m| m.is_ok()));
 }
+
+/// Copy `log` to `out`, keeping metadata and attachments and only the
+/// messages `keep` accepts (by topic and log time in ns).
+fn rewrite_log(log: &std::path::Path, out: &std::path::Path, keep: impl Fn(&str, u64) -> bool) {
+    let bytes = std::fs::read(log).unwrap();
+    let mut writer = mcap::WriteOptions::new()
+        .create(std::io::BufWriter::new(std::fs::File::create(out).unwrap()))
+        .unwrap();
+    let summary = mcap::Summary::read(&bytes).unwrap().unwrap();
+    for index in &summary.metadata_indexes {
+        writer
+            .write_metadata(&mcap::read::metadata(&bytes, index).unwrap())
+            .unwrap();
+    }
+    for index in &summary.attachment_indexes {
+        writer
+            .attach(&mcap::read::attachment(&bytes, index).unwrap())
+            .unwrap();
+    }
+    for message in mcap::MessageStream::new(&bytes).unwrap() {
+        let message = message.unwrap();
+        if keep(&message.channel.topic, message.log_time) {
+            writer.write(&message).unwrap();
+        }
+    }
+    writer.finish().unwrap();
+}
+
+#[test]
+fn verify_fails_on_a_log_with_nothing_to_check_or_cut_short() {
+    let dir = temp_dir();
+    let log = dir.join("tiny.mcap");
+    assert!(
+        corral()
+            .args(["run", "worlds/tiny.toml", "--duration", "3", "--out"])
+            .arg(&log)
+            .status()
+            .unwrap()
+            .success()
+    );
+    let is_state = |topic: &str| topic.starts_with("/robot/") && topic.ends_with("/state");
+    // Every robot state removed: nothing to verify is a failure, not "identical".
+    let stateless = dir.join("stateless.mcap");
+    rewrite_log(&log, &stateless, |topic, _| !is_state(topic));
+    let verify = corral().arg("verify").arg(&stateless).output().unwrap();
+    let text = String::from_utf8_lossy(&verify.stdout);
+    assert_eq!(verify.status.code(), Some(1), "{text}");
+    assert!(text.contains("no /robot/<id>/state messages"), "{text}");
+    // Frames after 2 s removed: they stop before the recorded end (3 s).
+    let cut = dir.join("cut.mcap");
+    rewrite_log(&log, &cut, |topic, time| {
+        !is_state(topic) || time <= 2_000_000_000
+    });
+    let verify = corral().arg("verify").arg(&cut).output().unwrap();
+    let text = String::from_utf8_lossy(&verify.stdout);
+    assert_eq!(verify.status.code(), Some(1), "{text}");
+    assert!(text.contains("stop at 2.0"), "{text}");
+    // One robot's states removed: a frame without every robot.
+    let partial = dir.join("partial.mcap");
+    rewrite_log(&log, &partial, |topic, _| topic != "/robot/1/state");
+    let verify = corral().arg("verify").arg(&partial).output().unwrap();
+    let text = String::from_utf8_lossy(&verify.stdout);
+    assert_eq!(verify.status.code(), Some(1), "{text}");
+    assert!(text.contains("robot states"), "{text}");
+    // The untouched log still verifies.
+    let verify = corral().arg("verify").arg(&log).output().unwrap();
+    assert_eq!(
+        verify.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&verify.stdout)
+    );
+}

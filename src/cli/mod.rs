@@ -412,6 +412,10 @@ fn verify_log(path: &Path, world: Option<&Path>) -> anyhow::Result<ExitCode> {
             );
             Ok(ExitCode::from(1))
         }
+        Verification::Incomplete { detail } => {
+            println!("{}: cannot be verified: {detail}", path.display());
+            Ok(ExitCode::from(1))
+        }
     }
 }
 

@@ -22,6 +22,10 @@ pub enum Verification {
         robot: usize,
         detail: String,
     },
+    /// The log does not hold what a verification needs: no robot states, a
+    /// frame without every robot, or frames that stop before the run's
+    /// recorded end.
+    Incomplete { detail: String },
 }
 
 fn parse_algorithm(name: &str) -> Option<Algorithm> {
@@ -76,8 +80,39 @@ pub fn verify(log: &LogFile, world_override: Option<&Path>) -> Result<Verificati
         .and_then(|m| m.get("steps"))
         .and_then(|s| s.parse::<u64>().ok());
     let last_ns = recorded.keys().next_back().copied().unwrap_or(0);
+    if recorded.is_empty() {
+        return Ok(Verification::Incomplete {
+            detail: "the log holds no /robot/<id>/state messages: there is nothing to verify"
+                .to_owned(),
+        });
+    }
+    let end_s = overview
+        .metadata
+        .get("corral.outcome")
+        .and_then(|m| m.get("sim_time_s"))
+        .and_then(|s| s.parse::<f64>().ok());
+    if let Some(end_s) = end_s
+        && crate::logging::frame::time_ns(end_s) != last_ns
+    {
+        return Ok(Verification::Incomplete {
+            detail: format!(
+                "the frames stop at {:.6} s but the run ended at {end_s:.6} s",
+                last_ns as f64 * 1e-9
+            ),
+        });
+    }
 
     let mut sim = Simulation::new(&spec, Some(seed), Some(algorithm))?;
+    let robot_count = sim.robot_count();
+    if let Some((time, states)) = recorded.iter().find(|(_, s)| s.len() != robot_count) {
+        return Ok(Verification::Incomplete {
+            detail: format!(
+                "the frame at {:.6} s holds {} of the world's {robot_count} robot states",
+                *time as f64 * 1e-9,
+                states.len()
+            ),
+        });
+    }
     let mut recorder = RunRecorder::start(MemorySink::default(), &sim)?;
     loop {
         let done = match steps {
