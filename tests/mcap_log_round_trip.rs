@@ -223,3 +223,67 @@ fn a_threaded_log_dropped_without_finish_is_complete_and_readable() {
     assert_eq!(states.last().unwrap().0, time_ns(sim.time_s()));
     assert!(summary.stats.unwrap().message_count > 0);
 }
+
+#[test]
+fn every_contact_is_logged_at_its_start_and_end_with_a_marker() {
+    let spec = WorldSpec::load(Path::new("worlds/paper.toml")).unwrap();
+    let mut sim = Simulation::new(&spec, Some(3), Some(corral::world::Algorithm::Rigid)).unwrap();
+    let mut recorder = RunRecorder::start(MemorySink::default(), &sim).unwrap();
+    for _ in 0..3600 {
+        if sim.step_with(&mut recorder).unwrap().is_some() {
+            break;
+        }
+    }
+    let sink = recorder.finish(&sim, false).unwrap();
+    let records = sim.scene.contacts();
+    assert!(records.len() > 3, "a hunt has contacts: {}", records.len());
+    let messages = sink.on_topic("/contacts");
+    let starts: Vec<&serde_json::Value> = messages
+        .iter()
+        .filter(|(_, m)| m["phase"] == "start")
+        .map(|(_, m)| m)
+        .collect();
+    assert_eq!(starts.len(), records.len());
+    let closed = messages
+        .iter()
+        .filter(|(_, m)| m["phase"] == "end" || m["phase"] == "open")
+        .count();
+    assert_eq!(
+        closed,
+        records.len(),
+        "every contact is closed or reported open"
+    );
+    for (time, message) in &messages {
+        let id = message["id"].as_u64().unwrap() as usize;
+        let record = &records[id];
+        assert_eq!(message["robot"].as_u64().unwrap() as usize, record.robot);
+        assert_eq!(
+            message["impact_speed_cm_s"].as_f64().unwrap(),
+            record.impact_speed_cm_s
+        );
+        let logged_at_s = *time as f64 * 1e-9;
+        match message["phase"].as_str().unwrap() {
+            "start" => assert!((logged_at_s - record.start_s).abs() < 1e-6),
+            "end" => {
+                assert!((logged_at_s - record.end_s.unwrap()).abs() < 1e-6);
+                assert_eq!(
+                    message["total_impulse_n_s"].as_f64().unwrap(),
+                    record.total_impulse_n_s
+                );
+            }
+            _ => assert!(record.end_s.is_none()),
+        }
+    }
+    let markers = sink.on_topic("/contact_markers");
+    assert_eq!(markers.len(), records.len());
+    let first = &markers[0].1["entities"][0];
+    assert_eq!(first["lifetime"]["sec"], 1);
+    let x_m = first["spheres"][0]["pose"]["position"]["x"]
+        .as_f64()
+        .unwrap();
+    // Scene positions are rounded to the scene step (well under a millimetre).
+    assert!(
+        (x_m - records[0].point_cm.x * 0.01).abs() <= 0.5e-4 + 1e-12,
+        "{x_m}"
+    );
+}

@@ -94,6 +94,10 @@ pub struct AlgorithmSummary {
     /// Mean hunter energy per trial, fraction of the budget, over all trials.
     pub energy_used: Describe,
     pub collisions_robot_robot_mean: f64,
+    /// Contact starts (robot-robot and robot-wall) per run.
+    pub contacts_mean: f64,
+    /// The fastest impact over all runs, cm/s.
+    pub max_impact_speed_cm_s: f64,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -149,6 +153,18 @@ pub fn summarize(rows: &[TrialResult]) -> ComparisonSummary {
                         .sum::<f64>()
                         / mine.len() as f64
                 },
+                contacts_mean: if mine.is_empty() {
+                    0.0
+                } else {
+                    mine.iter()
+                        .map(|r| (r.collisions_robot_robot + r.collisions_robot_wall) as f64)
+                        .sum::<f64>()
+                        / mine.len() as f64
+                },
+                max_impact_speed_cm_s: mine
+                    .iter()
+                    .map(|r| r.max_impact_speed_cm_s)
+                    .fold(0.0, f64::max),
             }
         })
         .collect();
@@ -193,13 +209,13 @@ fn opt(value: Option<f64>, scale: f64, digits: usize) -> String {
 pub fn table(summary: &ComparisonSummary) -> String {
     let mut text = format!("{} over {} seeds\n", summary.world, summary.seeds);
     text.push_str(
-        "algorithm  trials  captured  rate   time median  mean    std     min     max   | energy median  mean    std\n",
+        "algorithm  trials  captured  rate   time median  mean    std     min     max   | energy median  mean    std | contacts/run  fastest impact\n",
     );
     for a in &summary.algorithms {
         let t = &a.capture_time_s;
         let e = &a.energy_used;
         text.push_str(&format!(
-            "{:<10} {:>6}  {:>8}  {:>4.0}%  {:>9} s {:>7} {:>7} {:>7} {:>7} | {:>11}% {:>6}% {:>6}%\n",
+            "{:<10} {:>6}  {:>8}  {:>4.0}%  {:>9} s {:>7} {:>7} {:>7} {:>7} | {:>11}% {:>6}% {:>6}% | {:>12.1} {:>9.1} cm/s\n",
             a.algorithm,
             a.trials,
             a.captured,
@@ -212,17 +228,21 @@ pub fn table(summary: &ComparisonSummary) -> String {
             opt(e.median, 100.0, 1),
             opt(e.mean, 100.0, 1),
             opt(e.std, 100.0, 1),
+            a.contacts_mean,
+            a.max_impact_speed_cm_s,
         ));
     }
     if let Some(p) = &summary.paired {
         let line = |name: &str, d: &PairedDifference, scale: f64, unit: &str| {
             format!(
-                "paired {} - {} {name}: {} {unit} (95% CI {} .. {}) over {} seeds\n",
+                "paired {} - {} {name}: {} {unit} (95% CI {} .. {}; Wilcoxon p = {}) over {} seeds\n",
                 p.first,
                 p.second,
                 opt(d.mean_difference, scale, 2),
                 opt(d.ci95_low, scale, 2),
                 opt(d.ci95_high, scale, 2),
+                d.wilcoxon_p
+                    .map_or_else(|| "-".to_owned(), |p| format!("{p:.2e}")),
                 d.pairs
             )
         };

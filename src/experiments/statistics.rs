@@ -45,30 +45,89 @@ pub fn describe(values: &[f64]) -> Describe {
     }
 }
 
-/// Two-sided 95% Student-t quantile for `df` degrees of freedom.
+/// Two-sided 95% Student-t quantile for `df` degrees of freedom (statrs).
 pub fn t_quantile_975(df: usize) -> f64 {
-    const TABLE: [f64; 30] = [
-        12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2.201, 2.179, 2.160,
-        2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086, 2.080, 2.074, 2.069, 2.064, 2.060, 2.056,
-        2.052, 2.048, 2.045, 2.042,
-    ];
-    match df {
-        0 => f64::NAN,
-        1..=30 => TABLE[df - 1],
-        31..=40 => 2.021,
-        41..=60 => 2.000,
-        61..=120 => 1.980,
-        _ => 1.960,
+    use statrs::distribution::{ContinuousCDF, StudentsT};
+    if df == 0 {
+        return f64::NAN;
     }
+    StudentsT::new(0.0, 1.0, df as f64)
+        .expect("a t distribution with positive degrees of freedom")
+        .inverse_cdf(0.975)
 }
 
-/// Mean of paired differences with its 95% confidence interval.
+/// Two-sided p-value of the Wilcoxon signed-rank test that paired
+/// differences are centred on zero. Capture times are skewed, so this
+/// rank test stands beside the t interval. Zero differences are dropped
+/// (Wilcoxon's convention); tied magnitudes get mid-ranks. Exact (the
+/// distribution of the positive rank sum, counted) up to 30 non-zero pairs
+/// without ties; otherwise the normal approximation with the tie
+/// correction and a continuity correction. `None` without non-zero pairs.
+pub fn wilcoxon_signed_rank_p(differences: &[f64]) -> Option<f64> {
+    use statrs::distribution::{ContinuousCDF, Normal};
+    let mut nonzero: Vec<f64> = differences.iter().copied().filter(|d| *d != 0.0).collect();
+    let n = nonzero.len();
+    if n == 0 {
+        return None;
+    }
+    nonzero.sort_by(|a, b| a.abs().total_cmp(&b.abs()));
+    // Mid-ranks of |d|, and the tie groups' sizes.
+    let mut ranks = vec![0.0; n];
+    let mut ties = Vec::new();
+    let mut i = 0;
+    while i < n {
+        let mut j = i;
+        while j + 1 < n && nonzero[j + 1].abs() == nonzero[i].abs() {
+            j += 1;
+        }
+        let rank = (i + j) as f64 / 2.0 + 1.0;
+        ranks[i..=j].fill(rank);
+        ties.push(j - i + 1);
+        i = j + 1;
+    }
+    let w_plus: f64 = nonzero
+        .iter()
+        .zip(&ranks)
+        .filter(|(d, _)| **d > 0.0)
+        .map(|(_, r)| r)
+        .sum();
+    let total = (n * (n + 1)) as f64 / 2.0;
+    let tied = ties.iter().any(|&t| t > 1);
+    if n <= 30 && !tied {
+        // counts[s]: the number of sign patterns whose positive ranks sum to s.
+        let max = n * (n + 1) / 2;
+        let mut counts = vec![0.0_f64; max + 1];
+        counts[0] = 1.0;
+        for rank in 1..=n {
+            for s in (rank..=max).rev() {
+                counts[s] += counts[s - rank];
+            }
+        }
+        let all = 2.0_f64.powi(n as i32);
+        let low = w_plus.min(total - w_plus).round() as usize;
+        let tail: f64 = counts[..=low].iter().sum::<f64>() / all;
+        return Some((2.0 * tail).min(1.0));
+    }
+    let mean = total / 2.0;
+    let tie_term: f64 = ties.iter().map(|&t| (t * t * t - t) as f64).sum::<f64>() / 48.0;
+    let variance = (n * (n + 1) * (2 * n + 1)) as f64 / 24.0 - tie_term;
+    if variance <= 0.0 {
+        return Some(1.0);
+    }
+    let z = ((w_plus - mean).abs() - 0.5).max(0.0) / variance.sqrt();
+    let normal = Normal::new(0.0, 1.0).expect("the standard normal");
+    Some((2.0 * (1.0 - normal.cdf(z))).min(1.0))
+}
+
+/// Mean of paired differences with its 95% confidence interval, and the
+/// Wilcoxon signed-rank p-value.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct PairedDifference {
     pub pairs: usize,
     pub mean_difference: Option<f64>,
     pub ci95_low: Option<f64>,
     pub ci95_high: Option<f64>,
+    pub wilcoxon_p: Option<f64>,
 }
 
 pub fn paired_difference(differences: &[f64]) -> PairedDifference {
@@ -82,6 +141,7 @@ pub fn paired_difference(differences: &[f64]) -> PairedDifference {
         mean_difference: d.mean,
         ci95_low: d.mean.zip(half).map(|(m, h)| m - h),
         ci95_high: d.mean.zip(half).map(|(m, h)| m + h),
+        wilcoxon_p: wilcoxon_signed_rank_p(differences),
     }
 }
 
@@ -97,6 +157,48 @@ mod tests {
         assert!((d.std.unwrap() - 4.0824829).abs() < 1e-6);
         assert_eq!((d.min, d.max), (Some(1.0), Some(10.0)));
         assert_eq!(describe(&[]).median, None);
+    }
+
+    #[test]
+    fn t_quantiles_match_published_tables() {
+        // Student's t, two-sided 95%: the values every table prints.
+        for (df, t) in [
+            (1, 12.706),
+            (5, 2.571),
+            (10, 2.228),
+            (39, 2.023),
+            (1000, 1.962),
+        ] {
+            assert!(
+                (t_quantile_975(df) - t).abs() < 1e-3,
+                "df {df}: {}",
+                t_quantile_975(df)
+            );
+        }
+    }
+
+    #[test]
+    #[allow(clippy::approx_constant)] // 3.14 is a datum of the reference sample, not pi.
+    fn wilcoxon_matches_reference_values() {
+        // Exact: n = 5, all positive: p = 2 / 32.
+        let p = wilcoxon_signed_rank_p(&[1.0, 2.0, 3.0, 4.0, 5.0]).unwrap();
+        assert!((p - 0.0625).abs() < 1e-12, "{p}");
+        // Exact, mixed signs (R: wilcox.test(c(1.83, 0.50, 1.62, 2.48, 1.68,
+        // 1.88, 1.55, 3.06, 1.30) - c(0.878, 0.647, 0.598, 2.05, 1.06, 1.29,
+        // 1.06, 3.14, 1.29), paired) gives V = 40, p = 0.03906).
+        let x = [1.83, 0.50, 1.62, 2.48, 1.68, 1.88, 1.55, 3.06, 1.30];
+        let y = [0.878, 0.647, 0.598, 2.05, 1.06, 1.29, 1.06, 3.14, 1.29];
+        let d: Vec<f64> = x.iter().zip(&y).map(|(a, b)| a - b).collect();
+        let p = wilcoxon_signed_rank_p(&d).unwrap();
+        assert!((p - 0.039_062_5).abs() < 1e-9, "{p}");
+        // Symmetric differences: no evidence either way.
+        let p = wilcoxon_signed_rank_p(&[-3.0, -1.0, 1.0, 3.0, -2.0, 2.0]).unwrap();
+        assert!(p > 0.9, "{p}");
+        // Large n with ties takes the normal approximation: a clear shift.
+        let shifted: Vec<f64> = (0..40).map(|k| f64::from(k % 7) - 1.0).collect();
+        let p = wilcoxon_signed_rank_p(&shifted).unwrap();
+        assert!(p < 0.001, "{p}");
+        assert_eq!(wilcoxon_signed_rank_p(&[0.0, 0.0]), None);
     }
 
     #[test]

@@ -18,9 +18,11 @@ pub struct TrialResult {
     pub collisions_robot_wall: u64,
     /// Mean distance driven by a hunter, cm.
     pub hunter_distance_cm: f64,
+    /// The run's fastest impact, cm/s.
+    pub max_impact_speed_cm_s: f64,
 }
 
-pub const CSV_HEADER: &str = "world,algorithm,seed,outcome,capture_time_s,sim_time_s,energy_used,collisions_robot_robot,collisions_robot_wall,hunter_distance_cm";
+pub const CSV_HEADER: &str = "world,algorithm,seed,outcome,capture_time_s,sim_time_s,energy_used,collisions_robot_robot,collisions_robot_wall,hunter_distance_cm,max_impact_speed_cm_s";
 
 impl TrialResult {
     pub fn from_summary(world: &str, summary: &RunSummary) -> Self {
@@ -45,6 +47,7 @@ impl TrialResult {
             } else {
                 hunters.iter().sum::<f64>() / hunters.len() as f64
             },
+            max_impact_speed_cm_s: summary.max_impact_speed_cm_s,
         }
     }
 
@@ -52,7 +55,7 @@ impl TrialResult {
     /// and re-writing a row gives the same bytes (what `merge` relies on).
     pub fn to_csv(&self) -> String {
         format!(
-            "{},{},{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{}",
             self.world,
             self.algorithm,
             self.seed,
@@ -63,7 +66,8 @@ impl TrialResult {
             self.energy_used,
             self.collisions_robot_robot,
             self.collisions_robot_wall,
-            self.hunter_distance_cm
+            self.hunter_distance_cm,
+            self.max_impact_speed_cm_s
         )
     }
 
@@ -73,7 +77,7 @@ impl TrialResult {
             problem: format!("bad {what} in trials row `{line}`"),
         };
         let fields: Vec<&str> = line.split(',').collect();
-        if fields.len() != 10 {
+        if fields.len() != 11 {
             return Err(bad("field count"));
         }
         let outcome = match fields[3] {
@@ -99,6 +103,7 @@ impl TrialResult {
             collisions_robot_robot: int(7, "collisions_robot_robot")?,
             collisions_robot_wall: int(8, "collisions_robot_wall")?,
             hunter_distance_cm: float(9, "hunter_distance_cm")?,
+            max_impact_speed_cm_s: float(10, "max_impact_speed_cm_s")?,
         })
     }
 }
@@ -120,6 +125,7 @@ mod tests {
             collisions_robot_robot: 3,
             collisions_robot_wall: 1,
             hunter_distance_cm: 301.1,
+            max_impact_speed_cm_s: 41.25,
         };
         let row = trial.to_csv();
         let back = TrialResult::from_csv(&row, "t.csv", 2).unwrap();

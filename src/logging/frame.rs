@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 use crate::control::tracking::wrap_angle;
 use crate::control::{Command, FormationView};
 use crate::logging::foxglove_types::round_to;
-use crate::physics::RobotKind;
+use crate::physics::{ContactParty, ContactRecord, RobotKind};
 use crate::simulation::Simulation;
 
 /// One robot's state as written on `/robot/<id>/state` (corral.RobotState).
@@ -67,6 +67,56 @@ pub struct Metrics {
     pub captured_targets: usize,
     pub messages_sent: u64,
     pub messages_dropped: u64,
+}
+
+/// One message on `/contacts` (corral.Contact): a contact when it starts,
+/// and again with its totals when it ends.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ContactMessage {
+    pub id: usize,
+    pub phase: String,
+    pub start_time_s: f64,
+    pub duration_s: f64,
+    pub robot: usize,
+    pub other: String,
+    pub other_robot: i64,
+    pub x_cm: f64,
+    pub y_cm: f64,
+    pub normal_x: f64,
+    pub normal_y: f64,
+    pub impact_speed_cm_s: f64,
+    pub peak_force_n: f64,
+    pub total_impulse_n_s: f64,
+}
+
+impl ContactMessage {
+    pub fn new(id: usize, contact: &ContactRecord, now_s: f64, ended: bool) -> Self {
+        let (other, other_robot) = match contact.other {
+            ContactParty::Robot(j) => ("robot", j as i64),
+            ContactParty::Wall => ("wall", -1),
+            ContactParty::Obstacle => ("obstacle", -1),
+        };
+        Self {
+            id,
+            phase: if ended { "end" } else { "start" }.to_owned(),
+            start_time_s: contact.start_s,
+            duration_s: if ended {
+                contact.duration_s(now_s)
+            } else {
+                0.0
+            },
+            robot: contact.robot,
+            other: other.to_owned(),
+            other_robot,
+            x_cm: contact.point_cm.x,
+            y_cm: contact.point_cm.y,
+            normal_x: contact.normal.x,
+            normal_y: contact.normal.y,
+            impact_speed_cm_s: contact.impact_speed_cm_s,
+            peak_force_n: contact.peak_force_n,
+            total_impulse_n_s: contact.total_impulse_n_s,
+        }
+    }
 }
 
 /// Everything one logged frame shows.

@@ -1,4 +1,4 @@
-//! A Foxglove layout for corral runs: top-down 3D view, plots of energy and errors, the event log.
+//! A Foxglove layout for corral runs: top-down 3D view with contact markers, plots of energy, errors and impacts, the event log.
 
 use serde_json::{Value, json};
 
@@ -27,7 +27,8 @@ pub fn foxglove_layout() -> Value {
                 "topics": {
                     "/arena": { "visible": true },
                     "/robots": { "visible": true },
-                    "/formation": { "visible": true }
+                    "/formation": { "visible": true },
+                    "/contact_markers": { "visible": true }
                 },
                 "transforms": { "editable": false },
                 "layers": {
@@ -60,6 +61,19 @@ pub fn foxglove_layout() -> Value {
                 "showLegend": true,
                 "xAxisVal": "timestamp"
             },
+            "Plot!contacts": {
+                "title": "Impact speed at each contact start (cm/s)",
+                "paths": [
+                    {
+                        "value": "/contacts{phase==\"start\"}.impact_speed_cm_s",
+                        "enabled": true,
+                        "timestampMethod": "receiveTime",
+                        "showLine": false
+                    }
+                ],
+                "showLegend": false,
+                "xAxisVal": "timestamp"
+            },
             "RosOut!events": {
                 "searchTerms": [],
                 "minLogLevel": 1,
@@ -74,9 +88,14 @@ pub fn foxglove_layout() -> Value {
             "second": {
                 "first": {
                     "first": "Plot!energy",
-                    "second": "Plot!errors",
+                    "second": {
+                        "first": "Plot!errors",
+                        "second": "Plot!contacts",
+                        "direction": "column",
+                        "splitPercentage": 50
+                    },
                     "direction": "column",
-                    "splitPercentage": 50
+                    "splitPercentage": 33
                 },
                 "second": "RosOut!events",
                 "direction": "column",

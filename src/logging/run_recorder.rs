@@ -8,7 +8,7 @@ use serde::Serialize;
 
 use crate::error::Result;
 use crate::logging::foxglove_types::SceneUpdate;
-use crate::logging::frame::{Frame, time_ns};
+use crate::logging::frame::{ContactMessage, Frame, time_ns};
 use crate::logging::frame_writer::FrameWriter;
 use crate::logging::log_sink::{LogSink, RunInfo};
 use crate::logging::scene_encoder;
@@ -23,6 +23,8 @@ struct Channels {
     tf: u16,
     events: u16,
     metrics: u16,
+    contacts: u16,
+    contact_markers: u16,
     robot_states: Vec<u16>,
 }
 
@@ -51,6 +53,12 @@ impl<S: LogSink> FrameEncoder<S> {
         )?;
         let events = sink.add_channel("/events", "foxglove.Log", schema_text::LOG)?;
         let metrics = sink.add_channel("/metrics", "corral.Metrics", schema_text::METRICS)?;
+        let contacts = sink.add_channel("/contacts", "corral.Contact", schema_text::CONTACT)?;
+        let contact_markers = sink.add_channel(
+            "/contact_markers",
+            "foxglove.SceneUpdate",
+            schema_text::SCENE_UPDATE,
+        )?;
         let robot_states = (0..robot_count)
             .map(|i| {
                 sink.add_channel(
@@ -68,6 +76,8 @@ impl<S: LogSink> FrameEncoder<S> {
                 tf,
                 events,
                 metrics,
+                contacts,
+                contact_markers,
                 robot_states,
             },
             frame_writer: FrameWriter::default(),
@@ -94,6 +104,39 @@ impl<S: LogSink> FrameEncoder<S> {
             sink.write_encoded(channel, t, &mut |out| writer.robot_state(state, out))?;
         }
         self.write(self.channels.metrics, t, &frame.metrics)
+    }
+
+    /// Contacts that started (a message and a marker) or ended (a message
+    /// with the totals) in the last step.
+    fn contacts(&mut self, sim: &Simulation) -> Result<()> {
+        let records = sim.scene.contacts();
+        let changes = sim.scene.contact_changes();
+        let now_s = sim.time_s();
+        let t = time_ns(now_s);
+        for &id in &changes.started {
+            let message = ContactMessage::new(id, &records[id], now_s, false);
+            self.write(self.channels.contacts, t, &message)?;
+            let marker = scene_encoder::contact_marker(id, &records[id], t);
+            self.write(self.channels.contact_markers, t, &marker)?;
+        }
+        for &id in &changes.ended {
+            let message = ContactMessage::new(id, &records[id], now_s, true);
+            self.write(self.channels.contacts, t, &message)?;
+        }
+        Ok(())
+    }
+
+    /// Contacts still open when the run ends, with their totals so far.
+    fn open_contacts(&mut self, sim: &Simulation) -> Result<()> {
+        let now_s = sim.time_s();
+        for (id, record) in sim.scene.contacts().iter().enumerate() {
+            if record.end_s.is_none() {
+                let mut message = ContactMessage::new(id, record, now_s, true);
+                message.phase = "open".to_owned();
+                self.write(self.channels.contacts, time_ns(now_s), &message)?;
+            }
+        }
+        Ok(())
     }
 
     fn events(&mut self, events: &[MissionEvent]) -> Result<()> {
@@ -162,6 +205,7 @@ impl<S: LogSink + 'static> RunRecorder<S> {
         if !sim.steps().is_multiple_of(self.steps_per_frame) {
             self.encoder.frame(&Frame::capture(sim))?;
         }
+        self.encoder.open_contacts(sim)?;
         let summary = sim.summary(0.0);
         let mut closing = BTreeMap::new();
         closing.insert("outcome".to_owned(), summary.outcome.name().to_owned());
@@ -190,6 +234,7 @@ impl<S: LogSink + 'static> RunRecorder<ThreadedSink<S>> {
 impl<S: LogSink + 'static> RunLog for RunRecorder<S> {
     fn record(&mut self, sim: &Simulation) -> Result<()> {
         self.encoder.events(sim.step_events())?;
+        self.encoder.contacts(sim)?;
         if sim.steps().is_multiple_of(self.steps_per_frame) {
             self.encoder.frame(&Frame::capture(sim))?;
         }

@@ -4,6 +4,7 @@ use crate::control::{FormationView, Slot};
 use crate::logging::foxglove_types::*;
 use crate::logging::frame::{Frame, RobotState};
 use crate::mission::{EventKind, MissionEvent};
+use crate::physics::ContactRecord;
 use crate::world::{ObstacleShape, WorldSpec};
 
 const CM: f64 = 0.01;
@@ -200,6 +201,34 @@ pub fn slot_marker(slot: &Slot) -> BoxPrimitive {
             z: size,
         },
         color,
+    }
+}
+
+/// How long a contact's marker stays in the 3D view, ns.
+const CONTACT_MARKER_NS: u64 = 1_000_000_000;
+
+/// `/contact_markers`: a disc where a contact started, redder the harder
+/// the impact (full red at 60 cm/s), shown for a second.
+pub fn contact_marker(id: usize, contact: &ContactRecord, time_ns: u64) -> SceneUpdate {
+    let mut entity = SceneEntity::new(Time::from_ns(time_ns), format!("contact_{id}"));
+    entity.lifetime = Time::from_ns(CONTACT_MARKER_NS);
+    let hardness = (contact.impact_speed_cm_s / 60.0).clamp(0.0, 1.0);
+    entity.spheres.push(BoxPrimitive {
+        pose: Pose::planar(contact.point_cm.x * CM, contact.point_cm.y * CM, 0.03, 0.0),
+        size: Vector3 {
+            x: 0.025,
+            y: 0.025,
+            z: 0.025,
+        },
+        color: rgba(1.0, 0.85 * (1.0 - hardness), 0.0, 0.9),
+    });
+    entity.metadata = vec![KeyValuePair {
+        key: "impact_speed_cm_s".to_owned(),
+        value: format!("{:.2}", contact.impact_speed_cm_s),
+    }];
+    SceneUpdate {
+        deletions: Vec::new(),
+        entities: vec![entity],
     }
 }
 

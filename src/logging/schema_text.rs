@@ -5,3 +5,4 @@ pub const FRAME_TRANSFORMS: &str = include_str!("schemas/foxglove.FrameTransform
 pub const LOG: &str = include_str!("schemas/foxglove.Log.json");
 pub const ROBOT_STATE: &str = include_str!("schemas/corral.RobotState.json");
 pub const METRICS: &str = include_str!("schemas/corral.Metrics.json");
+pub const CONTACT: &str = include_str!("schemas/corral.Contact.json");

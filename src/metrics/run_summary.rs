@@ -15,6 +15,8 @@ pub struct RunSummary {
     pub wall_time_s: f64,
     pub steps: u64,
     pub collisions: CollisionSummary,
+    /// The fastest impact of the run (closing speed along the normal), cm/s.
+    pub max_impact_speed_cm_s: f64,
     /// Mean energy used by hunters, as a fraction of the budget.
     pub hunter_energy_used_mean: f64,
     pub targets: Vec<TargetSummary>,
@@ -45,13 +47,19 @@ pub struct RobotSummary {
     pub max_speed_seen: f64,
     pub energy_exhausted_at_s: Option<f64>,
     pub role: String,
+    /// Contacts this robot took part in (with robots, walls and obstacles).
+    pub contacts: usize,
+    /// Its fastest impact, cm/s (0 without contacts).
+    pub max_impact_speed_cm_s: f64,
+    /// The normal impulse it received over all its contacts, N s.
+    pub contact_impulse_n_s: f64,
 }
 
 impl RunSummary {
     /// A short human-readable report.
     pub fn to_text(&self) -> String {
         let mut text = format!(
-            "world {}  seed {}  algorithm {}\noutcome {}{}\nsimulated {:.2} s in {} steps, wall {:.3} s ({:.0}x real time)\ncollisions: robot-robot {}, robot-wall {}\nhunter energy used (mean): {:.1}% of budget\n",
+            "world {}  seed {}  algorithm {}\noutcome {}{}\nsimulated {:.2} s in {} steps, wall {:.3} s ({:.0}x real time)\ncollisions: robot-robot {}, robot-wall {}, fastest impact {:.1} cm/s\nhunter energy used (mean): {:.1}% of budget\n",
             self.world,
             self.seed,
             self.algorithm,
@@ -69,6 +77,7 @@ impl RunSummary {
             },
             self.collisions.robot_robot,
             self.collisions.robot_wall,
+            self.max_impact_speed_cm_s,
             100.0 * self.hunter_energy_used_mean,
         );
         for target in &self.targets {

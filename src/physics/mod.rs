@@ -1,8 +1,12 @@
 //! Physics and actuation: the rapier scene, the differential drive and unit conversions.
 
+mod contact_record;
+mod contact_tracker;
 mod diff_drive;
 mod physics_scene;
 pub mod units;
 
+pub use contact_record::{ContactParty, ContactRecord};
+pub use contact_tracker::{CollisionCounts, ContactChanges};
 pub use diff_drive::{DiffDrive, DriveLimits, DriveStep, wheel_ground_speeds};
-pub use physics_scene::{ColliderRole, CollisionCounts, PhysicsScene, RobotBody, RobotKind};
+pub use physics_scene::{ColliderRole, PhysicsScene, RobotBody, RobotKind};

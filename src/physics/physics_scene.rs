@@ -1,9 +1,9 @@
 //! The rapier world of one run: boundary walls, obstacles and one dynamic disc per robot.
 
-use std::sync::Mutex;
-
 use rapier2d::prelude::*;
 
+use crate::physics::contact_record::ContactRecord;
+use crate::physics::contact_tracker::{CollisionCounts, ContactChanges, ContactTracker};
 use crate::physics::diff_drive::{DiffDrive, DriveLimits};
 use crate::physics::units::GRAVITY_CM_S2;
 use crate::world::{RobotModelFile, SpawnPlan, SpawnPose, WorldSpec, obstacle_shape};
@@ -66,61 +66,13 @@ pub struct RobotBody {
 /// about 1e-4 of a robot's inverse mass at dt 1/60) until its force bound.
 const GRIP_DAMPING: f32 = 1.0e6;
 
-/// Contact starts counted during one physics step.
-#[derive(Debug, Default, Clone, Copy, PartialEq, Eq)]
-pub struct CollisionCounts {
-    pub robot_robot: u64,
-    pub robot_wall: u64,
-}
-
-/// Collects contact starts from rapier's event callback.
-#[derive(Default)]
-struct ContactCounter {
-    counts: Mutex<CollisionCounts>,
-}
-
-impl EventHandler for ContactCounter {
-    fn handle_collision_event(
-        &self,
-        _bodies: &RigidBodySet,
-        colliders: &ColliderSet,
-        event: CollisionEvent,
-        _contact_pair: Option<&ContactPair>,
-    ) {
-        let CollisionEvent::Started(a, b, _) = event else {
-            return;
-        };
-        let role = |h: ColliderHandle| colliders.get(h).map(|c| ColliderRole::decode(c.user_data));
-        let mut counts = self.counts.lock().expect("contact counter lock");
-        match (role(a), role(b)) {
-            (Some(ColliderRole::Robot(_)), Some(ColliderRole::Robot(_))) => counts.robot_robot += 1,
-            (Some(ColliderRole::Robot(_)), Some(_)) | (Some(_), Some(ColliderRole::Robot(_))) => {
-                counts.robot_wall += 1
-            }
-            _ => {}
-        }
-    }
-
-    fn handle_contact_force_event(
-        &self,
-        _dt: Real,
-        _bodies: &RigidBodySet,
-        _colliders: &ColliderSet,
-        _contact_pair: &ContactPair,
-        _total_force_magnitude: Real,
-    ) {
-    }
-
-    fn handle_soft_body_tear_event(&self, _soft_bodies: &SoftBodySet, _event: &SoftBodyTearEvent) {}
-}
-
 /// The physics state of a run. Robots are indexed hunters first, then targets.
 pub struct PhysicsScene {
     pub world: PhysicsWorld,
     pub robots: Vec<RobotBody>,
     /// The floor: a fixed body the tyres grip.
     floor: RigidBodyHandle,
-    counter: ContactCounter,
+    contacts: ContactTracker,
 }
 
 impl PhysicsScene {
@@ -181,7 +133,7 @@ impl PhysicsScene {
             floor,
             world,
             robots: Vec::with_capacity(spawn.hunters.len() + spawn.targets.len()),
-            counter: ContactCounter::default(),
+            contacts: ContactTracker::default(),
         };
         for pose in &spawn.hunters {
             scene.add_robot(RobotKind::Hunter, &file.hunters.model, pose);
@@ -260,10 +212,23 @@ impl PhysicsScene {
         }
     }
 
-    /// Advance rapier by one step and return the contacts that started in it.
-    pub fn step_physics(&mut self) -> CollisionCounts {
-        self.world.step_with_events(&(), &self.counter);
-        std::mem::take(&mut *self.counter.counts.lock().expect("contact counter lock"))
+    /// Advance rapier by one step to `time_after_s`; record the contacts
+    /// that start, go on and end in it, and count the starts.
+    pub fn step_physics(&mut self, time_after_s: f64) -> CollisionCounts {
+        self.contacts.before_step(&self.world, &self.robots);
+        self.world.step_with_events(&(), &self.contacts);
+        self.contacts
+            .after_step(&self.world, &self.robots, time_after_s)
+    }
+
+    /// Every contact of the run so far, in the order they started.
+    pub fn contacts(&self) -> &[ContactRecord] {
+        self.contacts.records()
+    }
+
+    /// The contacts that started and ended in the last step.
+    pub fn contact_changes(&self) -> &ContactChanges {
+        self.contacts.changes()
     }
 
     /// Energy the robot's motors drew in the last step (internal units).

@@ -1,0 +1,215 @@
+//! Follows every contact through a run from rapier's collision events and contact pairs.
+
+use std::collections::BTreeMap;
+use std::sync::Mutex;
+
+use rapier2d::prelude::*;
+
+use crate::physics::contact_record::{ContactParty, ContactRecord};
+use crate::physics::physics_scene::{ColliderRole, RobotBody};
+
+/// Contact starts counted during one physics step.
+#[derive(Debug, Default, Clone, Copy, PartialEq, Eq)]
+pub struct CollisionCounts {
+    pub robot_robot: u64,
+    pub robot_wall: u64,
+}
+
+/// Contacts that started and ended in the last step (indices into the
+/// run's contact records).
+#[derive(Debug, Default, Clone, PartialEq)]
+pub struct ContactChanges {
+    pub started: Vec<usize>,
+    pub ended: Vec<usize>,
+}
+
+/// Impulses are kg cm/s inside; N s is kg m/s.
+const NEWTON_SECONDS_PER_IMPULSE: f64 = 0.01;
+
+/// The run's contacts: rapier reports starts and stops through its event
+/// handler; after each step the tracker measures new contacts (point,
+/// normal, impact speed from the velocities before the step) and adds the
+/// step's normal impulse of every open one from its contact pair.
+#[derive(Default)]
+pub struct ContactTracker {
+    /// (started, collider, collider) in the order rapier reports them
+    /// (deterministic on one thread).
+    events: Mutex<Vec<(bool, ColliderHandle, ColliderHandle)>>,
+    records: Vec<ContactRecord>,
+    /// Open contacts by collider pair: the pair and its record.
+    open: BTreeMap<(u64, u64), (ColliderHandle, ColliderHandle, usize)>,
+    changes: ContactChanges,
+    /// Robot velocities just before the current step.
+    velocities_before: Vec<Vector>,
+}
+
+impl EventHandler for ContactTracker {
+    fn handle_collision_event(
+        &self,
+        _bodies: &RigidBodySet,
+        _colliders: &ColliderSet,
+        event: CollisionEvent,
+        _contact_pair: Option<&ContactPair>,
+    ) {
+        let entry = match event {
+            CollisionEvent::Started(a, b, _) => (true, a, b),
+            CollisionEvent::Stopped(a, b, _) => (false, a, b),
+        };
+        self.events.lock().expect("contact event lock").push(entry);
+    }
+
+    fn handle_contact_force_event(
+        &self,
+        _dt: Real,
+        _bodies: &RigidBodySet,
+        _colliders: &ColliderSet,
+        _contact_pair: &ContactPair,
+        _total_force_magnitude: Real,
+    ) {
+    }
+
+    fn handle_soft_body_tear_event(&self, _soft_bodies: &SoftBodySet, _event: &SoftBodyTearEvent) {}
+}
+
+fn party(role: ColliderRole) -> ContactParty {
+    match role {
+        ColliderRole::Robot(i) => ContactParty::Robot(i),
+        ColliderRole::Wall => ContactParty::Wall,
+        ColliderRole::Obstacle => ContactParty::Obstacle,
+    }
+}
+
+/// A collider pair as a key that does not depend on the order of the two.
+fn pair_key(a: ColliderHandle, b: ColliderHandle) -> (u64, u64) {
+    let bits = |h: ColliderHandle| {
+        let (index, generation) = h.into_raw_parts();
+        (u64::from(index) << 32) | u64::from(generation)
+    };
+    let (x, y) = (bits(a), bits(b));
+    (x.min(y), x.max(y))
+}
+
+/// Add one step's normal impulse of `pair` to `record`.
+fn add_impulse(record: &mut ContactRecord, pair: &ContactPair, dt_s: f64) {
+    let impulse_n_s = f64::from(pair.total_impulse_magnitude()) * NEWTON_SECONDS_PER_IMPULSE;
+    record.total_impulse_n_s += impulse_n_s;
+    record.peak_force_n = record.peak_force_n.max(impulse_n_s / dt_s);
+}
+
+impl ContactTracker {
+    pub fn records(&self) -> &[ContactRecord] {
+        &self.records
+    }
+
+    pub fn changes(&self) -> &ContactChanges {
+        &self.changes
+    }
+
+    /// Remember the robots' velocities before rapier steps.
+    pub fn before_step(&mut self, world: &PhysicsWorld, robots: &[RobotBody]) {
+        self.velocities_before.clear();
+        self.velocities_before
+            .extend(robots.iter().map(|r| world.bodies[r.body].linvel()));
+    }
+
+    /// Take in the step that ended at `time_after_s`; returns the starts counted.
+    pub fn after_step(
+        &mut self,
+        world: &PhysicsWorld,
+        robots: &[RobotBody],
+        time_after_s: f64,
+    ) -> CollisionCounts {
+        let events = std::mem::take(&mut *self.events.lock().expect("contact event lock"));
+        self.changes.started.clear();
+        self.changes.ended.clear();
+        let mut counts = CollisionCounts::default();
+        let dt = f64::from(world.integration_parameters.dt);
+        for &(a, b, index) in self.open.values() {
+            if let Some(pair) = world.narrow_phase.contact_pair(a, b) {
+                add_impulse(&mut self.records[index], pair, dt);
+            }
+        }
+        for (started, a, b) in events {
+            let key = pair_key(a, b);
+            if started {
+                let Some(mut record) = self.measure(world, robots, a, b, time_after_s) else {
+                    continue;
+                };
+                if let Some(pair) = world.narrow_phase.contact_pair(a, b) {
+                    add_impulse(&mut record, pair, dt);
+                }
+                match record.other {
+                    ContactParty::Robot(_) => counts.robot_robot += 1,
+                    _ => counts.robot_wall += 1,
+                }
+                let index = self.records.len();
+                self.records.push(record);
+                self.changes.started.push(index);
+                if let Some((_, _, old)) = self.open.insert(key, (a, b, index)) {
+                    self.records[old].end_s.get_or_insert(time_after_s);
+                }
+            } else if let Some((_, _, index)) = self.open.remove(&key) {
+                self.records[index].end_s = Some(time_after_s);
+                self.changes.ended.push(index);
+            }
+        }
+        counts
+    }
+
+    /// A contact starting between colliders `a` and `b`; `None` unless one is a robot.
+    fn measure(
+        &self,
+        world: &PhysicsWorld,
+        robots: &[RobotBody],
+        a: ColliderHandle,
+        b: ColliderHandle,
+        start_s: f64,
+    ) -> Option<ContactRecord> {
+        let role = |h: ColliderHandle| {
+            world
+                .colliders
+                .get(h)
+                .map(|c| ColliderRole::decode(c.user_data))
+        };
+        let (robot, other, other_handle) = match (role(a)?, role(b)?) {
+            (ColliderRole::Robot(i), ColliderRole::Robot(j)) => {
+                let (low, high) = (i.min(j), i.max(j));
+                (low, ContactParty::Robot(high), robots[high].collider)
+            }
+            (ColliderRole::Robot(i), other) => (i, party(other), b),
+            (other, ColliderRole::Robot(i)) => (i, party(other), a),
+            _ => return None,
+        };
+        let centre = world.bodies[robots[robot].body].translation();
+        let radius = robots[robot].drive.limits.radius_cm;
+        let towards = match other {
+            ContactParty::Robot(j) => world.bodies[robots[j].body].translation() - centre,
+            _ => {
+                let collider = &world.colliders[other_handle];
+                collider
+                    .shape()
+                    .project_point(collider.position(), centre, true)
+                    .point
+                    - centre
+            }
+        };
+        let normal = towards.normalize_or_zero();
+        let other_velocity = match other {
+            ContactParty::Robot(j) => self.velocities_before[j],
+            _ => Vector::ZERO,
+        };
+        let closing = (self.velocities_before[robot] - other_velocity).dot(normal);
+        let point = centre + normal * radius;
+        Some(ContactRecord {
+            start_s,
+            end_s: None,
+            robot,
+            other,
+            point_cm: nalgebra::Point2::new(f64::from(point.x), f64::from(point.y)),
+            normal: nalgebra::Vector2::new(f64::from(normal.x), f64::from(normal.y)),
+            impact_speed_cm_s: f64::from(closing).max(0.0),
+            peak_force_n: 0.0,
+            total_impulse_n_s: 0.0,
+        })
+    }
+}
