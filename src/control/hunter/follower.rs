@@ -44,11 +44,13 @@ impl<F: Formation> Hunter<F> {
         Self::send(context, me, Some(leader), now, MessageBody::Join { target });
     }
 
-    /// A follower the leader has not given a slot offers itself again every
-    /// resend period, like the leader re-sends its table: the answer (a
-    /// table, or a dismissal from a complete team) may have been lost or
-    /// sent while it was out of range.
-    pub(super) fn rejoin_while_unassigned(
+    /// A follower reports to its leader every resend period: with its
+    /// acknowledgement of the table it holds a slot in (a heartbeat the
+    /// leader drops silent members by), or, without a slot, by offering
+    /// itself again, like the leader re-sends its table (the answer, a table
+    /// or a dismissal from a complete team, may have been lost or sent while
+    /// it was out of range).
+    pub(super) fn report_to_leader(
         &mut self,
         now: f64,
         me: usize,
@@ -58,13 +60,18 @@ impl<F: Formation> Hunter<F> {
         let Role::Follower(state) = &mut self.role else {
             return;
         };
-        let assigned = state.table.iter().any(|(_, holder)| *holder == Some(me));
-        if assigned || now - state.last_join_s < resend_period_s {
+        if now - state.last_join_s < resend_period_s {
             return;
         }
         state.last_join_s = now;
-        let (target, leader) = (state.target, state.leader);
-        Self::send(context, me, Some(leader), now, MessageBody::Join { target });
+        let assigned = state.table.iter().any(|(_, holder)| *holder == Some(me));
+        let (target, leader, seq) = (state.target, state.leader, state.seq);
+        let body = if assigned {
+            MessageBody::Ack { target, seq }
+        } else {
+            MessageBody::Join { target }
+        };
+        Self::send(context, me, Some(leader), now, body);
     }
 
     /// A follower that sees the target picks the nearer of its own best slot

@@ -15,6 +15,8 @@ pub(super) struct Member {
     pub(super) position_cm: Point2<f64>,
     pub(super) acked_seq: u64,
     pub(super) last_sent_s: f64,
+    /// When the leader last heard from it (members report every resend period).
+    pub(super) last_heard_s: f64,
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -108,6 +110,24 @@ impl<F: Formation> Hunter<F> {
             .formation
             .team_needed(location, &slots_at_target, &layout);
         state.needed = needed;
+        // A member not heard from for a while has left (gone back to
+        // patrol out of range, or stopped): free its slot; the team then
+        // recruits again.
+        let lost_after_s = settings.lost_after_s;
+        let silent: Vec<usize> = state
+            .members
+            .iter()
+            .filter(|m| now - m.last_heard_s > lost_after_s)
+            .map(|m| m.id)
+            .collect();
+        if !silent.is_empty() {
+            state.members.retain(|m| !silent.contains(&m.id));
+            for entry in state.table.iter_mut() {
+                if entry.1.is_some_and(|h| silent.contains(&h)) {
+                    entry.1 = None;
+                }
+            }
+        }
         // A team larger than the location needs (joins accepted while the
         // location was still open space) sends its farthest members back to
         // patrol, the paper's "the remaining hunters continue patrolling".

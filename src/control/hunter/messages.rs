@@ -45,6 +45,7 @@ impl<F: Formation> Hunter<F> {
             && let Some(member) = state.members.iter_mut().find(|m| m.id == message.from)
         {
             member.position_cm = message.sender_position_cm;
+            member.last_heard_s = now;
         }
         match message.body {
             MessageBody::Sighting {
@@ -152,6 +153,7 @@ impl<F: Formation> Hunter<F> {
                         position_cm: message.sender_position_cm,
                         acked_seq: 0,
                         last_sent_s: f64::NEG_INFINITY,
+                        last_heard_s: now,
                     });
                 } else {
                     // The team is complete for the target's location (the

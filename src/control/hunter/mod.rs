@@ -158,7 +158,7 @@ impl<F: Formation> Controller for Hunter<F> {
         for message in std::mem::take(&mut context.mailbox.inbox) {
             self.handle_message(message, observation, context);
         }
-        self.rejoin_while_unassigned(now, me, context);
+        self.report_to_leader(now, me, context);
 
         // Own sightings.
         let committed = match &self.role {
