@@ -234,3 +234,114 @@ fn malformed_set_and_shard_are_clear_errors() {
         );
     }
 }
+
+fn merge(dirs: &[PathBuf], out: &Path, extra: &[&str]) -> std::process::Output {
+    corral()
+        .arg("merge")
+        .args(dirs)
+        .arg("--out")
+        .arg(out)
+        .args(extra)
+        .output()
+        .unwrap()
+}
+
+#[test]
+fn merge_names_missing_shards_refuses_partial_results_and_mismatched_runs() {
+    let dir = temp_dir("missing");
+    let shard = |world: &str, index: usize| {
+        let out = dir.join(format!("{}-{index}", world.replace('/', "_")));
+        run_ok(
+            corral()
+                .args(["compare", world, "--trials", "6", "--jobs", "1"])
+                .arg("--shard")
+                .arg(format!("{index}/3"))
+                .arg("--out")
+                .arg(&out),
+        );
+        out
+    };
+    let (s0, s2) = (shard("worlds/tiny.toml", 0), shard("worlds/tiny.toml", 2));
+    // Shard 1 never ran: its directory does not exist, or holds no manifest.
+    let empty = dir.join("never-finished");
+    std::fs::create_dir_all(&empty).unwrap();
+    let out = dir.join("merged");
+    let refused = merge(&[s0.clone(), empty.clone(), s2.clone()], &out, &[]);
+    let message = String::from_utf8_lossy(&refused.stderr);
+    assert_eq!(refused.status.code(), Some(2), "{message}");
+    assert_eq!(message.lines().count(), 1, "{message}");
+    assert!(
+        message.contains("shards 1 of 3 are missing or incomplete"),
+        "{message}"
+    );
+    assert!(message.contains("--array=1"), "{message}");
+    assert!(!out.join("trials.csv").exists(), "nothing written");
+    // --allow-partial writes what there is, without a completion mark.
+    let partial = merge(&[s0.clone(), s2.clone()], &out, &["--allow-partial"]);
+    assert!(
+        partial.status.success(),
+        "{}",
+        String::from_utf8_lossy(&partial.stderr)
+    );
+    let rows = std::fs::read_to_string(out.join("trials.csv"))
+        .unwrap()
+        .lines()
+        .count()
+        - 1;
+    assert_eq!(rows, 8, "shards 0 and 2 of 6 seeds x 2 algorithms");
+    assert!(!out.join("shard.json").exists());
+    // A shard of another world is another run.
+    let other = shard("worlds/paper.toml", 1);
+    let mixed = merge(&[s0, other, s2], &dir.join("mixed"), &[]);
+    let message = String::from_utf8_lossy(&mixed.stderr);
+    assert_eq!(mixed.status.code(), Some(2), "{message}");
+    assert!(message.contains("shards of different runs"), "{message}");
+}
+
+#[test]
+fn a_compare_killed_mid_run_leaves_no_shard_that_looks_finished() {
+    let dir = temp_dir("killed");
+    let out = dir.join("shard-0");
+    let mut child = corral()
+        .args([
+            "compare",
+            "worlds/paper.toml",
+            "--trials",
+            "2000",
+            "--jobs",
+            "1",
+            "--shard",
+            "0/2",
+            "--out",
+        ])
+        .arg(&out)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(500));
+    child.kill().unwrap();
+    child.wait().unwrap();
+    assert!(
+        !out.join("shard.json").exists(),
+        "a killed shard has no manifest"
+    );
+    assert!(!out.join("trials.csv").exists(), "and no trials.csv");
+    let merged = merge(&[out], &dir.join("merged"), &[]);
+    assert_eq!(merged.status.code(), Some(2));
+}
+
+#[test]
+fn the_readme_shows_the_slurm_script_ci_runs() {
+    let readme = std::fs::read_to_string("README.md").unwrap();
+    let script = std::fs::read_to_string("scripts/slurm/compare-array.sbatch").unwrap();
+    let block = readme
+        .split("```sh\n")
+        .filter_map(|rest| rest.split_once("```").map(|(body, _)| body))
+        .find(|body| body.contains("#SBATCH"))
+        .expect("a Slurm script in the README");
+    assert_eq!(
+        block, script,
+        "README's job array differs from scripts/slurm/compare-array.sbatch"
+    );
+}

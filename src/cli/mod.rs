@@ -10,8 +10,8 @@ use anyhow::Context;
 use clap::{Parser, Subcommand};
 
 use corral::experiments::{
-    Shard, SweepAxis, TrialResult, combinations, plan_trials, read_trials, run_trials, table,
-    with_setting, write_outputs,
+    MANIFEST_FILE, Shard, ShardManifest, SweepAxis, TrialResult, combinations, plan_trials,
+    read_trials, run_trials, table, with_setting, write_outputs,
 };
 use corral::logging::{
     LogFile, McapSink, RunRecorder, Verification, foxglove_layout, run_info, verify,
@@ -64,6 +64,10 @@ enum CommandLine {
         /// Where to write the merged outputs.
         #[arg(long)]
         out: PathBuf,
+        /// Write what the finished shards hold even if some are missing or
+        /// incomplete (the result then has no shard.json).
+        #[arg(long)]
+        allow_partial: bool,
     },
 }
 
@@ -186,6 +190,20 @@ fn compare(args: CompareArgs) -> anyhow::Result<ExitCode> {
         .out
         .unwrap_or_else(|| default_output(&args.world, "compare"));
     let summary = write_outputs(&out, &rows)?;
+    // Written last: the mark that this output is finished.
+    ShardManifest::new(
+        &name,
+        &spec.source,
+        &algorithms
+            .iter()
+            .map(|a| a.name().to_owned())
+            .collect::<Vec<_>>(),
+        args.trials.seed_base,
+        args.trials.trials,
+        shard,
+        rows.len(),
+    )
+    .write(&out)?;
     print!("{}", table(&summary));
     println!(
         "{} runs on {jobs} threads in {wall:.2} s; outputs in {}",
@@ -195,26 +213,112 @@ fn compare(args: CompareArgs) -> anyhow::Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-fn merge(shards: &[PathBuf], out: &Path) -> anyhow::Result<ExitCode> {
-    let mut rows: Vec<TrialResult> = Vec::new();
+fn merge(shards: &[PathBuf], out: &Path, allow_partial: bool) -> anyhow::Result<ExitCode> {
+    // Every finished shard has a manifest; a directory without one is a
+    // task that did not finish.
+    let mut finished: Vec<(PathBuf, ShardManifest)> = Vec::new();
+    let mut unfinished: Vec<PathBuf> = Vec::new();
     for dir in shards {
-        rows.extend(read_trials(&dir.join("trials.csv"))?);
+        match ShardManifest::read(dir)? {
+            Some(manifest) => finished.push((dir.clone(), manifest)),
+            None => unfinished.push(dir.clone()),
+        }
     }
-    let mut keys: Vec<(u64, String)> = rows.iter().map(|r| (r.seed, r.algorithm.clone())).collect();
-    keys.sort();
-    if let Some(pair) = keys.windows(2).find(|w| w[0] == w[1]) {
+    let Some((first_dir, first)) = finished.first().cloned() else {
         anyhow::bail!(
-            "merge: seed {} of {} appears in more than one shard",
-            pair[0].0,
-            pair[0].1
+            "merge: none of the {} directories holds a finished shard ({MANIFEST_FILE})",
+            shards.len()
+        );
+    };
+    for (dir, manifest) in &finished[1..] {
+        if manifest.run_key() != first.run_key() {
+            anyhow::bail!(
+                "merge: {} and {} are shards of different runs ({} {} seeds from {} of {}, {} shards; against {} {} seeds from {} of {}, {} shards)",
+                first_dir.display(),
+                dir.display(),
+                first.world,
+                first.trials,
+                first.seed_base,
+                first.algorithms.join("+"),
+                first.shard_count,
+                manifest.world,
+                manifest.trials,
+                manifest.seed_base,
+                manifest.algorithms.join("+"),
+                manifest.shard_count,
+            );
+        }
+    }
+    let mut indexes: Vec<usize> = finished.iter().map(|(_, m)| m.shard_index).collect();
+    indexes.sort_unstable();
+    if let Some(pair) = indexes.windows(2).find(|w| w[0] == w[1]) {
+        anyhow::bail!("merge: shard {} is given more than once", pair[0]);
+    }
+    let missing: Vec<usize> = (0..first.shard_count)
+        .filter(|i| indexes.binary_search(i).is_err())
+        .collect();
+    let mut rows: Vec<TrialResult> = Vec::new();
+    for (dir, manifest) in &finished {
+        let shard_rows = read_trials(&dir.join("trials.csv"))?;
+        if shard_rows.len() != manifest.rows {
+            anyhow::bail!(
+                "merge: {}: trials.csv has {} rows, its {MANIFEST_FILE} says {}",
+                dir.display(),
+                shard_rows.len(),
+                manifest.rows
+            );
+        }
+        rows.extend(shard_rows);
+    }
+    if !missing.is_empty() {
+        let list = missing
+            .iter()
+            .map(ToString::to_string)
+            .collect::<Vec<_>>()
+            .join(",");
+        let unfinished_note = if unfinished.is_empty() {
+            String::new()
+        } else {
+            format!(
+                " ({} without {MANIFEST_FILE}: {})",
+                unfinished.len(),
+                unfinished
+                    .iter()
+                    .map(|d| d.display().to_string())
+                    .collect::<Vec<_>>()
+                    .join(" ")
+            )
+        };
+        if !allow_partial {
+            anyhow::bail!(
+                "merge: shards {list} of {} are missing or incomplete{unfinished_note}; re-run just those (sbatch --array={list} scripts/slurm/compare-array.sbatch) or pass --allow-partial",
+                first.shard_count
+            );
+        }
+        eprintln!(
+            "corral: merge: writing a partial result without shards {list} of {}{unfinished_note}",
+            first.shard_count
         );
     }
     let summary = write_outputs(out, &rows)?;
+    if missing.is_empty() {
+        ShardManifest {
+            shard_index: 0,
+            shard_count: 1,
+            rows: rows.len(),
+            ..first
+        }
+        .write(out)?;
+    } else if let Err(error) = std::fs::remove_file(out.join(MANIFEST_FILE))
+        && error.kind() != std::io::ErrorKind::NotFound
+    {
+        return Err(error.into());
+    }
     print!("{}", table(&summary));
     println!(
         "merged {} rows from {} shards into {}",
         rows.len(),
-        shards.len(),
+        finished.len(),
         out.display()
     );
     Ok(ExitCode::SUCCESS)
@@ -344,7 +448,11 @@ pub fn run() -> anyhow::Result<ExitCode> {
         CommandLine::Verify { log, world } => verify_log(&log, world.as_deref()),
         CommandLine::Compare(args) => compare(args),
         CommandLine::Sweep(args) => sweep(args),
-        CommandLine::Merge { shards, out } => merge(&shards, &out),
+        CommandLine::Merge {
+            shards,
+            out,
+            allow_partial,
+        } => merge(&shards, &out, allow_partial),
         CommandLine::Layout => {
             println!(
                 "{}",

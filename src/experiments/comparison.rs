@@ -6,6 +6,7 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{CorralError, Result};
+use crate::experiments::atomic_file::write_atomically;
 use crate::experiments::shard::Shard;
 use crate::experiments::statistics::{Describe, PairedDifference, describe, paired_difference};
 use crate::experiments::trial_result::{CSV_HEADER, TrialResult};
@@ -267,12 +268,10 @@ pub fn write_outputs(dir: &Path, rows: &[TrialResult]) -> Result<ComparisonSumma
         csv.push_str(&row.to_csv());
         csv.push('\n');
     }
-    let csv_path = dir.join("trials.csv");
-    std::fs::write(&csv_path, csv).map_err(|e| write_error(&csv_path, e))?;
+    write_atomically(&dir.join("trials.csv"), csv.as_bytes())?;
     let summary = summarize(&rows);
-    let json_path = dir.join("summary.json");
     let json = serde_json::to_string_pretty(&summary).expect("summary serialises") + "\n";
-    std::fs::write(&json_path, json).map_err(|e| write_error(&json_path, e))?;
+    write_atomically(&dir.join("summary.json"), json.as_bytes())?;
     crate::experiments::plots::draw(dir, &rows)?;
     Ok(summary)
 }

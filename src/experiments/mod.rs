@@ -1,17 +1,21 @@
 //! Experiments: paired comparisons across seeds, sweeps, shards and the paper's figures.
 
+mod atomic_file;
 mod comparison;
 mod plots;
 mod shard;
+mod shard_manifest;
 mod statistics;
 mod sweep;
 mod trial_result;
 
+pub use atomic_file::write_atomically;
 pub use comparison::{
     AlgorithmSummary, ComparisonSummary, PairedSummary, TrialSpec, canonical, plan_trials,
     read_trials, run_trial, run_trials, summarize, table, write_outputs,
 };
 pub use shard::Shard;
+pub use shard_manifest::{MANIFEST_FILE, ShardManifest, world_hash};
 pub use statistics::{Describe, PairedDifference, describe, paired_difference};
 pub use sweep::{SweepAxis, combinations, with_setting};
 pub use trial_result::{CSV_HEADER, TrialResult};

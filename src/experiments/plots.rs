@@ -3,6 +3,8 @@
 
 use std::path::Path;
 
+use crate::experiments::atomic_file::write_atomically;
+
 use plotters::prelude::*;
 
 use crate::error::{CorralError, Result};
@@ -62,118 +64,123 @@ fn draw_figure(
         path: path.to_owned(),
         source: std::io::Error::other(e),
     };
-    let root = SVGBackend::new(path, (1000, 460)).into_drawing_area();
-    root.fill(&WHITE).map_err(|e| plot_error(e.to_string()))?;
-    let (left, right) = root.split_horizontally(690);
-    let y_max = data
-        .iter()
-        .flat_map(|s| s.points.iter().map(|p| p.1))
-        .fold(0.0_f64, f64::max)
-        .max(1e-9)
-        * 1.1;
-    let markers = |k: usize| -> ShapeStyle {
-        if k == 0 {
-            BLACK.stroke_width(1)
-        } else if k == 1 {
-            BLACK.filled()
-        } else {
-            RGBColor(200, 60, 60).filled()
-        }
-    };
-
-    let mut chart = ChartBuilder::on(&left)
-        .caption(title, ("sans-serif", 20))
-        .margin(12)
-        .x_label_area_size(42)
-        .y_label_area_size(62)
-        .build_cartesian_2d(0.0..(trials as f64 + 1.0), 0.0..y_max)
-        .map_err(|e| plot_error(e.to_string()))?;
-    chart
-        .configure_mesh()
-        .x_desc("trial (seed order)")
-        .y_desc(y_label)
-        .disable_x_mesh()
-        .draw()
-        .map_err(|e| plot_error(e.to_string()))?;
-    for (k, s) in data.iter().enumerate() {
-        let style = markers(k);
-        let label = match k {
-            0 => format!("{} (hollow)", s.algorithm),
-            1 => format!("{} (filled)", s.algorithm),
-            _ => s.algorithm.clone(),
-        };
-        chart
-            .draw_series(s.points.iter().map(|&p| Circle::new(p, 4, style)))
-            .map_err(|e| plot_error(e.to_string()))?
-            .label(label)
-            .legend(move |(x, y)| Circle::new((x, y), 4, style));
-    }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .position(SeriesLabelPosition::UpperRight)
-        .draw()
-        .map_err(|e| plot_error(e.to_string()))?;
-
-    let mut boxes = ChartBuilder::on(&right)
-        .caption("distribution", ("sans-serif", 16))
-        .margin(12)
-        .x_label_area_size(42)
-        .y_label_area_size(62)
-        .build_cartesian_2d(-0.5..(data.len() as f64 - 0.5), 0.0..y_max)
-        .map_err(|e| plot_error(e.to_string()))?;
-    let names: Vec<String> = data.iter().map(|s| s.algorithm.clone()).collect();
-    boxes
-        .configure_mesh()
-        .disable_x_mesh()
-        .x_labels(data.len().max(1))
-        .x_label_formatter(&|x| {
-            let k = x.round();
-            if (x - k).abs() < 1e-6 && k >= 0.0 {
-                names.get(k as usize).cloned().unwrap_or_default()
+    // Drawn into memory and written in one rename, so a killed run never
+    // leaves half a figure.
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (1000, 460)).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| plot_error(e.to_string()))?;
+        let (left, right) = root.split_horizontally(690);
+        let y_max = data
+            .iter()
+            .flat_map(|s| s.points.iter().map(|p| p.1))
+            .fold(0.0_f64, f64::max)
+            .max(1e-9)
+            * 1.1;
+        let markers = |k: usize| -> ShapeStyle {
+            if k == 0 {
+                BLACK.stroke_width(1)
+            } else if k == 1 {
+                BLACK.filled()
             } else {
-                String::new()
+                RGBColor(200, 60, 60).filled()
             }
-        })
-        .y_desc(y_label)
-        .draw()
-        .map_err(|e| plot_error(e.to_string()))?;
-    for (k, s) in data.iter().enumerate() {
-        let values: Vec<f64> = s.points.iter().map(|p| p.1).collect();
-        let Some([min, q1, median, q3, max]) = quartiles(&values) else {
-            continue;
         };
-        let x = k as f64;
-        let w = 0.25;
-        let elements: Vec<PathElement<(f64, f64)>> = vec![
-            PathElement::new(vec![(x, min), (x, q1)], BLACK.stroke_width(1)),
-            PathElement::new(vec![(x, q3), (x, max)], BLACK.stroke_width(1)),
-            PathElement::new(
-                vec![(x - 0.5 * w, min), (x + 0.5 * w, min)],
-                BLACK.stroke_width(1),
-            ),
-            PathElement::new(
-                vec![(x - 0.5 * w, max), (x + 0.5 * w, max)],
-                BLACK.stroke_width(1),
-            ),
-            PathElement::new(
-                vec![(x - w, median), (x + w, median)],
-                BLACK.stroke_width(3),
-            ),
-        ];
-        boxes
-            .draw_series(std::iter::once(Rectangle::new(
-                [(x - w, q1), (x + w, q3)],
-                BLACK.stroke_width(1),
-            )))
+
+        let mut chart = ChartBuilder::on(&left)
+            .caption(title, ("sans-serif", 20))
+            .margin(12)
+            .x_label_area_size(42)
+            .y_label_area_size(62)
+            .build_cartesian_2d(0.0..(trials as f64 + 1.0), 0.0..y_max)
             .map_err(|e| plot_error(e.to_string()))?;
-        boxes
-            .draw_series(elements)
+        chart
+            .configure_mesh()
+            .x_desc("trial (seed order)")
+            .y_desc(y_label)
+            .disable_x_mesh()
+            .draw()
             .map_err(|e| plot_error(e.to_string()))?;
+        for (k, s) in data.iter().enumerate() {
+            let style = markers(k);
+            let label = match k {
+                0 => format!("{} (hollow)", s.algorithm),
+                1 => format!("{} (filled)", s.algorithm),
+                _ => s.algorithm.clone(),
+            };
+            chart
+                .draw_series(s.points.iter().map(|&p| Circle::new(p, 4, style)))
+                .map_err(|e| plot_error(e.to_string()))?
+                .label(label)
+                .legend(move |(x, y)| Circle::new((x, y), 4, style));
+        }
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .position(SeriesLabelPosition::UpperRight)
+            .draw()
+            .map_err(|e| plot_error(e.to_string()))?;
+
+        let mut boxes = ChartBuilder::on(&right)
+            .caption("distribution", ("sans-serif", 16))
+            .margin(12)
+            .x_label_area_size(42)
+            .y_label_area_size(62)
+            .build_cartesian_2d(-0.5..(data.len() as f64 - 0.5), 0.0..y_max)
+            .map_err(|e| plot_error(e.to_string()))?;
+        let names: Vec<String> = data.iter().map(|s| s.algorithm.clone()).collect();
+        boxes
+            .configure_mesh()
+            .disable_x_mesh()
+            .x_labels(data.len().max(1))
+            .x_label_formatter(&|x| {
+                let k = x.round();
+                if (x - k).abs() < 1e-6 && k >= 0.0 {
+                    names.get(k as usize).cloned().unwrap_or_default()
+                } else {
+                    String::new()
+                }
+            })
+            .y_desc(y_label)
+            .draw()
+            .map_err(|e| plot_error(e.to_string()))?;
+        for (k, s) in data.iter().enumerate() {
+            let values: Vec<f64> = s.points.iter().map(|p| p.1).collect();
+            let Some([min, q1, median, q3, max]) = quartiles(&values) else {
+                continue;
+            };
+            let x = k as f64;
+            let w = 0.25;
+            let elements: Vec<PathElement<(f64, f64)>> = vec![
+                PathElement::new(vec![(x, min), (x, q1)], BLACK.stroke_width(1)),
+                PathElement::new(vec![(x, q3), (x, max)], BLACK.stroke_width(1)),
+                PathElement::new(
+                    vec![(x - 0.5 * w, min), (x + 0.5 * w, min)],
+                    BLACK.stroke_width(1),
+                ),
+                PathElement::new(
+                    vec![(x - 0.5 * w, max), (x + 0.5 * w, max)],
+                    BLACK.stroke_width(1),
+                ),
+                PathElement::new(
+                    vec![(x - w, median), (x + w, median)],
+                    BLACK.stroke_width(3),
+                ),
+            ];
+            boxes
+                .draw_series(std::iter::once(Rectangle::new(
+                    [(x - w, q1), (x + w, q3)],
+                    BLACK.stroke_width(1),
+                )))
+                .map_err(|e| plot_error(e.to_string()))?;
+            boxes
+                .draw_series(elements)
+                .map_err(|e| plot_error(e.to_string()))?;
+        }
+        root.present().map_err(|e| plot_error(e.to_string()))?;
     }
-    root.present().map_err(|e| plot_error(e.to_string()))?;
-    Ok(())
+    write_atomically(path, svg.as_bytes())
 }
 
 /// Write `time.svg` (capture time of captured trials) and `energy.svg` into `dir`.
