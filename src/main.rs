@@ -5,6 +5,15 @@ mod cli;
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
+    // Output piped into a reader that stops early (`corral inspect LOG |
+    // head -n 1`) ends the process quietly, as command-line tools do,
+    // instead of panicking in println! on EPIPE. Logs are finished before
+    // anything is printed, so no run loses its log this way.
+    // SAFETY: called first in main, before any thread exists; restoring the
+    // default disposition of SIGPIPE has no other effect on this program.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
     match cli::run() {
         Ok(code) => code,
         Err(error) => {

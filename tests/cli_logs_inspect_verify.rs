@@ -192,7 +192,18 @@ fn default_log_path_is_printed_and_no_log_writes_none() {
 
 #[test]
 fn sigint_midway_leaves_a_finished_readable_log() {
-    let dir = temp_dir();
+    interrupted_run_leaves_a_finished_readable_log("-INT");
+}
+
+#[test]
+fn sigterm_midway_leaves_a_finished_readable_log() {
+    // What kill, Slurm and Kubernetes send.
+    interrupted_run_leaves_a_finished_readable_log("-TERM");
+}
+
+fn interrupted_run_leaves_a_finished_readable_log(signal: &str) {
+    let dir = temp_dir().join(signal.trim_start_matches('-'));
+    std::fs::create_dir_all(&dir).unwrap();
     let log = dir.join("interrupted.mcap");
     let child = corral()
         .args(["run", "worlds/swarm.toml", "--duration", "100000", "--out"])
@@ -201,14 +212,23 @@ fn sigint_midway_leaves_a_finished_readable_log() {
         .spawn()
         .unwrap();
     std::thread::sleep(Duration::from_millis(1500));
+    // Until it is finished, the log is written under another name: a file
+    // at the final path is always a whole log.
+    assert!(!log.exists(), "the log appears only when finished");
     let status = Command::new("kill")
-        .args(["-INT", &child.id().to_string()])
+        .args([signal, &child.id().to_string()])
         .status()
         .unwrap();
     assert!(status.success());
     let output = child.wait_with_output().unwrap();
-    assert_eq!(output.status.code(), Some(130));
+    assert_eq!(output.status.code(), Some(130), "{signal}");
     assert!(String::from_utf8_lossy(&output.stdout).contains("interrupted at"));
+    let leftovers: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .filter(|n| n != "interrupted.mcap")
+        .collect();
+    assert!(leftovers.is_empty(), "{leftovers:?}");
     let bytes = std::fs::read(&log).unwrap();
     let summary = mcap::Summary::read(&bytes)
         .unwrap()

@@ -148,3 +148,85 @@ fn good_world_checks_and_runs_with_json_summary() {
         }
     }
 }
+
+#[test]
+fn non_regular_inputs_and_outputs_over_inputs_are_refused() {
+    let dir = std::env::temp_dir().join(format!("corral-cli-files-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    // A FIFO would block a reader forever: refused at once.
+    let fifo = dir.join("world.fifo");
+    let _ = std::fs::remove_file(&fifo);
+    assert!(
+        Command::new("mkfifo")
+            .arg(&fifo)
+            .status()
+            .unwrap()
+            .success()
+    );
+    for sub in ["check", "inspect", "verify"] {
+        expect_bad_input(sub, &fifo, &["world.fifo", "not a regular file"]);
+    }
+    // A log written over its own world file.
+    let world = dir.join("tiny.toml");
+    std::fs::copy("worlds/tiny.toml", &world).unwrap();
+    let output = corral()
+        .arg("run")
+        .arg(&world)
+        .arg("--out")
+        .arg(&world)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("refusing to overwrite"), "{stderr}");
+    assert_eq!(
+        std::fs::read(&world).unwrap(),
+        std::fs::read("worlds/tiny.toml").unwrap()
+    );
+    // A device as the log: refused before the run.
+    let output = corral()
+        .args(["run", "worlds/tiny.toml", "--out", "/dev/full"])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("/dev/full") && stderr.contains("not a regular file"),
+        "{stderr}"
+    );
+    // A log where no directory can be made.
+    let output = corral()
+        .args(["run", "worlds/tiny.toml", "--out", "/proc/corral/run.mcap"])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(2), "{stderr}");
+    assert_eq!(stderr.lines().count(), 1, "{stderr}");
+}
+
+#[test]
+fn a_reader_that_stops_early_ends_inspect_quietly() {
+    let dir = std::env::temp_dir().join(format!("corral-cli-pipe-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let log = dir.join("tiny.mcap");
+    assert!(
+        corral()
+            .args(["run", "worlds/tiny.toml", "--duration", "2", "--out"])
+            .arg(&log)
+            .status()
+            .unwrap()
+            .success()
+    );
+    // The reader closes its end before inspect prints anything.
+    let output = Command::new("sh")
+        .arg("-c")
+        .arg(format!(
+            "'{}' inspect '{}' | (exec 0<&-; sleep 0.5)",
+            env!("CARGO_BIN_EXE_corral"),
+            log.display()
+        ))
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(stderr.is_empty(), "quiet on a closed pipe: {stderr}");
+}

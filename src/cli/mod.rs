@@ -538,6 +538,20 @@ fn default_output(world: &Path, kind: &str) -> PathBuf {
     PathBuf::from("runs").join(format!("{kind}-{}", world_stem(world)))
 }
 
+/// Refuse to write `output` where `input` is (the log would replace the world file).
+fn refuse_output_over_input(output: &Path, input: &Path, what: &str) -> anyhow::Result<()> {
+    if let (Ok(out), Ok(input)) = (output.canonicalize(), input.canonicalize())
+        && out == input
+    {
+        anyhow::bail!(
+            "{what} {}: is the input {}; refusing to overwrite it",
+            output.display(),
+            input.display()
+        );
+    }
+    Ok(())
+}
+
 /// Default log path: runs/<world stem>-<algorithm>-seed<N>.mcap.
 fn default_log_path(world: &Path, algorithm: Algorithm, seed: u64) -> PathBuf {
     PathBuf::from("runs").join(format!(
@@ -564,6 +578,9 @@ fn run_world(args: RunArgs) -> anyhow::Result<ExitCode> {
             .clone()
             .unwrap_or_else(|| default_log_path(&args.world, simulation.algorithm, simulation.seed))
     });
+    if let Some(out) = &log_path {
+        refuse_output_over_input(out, &args.world, "--out")?;
+    }
     // Ctrl-C stops the run between steps so the log is finished, not cut.
     let interrupted = Arc::new(AtomicBool::new(false));
     {

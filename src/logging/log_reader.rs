@@ -29,10 +29,7 @@ pub struct LogFile {
 
 impl LogFile {
     pub fn open(path: &Path) -> Result<Self> {
-        let bytes = std::fs::read(path).map_err(|source| CorralError::Read {
-            path: path.to_owned(),
-            source,
-        })?;
+        let bytes = crate::error::read_regular_file(path)?;
         Ok(Self {
             path: path.to_owned(),
             bytes,

@@ -79,7 +79,10 @@ impl LogSink for MemorySink {
 
 /// An MCAP file: zstd chunks, message and chunk indexes, statistics.
 pub struct McapSink {
+    /// Where the finished log goes.
     path: PathBuf,
+    /// Where it is written until then.
+    partial_path: PathBuf,
     writer: Option<mcap::Writer<PositionedWriter<File>>>,
     sequence: u32,
     /// Reused for messages encoded in place.
@@ -90,6 +93,11 @@ impl McapSink {
     /// Create the file and write the metadata and the world attachment
     /// before any schema (older Foxglove readers reject a chunk that holds
     /// schemas but no messages).
+    ///
+    /// The log is written to `<path>.partial-<pid>` and renamed to `path`
+    /// when finished (also on Ctrl-C, SIGTERM or an error unwinding the
+    /// run), so a file at `path` is always a whole log. An existing `path`
+    /// that is not a regular file (a device, a FIFO, a directory) is refused.
     pub fn create(path: &Path, info: &RunInfo) -> Result<Self> {
         let error = |message: String| CorralError::Log {
             path: path.to_owned(),
@@ -101,7 +109,18 @@ impl McapSink {
                 source: e,
             })?;
         }
-        let file = File::create(path).map_err(|source| CorralError::Write {
+        if let Ok(metadata) = std::fs::metadata(path)
+            && !metadata.is_file()
+        {
+            return Err(CorralError::Write {
+                path: path.to_owned(),
+                source: std::io::Error::other("exists and is not a regular file"),
+            });
+        }
+        let mut partial_name = path.file_name().unwrap_or_default().to_os_string();
+        partial_name.push(format!(".partial-{}", std::process::id()));
+        let partial_path = path.with_file_name(partial_name);
+        let file = File::create(&partial_path).map_err(|source| CorralError::Write {
             path: path.to_owned(),
             source,
         })?;
@@ -139,6 +158,7 @@ impl McapSink {
             .map_err(|e| error(e.to_string()))?;
         Ok(Self {
             path: path.to_owned(),
+            partial_path,
             writer: Some(writer),
             sequence: 0,
             scratch: Vec::new(),
@@ -209,13 +229,12 @@ impl LogSink for McapSink {
             .and_then(|_| writer.finish().map(|_| ()));
         result.map_err(|e| self.error(e))?;
         use std::io::Write;
-        writer
-            .into_inner()
-            .flush()
-            .map_err(|source| CorralError::Write {
-                path: self.path.clone(),
-                source,
-            })
+        let write_error = |source| CorralError::Write {
+            path: self.path.clone(),
+            source,
+        };
+        writer.into_inner().flush().map_err(write_error)?;
+        std::fs::rename(&self.partial_path, &self.path).map_err(write_error)
     }
 }
 
@@ -223,8 +242,13 @@ impl Drop for McapSink {
     /// A sink dropped without `finish` (an error unwinding the run) still
     /// completes its file so that what was written stays readable.
     fn drop(&mut self) {
-        if let Some(mut writer) = self.writer.take() {
-            let _ = writer.finish();
+        if let Some(mut writer) = self.writer.take()
+            && writer.finish().is_ok()
+        {
+            use std::io::Write;
+            if writer.into_inner().flush().is_ok() {
+                let _ = std::fs::rename(&self.partial_path, &self.path);
+            }
         }
     }
 }

@@ -19,9 +19,10 @@ pub struct WorldSpec {
 
 impl WorldSpec {
     pub fn load(path: &Path) -> Result<Self> {
-        let source = std::fs::read_to_string(path).map_err(|source| CorralError::Read {
+        let bytes = crate::error::read_regular_file(path)?;
+        let source = String::from_utf8(bytes).map_err(|_| CorralError::Read {
             path: path.to_owned(),
-            source,
+            source: std::io::Error::other("not UTF-8 text"),
         })?;
         Self::from_toml(path, &source)
     }
