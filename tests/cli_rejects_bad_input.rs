@@ -230,3 +230,111 @@ fn a_reader_that_stops_early_ends_inspect_quietly() {
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert!(stderr.is_empty(), "quiet on a closed pipe: {stderr}");
 }
+
+#[test]
+fn hostile_worlds_are_refused_naming_the_key() {
+    let polygon = |points: &str| {
+        format!(
+            "[[obstacles]]\nshape = \"polygon\"\nx_cm = 300.0\ny_cm = 140.0\npoints_cm = {points}\n"
+        )
+    };
+    let cases: Vec<(String, &str)> = vec![
+        (
+            "[hunters]\ncount = 2\nspawn.region_cm = [10.0, 10.0, 100.0, 100.0, 5.0]\n".into(),
+            "hunters.spawn.region_cm",
+        ),
+        (
+            "[hunters]\ncount = 1\nspawn.poses = [[10.0, 10.0, 0.0, 9.0]]\n".into(),
+            "hunters.spawn.poses",
+        ),
+        (
+            polygon("[[0.0, 0.0, 1.0], [10.0, 0.0, 1.0], [0.0, 10.0, 1.0]]"),
+            "obstacles[0].points_cm",
+        ),
+        // A pentagram turns the same way at every vertex, twice around.
+        (
+            polygon("[[0.0, 10.0], [5.88, -8.09], [-9.51, 3.09], [9.51, 3.09], [-5.88, -8.09]]"),
+            "obstacles[0].points_cm",
+        ),
+        // A square walked twice.
+        (
+            polygon(
+                "[[0.0, 0.0], [10.0, 0.0], [10.0, 10.0], [0.0, 10.0], [0.0, 0.0], [10.0, 0.0], [10.0, 10.0], [0.0, 10.0]]",
+            ),
+            "obstacles[0].points_cm",
+        ),
+        // Convex in f64, three points on a line once cast to f32.
+        (
+            polygon("[[0.0, 0.0], [1000.0, 0.0000001], [2000.0, 0.0]]"),
+            "obstacles[0].points_cm",
+        ),
+        (
+            polygon("[[0.0, 0.0], [1e12, 0.0], [0.0, 1e12]]"),
+            "obstacles[0].points_cm",
+        ),
+        ("[arena]\nwidth_cm = 1e30\n".into(), "arena.width_cm"),
+        ("[arena]\nheight_cm = 1.7e308\n".into(), "arena.height_cm"),
+        (
+            "[hunters.model]\nmass_kg = 1e-40\n".into(),
+            "hunters.model.mass_kg",
+        ),
+        (
+            "[targets.model]\nradius_cm = 1e39\n".into(),
+            "targets.model.radius_cm",
+        ),
+        (
+            "[formation]\nmin_hunters_center = 1000000000\n".into(),
+            "formation.min_hunters_center",
+        ),
+        (
+            "[hunters]\ncount = 10\nspawn.poses = [[10.0, 10.0, 1e300]]\n".into(),
+            "hunters.spawn.poses",
+        ),
+        (
+            "[[obstacles]]\nshape = \"disc\"\nx_cm = 1e300\ny_cm = 1.0\nradius_cm = 5.0\n".into(),
+            "obstacles[0].x_cm",
+        ),
+    ];
+    for (k, (text, key)) in cases.iter().enumerate() {
+        let path = temp_world(&format!("hostile-{k}.toml"), text);
+        expect_bad_input("check", &path, &[key]);
+    }
+}
+
+#[test]
+fn unbounded_counts_in_arguments_are_refused() {
+    for args in [
+        vec!["compare", "worlds/tiny.toml", "--trials", "1099511627776"],
+        vec![
+            "compare",
+            "worlds/tiny.toml",
+            "--trials",
+            "4",
+            "--jobs",
+            "100000000",
+        ],
+        vec![
+            "compare",
+            "worlds/tiny.toml",
+            "--trials",
+            "4",
+            "--shard",
+            "0/9",
+        ],
+    ] {
+        let output = corral().args(&args).output().unwrap();
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert_eq!(output.status.code(), Some(2), "{args:?}: {stderr}");
+        assert_eq!(stderr.lines().count(), 1, "{args:?}: {stderr}");
+    }
+    // 2^26 combinations.
+    let mut args = vec!["sweep".to_owned(), "worlds/tiny.toml".to_owned()];
+    for _ in 0..13 {
+        args.push("--set".to_owned());
+        args.push("sensing.position_noise_cm=0,1,2,3".to_owned());
+    }
+    let output = corral().args(&args).output().unwrap();
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("combinations"), "{stderr}");
+}

@@ -130,6 +130,13 @@ fn parse_algorithms(text: &str) -> anyhow::Result<Vec<Algorithm>> {
 }
 
 /// Validated trial settings: algorithms, shard, job count.
+/// The most trials one compare or sweep runs (each keeps a row in memory).
+const MAX_TRIALS: usize = 1_000_000;
+/// The most threads `--jobs` starts.
+const MAX_JOBS: usize = 1024;
+/// The most combinations one sweep runs.
+const MAX_SWEEP_POINTS: usize = 10_000;
+
 fn trial_settings(args: &TrialArgs) -> anyhow::Result<(Vec<Algorithm>, Shard, usize)> {
     let algorithms = parse_algorithms(&args.algorithms)?;
     let shard = match &args.shard {
@@ -139,8 +146,25 @@ fn trial_settings(args: &TrialArgs) -> anyhow::Result<(Vec<Algorithm>, Shard, us
     if args.trials == 0 {
         anyhow::bail!("--trials: must be at least 1");
     }
+    if args.trials > MAX_TRIALS {
+        anyhow::bail!(
+            "--trials: at most {MAX_TRIALS} per run, got {}; shard larger studies with --shard",
+            args.trials
+        );
+    }
+    if shard.count > args.trials {
+        anyhow::bail!(
+            "--shard {}/{}: more shards than the {} trials",
+            shard.index,
+            shard.count,
+            args.trials
+        );
+    }
     let jobs = match args.jobs {
         Some(0) => anyhow::bail!("--jobs: must be at least 1"),
+        Some(jobs) if jobs > MAX_JOBS => {
+            anyhow::bail!("--jobs: at most {MAX_JOBS} threads, got {jobs}")
+        }
         Some(jobs) => jobs,
         None => std::thread::available_parallelism().map_or(1, |n| n.get()),
     };
@@ -333,6 +357,15 @@ fn sweep(args: SweepArgs) -> anyhow::Result<ExitCode> {
         .collect::<corral::Result<Vec<_>>>()?;
     let spec = WorldSpec::load(&args.world)?;
     let name = world_name(&args.world);
+    let point_count = axes
+        .iter()
+        .try_fold(1_usize, |n, axis| n.checked_mul(axis.values.len()))
+        .unwrap_or(usize::MAX);
+    if point_count > MAX_SWEEP_POINTS {
+        anyhow::bail!(
+            "--set: {point_count} combinations, at most {MAX_SWEEP_POINTS}; split the sweep"
+        );
+    }
     let points = combinations(&axes);
     // Validate every variant before running any.
     let variants = points

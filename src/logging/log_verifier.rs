@@ -68,6 +68,12 @@ pub fn verify(log: &LogFile, world_override: Option<&Path>) -> Result<Verificati
     };
     // Replay under the time limit the run had (`--duration` replaces the world's).
     if let Some(limit) = corral.get("max_time_s").and_then(|t| t.parse::<f64>().ok()) {
+        if !(limit.is_finite() && limit > 0.0) {
+            return Err(CorralError::Log {
+                path: log.path.clone(),
+                message: format!("metadata `corral.max_time_s` = {limit} is not a time limit"),
+            });
+        }
         spec.file.timing.max_time_s = limit;
     }
     let mut recorded: BTreeMap<u64, Vec<RobotState>> = BTreeMap::new();
@@ -114,11 +120,14 @@ pub fn verify(log: &LogFile, world_override: Option<&Path>) -> Result<Verificati
         });
     }
     let mut recorder = RunRecorder::start(MemorySink::default(), &sim)?;
+    // The replay goes no further than the log's own frames, whatever its
+    // metadata claims (a crafted step count must not replay for ever).
+    let steps_per_frame = ((1.0 / (spec.file.logging.rate_hz * spec.dt_s())).round() as u64).max(1);
+    let most_steps = (recorded.len() as u64 + 1).saturating_mul(steps_per_frame);
     loop {
-        let done = match steps {
-            Some(steps) => sim.steps() >= steps,
-            None => crate::logging::frame::time_ns(sim.time_s()) >= last_ns,
-        };
+        let past_frames =
+            crate::logging::frame::time_ns(sim.time_s()) >= last_ns || sim.steps() >= most_steps;
+        let done = past_frames || steps.is_some_and(|steps| sim.steps() >= steps);
         if done || sim.step_with(&mut recorder)?.is_some() {
             break;
         }

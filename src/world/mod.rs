@@ -1,5 +1,6 @@
 //! World loading: the strict TOML world file, its validation and the initial spawn.
 
+mod exact_array;
 mod obstacle_geometry;
 mod spawn;
 mod world_file;

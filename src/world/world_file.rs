@@ -105,6 +105,7 @@ pub struct ObstacleFile {
     /// disc: radius.
     pub radius_cm: Option<f64>,
     /// polygon: vertices in the obstacle's frame, convex, counter-clockwise or not.
+    #[serde(default, deserialize_with = "crate::world::exact_array::points")]
     pub points_cm: Option<Vec<[f64; 2]>>,
 }
 
@@ -163,7 +164,9 @@ impl Default for RobotModelFile {
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct SpawnFile {
+    #[serde(deserialize_with = "crate::world::exact_array::region")]
     pub region_cm: Option<[f64; 4]>,
+    #[serde(deserialize_with = "crate::world::exact_array::poses")]
     pub poses: Option<Vec<[f64; 3]>>,
 }
 

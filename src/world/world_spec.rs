@@ -62,9 +62,16 @@ impl WorldSpec {
         }
     }
 
+    /// A positive number that stays a normal, finite number in the f32
+    /// physics (1e-40 is positive in f64 but subnormal in f32; 1e39 is inf).
     fn positive(&self, key: &str, value: f64) -> Result<()> {
-        if value.is_finite() && value > 0.0 {
+        if value.is_finite() && value > 0.0 && (value as f32).is_normal() {
             Ok(())
+        } else if value.is_finite() && value > 0.0 {
+            Err(self.invalid(
+                key,
+                format!("{value} is outside what the f32 physics can represent (about 1.2e-38 to 3.4e38)"),
+            ))
         } else {
             Err(self.invalid(key, format!("must be a positive number, got {value}")))
         }
@@ -78,16 +85,36 @@ impl WorldSpec {
         }
     }
 
+    /// A count with an upper bound, so no later stage allocates without end.
+    fn count_at_most(&self, key: &str, value: usize, high: usize) -> Result<()> {
+        if value <= high {
+            Ok(())
+        } else {
+            Err(self.invalid(key, format!("must be at most {high}, got {value}")))
+        }
+    }
+
     fn validate(&self) -> Result<()> {
         let w = &self.file;
-        self.positive("arena.width_cm", w.arena.width_cm)?;
-        self.positive("arena.height_cm", w.arena.height_cm)?;
-        self.positive("arena.wall_thickness_cm", w.arena.wall_thickness_cm)?;
+        // Lengths the f32 physics resolves to well under a millimetre: an
+        // f32 has 24 bits, so 1e7 cm (100 km) keeps 1 cm steps and less.
+        self.in_range("arena.width_cm", w.arena.width_cm, 1.0, MAX_LENGTH_CM)?;
+        self.in_range("arena.height_cm", w.arena.height_cm, 1.0, MAX_LENGTH_CM)?;
+        self.in_range(
+            "arena.wall_thickness_cm",
+            w.arena.wall_thickness_cm,
+            0.1,
+            MAX_LENGTH_CM,
+        )?;
+        self.count_at_most("obstacles", w.obstacles.len(), MAX_OBSTACLES)?;
+        self.count_at_most("hunters.count", w.hunters.count, MAX_ROBOTS)?;
+        self.count_at_most("targets.count", w.targets.count, MAX_ROBOTS)?;
+        self.count_at_most("scripted.segments", w.scripted.segments.len(), MAX_SEGMENTS)?;
         for (i, obstacle) in w.obstacles.iter().enumerate() {
             let key = |k: &str| format!("obstacles[{i}].{k}");
-            if !(obstacle.x_cm.is_finite() && obstacle.y_cm.is_finite()) {
-                return Err(self.invalid(key("x_cm"), "position must be finite"));
-            }
+            self.in_range(&key("x_cm"), obstacle.x_cm, -MAX_LENGTH_CM, MAX_LENGTH_CM)?;
+            self.in_range(&key("y_cm"), obstacle.y_cm, -MAX_LENGTH_CM, MAX_LENGTH_CM)?;
+            self.in_range(&key("angle_deg"), obstacle.angle_deg, -1e6, 1e6)?;
             match obstacle.shape {
                 ObstacleShape::Box => {
                     for (name, value) in [
@@ -113,10 +140,30 @@ impl WorldSpec {
                     if points.len() < 3 {
                         return Err(self.invalid(key("points_cm"), "needs at least 3 points"));
                     }
-                    if !is_convex(points) {
+                    self.count_at_most(&key("points_cm"), points.len(), MAX_POLYGON_POINTS)?;
+                    if points
+                        .iter()
+                        .flatten()
+                        .any(|v| !(v.is_finite() && v.abs() <= MAX_LENGTH_CM))
+                    {
                         return Err(self.invalid(
                             key("points_cm"),
-                            "polygon must be convex with distinct vertices",
+                            format!("coordinates must be finite and within {MAX_LENGTH_CM} cm"),
+                        ));
+                    }
+                    // Checked as the f32 physics will see it: convex in f64
+                    // but degenerate after the cast is not convex.
+                    let as_f32: Vec<[f64; 2]> = points
+                        .iter()
+                        .map(|p| p.map(|v| f64::from(v as f32)))
+                        .collect();
+                    if !is_convex(points)
+                        || !is_convex(&as_f32)
+                        || crate::world::obstacle_geometry::polygon_hull(points).is_none()
+                    {
+                        return Err(self.invalid(
+                            key("points_cm"),
+                            "polygon must be convex and simple (turning once around) with distinct vertices",
                         ));
                     }
                 }
@@ -183,6 +230,7 @@ impl WorldSpec {
             if value == 0 {
                 return Err(self.invalid(key, "must be at least 1"));
             }
+            self.count_at_most(key, value, MAX_TEAM)?;
         }
         self.in_range(
             "formation.group_distance_cm",
@@ -222,13 +270,24 @@ impl WorldSpec {
             ));
         }
         for (i, segment) in w.scripted.segments.iter().enumerate() {
-            self.positive(
+            self.in_range(
                 &format!("scripted.segments[{i}].duration_s"),
                 segment.duration_s,
+                1e-6,
+                1e9,
             )?;
-            if !(segment.v_cm_s.is_finite() && segment.omega_rad_s.is_finite()) {
-                return Err(self.invalid(format!("scripted.segments[{i}]"), "twist must be finite"));
-            }
+            self.in_range(
+                &format!("scripted.segments[{i}].v_cm_s"),
+                segment.v_cm_s,
+                -1e6,
+                1e6,
+            )?;
+            self.in_range(
+                &format!("scripted.segments[{i}].omega_rad_s"),
+                segment.omega_rad_s,
+                -1e6,
+                1e6,
+            )?;
         }
         Ok(())
     }
@@ -308,6 +367,7 @@ impl WorldSpec {
                 let inside = x.is_finite()
                     && y.is_finite()
                     && heading.is_finite()
+                    && heading.abs() <= 1e6
                     && *x > 0.0
                     && *y > 0.0
                     && *x < arena.width_cm
@@ -375,7 +435,33 @@ fn one_line(text: &str) -> String {
 }
 
 /// True when the points form a strictly convex polygon (either winding).
+/// Largest arena side and obstacle coordinate, cm (100 km).
+const MAX_LENGTH_CM: f64 = 1e7;
+/// Most robots of one kind (a world of 100,000 hunters still builds in seconds).
+const MAX_ROBOTS: usize = 1_000_000;
+const MAX_OBSTACLES: usize = 100_000;
+const MAX_POLYGON_POINTS: usize = 1024;
+const MAX_SEGMENTS: usize = 100_000;
+/// Largest formation minimum (the center count is also the number of slots).
+const MAX_TEAM: usize = 360;
+
+/// Convex with distinct vertices and simple: every turn the same way, and
+/// the turns add up to one full turn (a pentagram or a square walked twice
+/// turns the same way at every vertex but twice around).
 fn is_convex(points: &[[f64; 2]]) -> bool {
+    let n = points.len();
+    let mut turning = 0.0;
+    for i in 0..n {
+        let [ax, ay] = points[i];
+        let [bx, by] = points[(i + 1) % n];
+        let [cx, cy] = points[(i + 2) % n];
+        let (u, v) = ((bx - ax, by - ay), (cx - bx, cy - by));
+        turning += (u.0 * v.1 - u.1 * v.0).atan2(u.0 * v.0 + u.1 * v.1);
+    }
+    convex_turns(points) && (turning.abs() - std::f64::consts::TAU).abs() < 1e-6
+}
+
+fn convex_turns(points: &[[f64; 2]]) -> bool {
     let n = points.len();
     let mut sign = 0.0_f64;
     for i in 0..n {
