@@ -338,3 +338,18 @@ fn unbounded_counts_in_arguments_are_refused() {
     assert_eq!(output.status.code(), Some(2), "{stderr}");
     assert!(stderr.contains("combinations"), "{stderr}");
 }
+
+#[test]
+fn a_huge_arena_with_few_robots_spawns_without_a_grid_over_its_area() {
+    // 100 km x 100 km, ten robots: a dense spawn grid would need 1e12 cells.
+    let path = temp_world(
+        "huge-arena.toml",
+        "[arena]\nwidth_cm = 1e7\nheight_cm = 1e7\n[hunters]\ncount = 10\n",
+    );
+    let output = corral().arg("check").arg(&path).output().unwrap();
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+}

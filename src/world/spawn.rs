@@ -149,44 +149,40 @@ fn place_group(
     Ok(poses)
 }
 
-/// Uniform grid of placed robot indices, so random placement stays linear in count.
+/// Placed robot indices hashed by cell, so random placement stays linear in
+/// the robot count and its memory grows with the robots, not the arena (a
+/// dense grid over a 1 km arena took 1.9 GB for ten robots).
 struct OccupancyGrid {
     cell_cm: f64,
-    columns: usize,
-    rows: usize,
-    cells: Vec<Vec<usize>>,
+    cells: std::collections::BTreeMap<(i64, i64), Vec<usize>>,
 }
 
 impl OccupancyGrid {
-    fn new(width_cm: f64, height_cm: f64, cell_cm: f64) -> Self {
-        let columns = (width_cm / cell_cm).ceil().max(1.0) as usize;
-        let rows = (height_cm / cell_cm).ceil().max(1.0) as usize;
+    fn new(_width_cm: f64, _height_cm: f64, cell_cm: f64) -> Self {
         Self {
             cell_cm,
-            columns,
-            rows,
-            cells: vec![Vec::new(); columns * rows],
+            cells: std::collections::BTreeMap::new(),
         }
     }
 
-    fn cell_of(&self, x: f64, y: f64) -> (usize, usize) {
-        let c = ((x / self.cell_cm).floor().max(0.0) as usize).min(self.columns - 1);
-        let r = ((y / self.cell_cm).floor().max(0.0) as usize).min(self.rows - 1);
-        (c, r)
+    fn cell_of(&self, x: f64, y: f64) -> (i64, i64) {
+        (
+            (x / self.cell_cm).floor() as i64,
+            (y / self.cell_cm).floor() as i64,
+        )
     }
 
     fn insert(&mut self, index: usize, x: f64, y: f64) {
-        let (c, r) = self.cell_of(x, y);
-        self.cells[r * self.columns + c].push(index);
+        let cell = self.cell_of(x, y);
+        self.cells.entry(cell).or_default().push(index);
     }
 
     /// Indices in the 3 x 3 block of cells around (x, y).
     fn near(&self, x: f64, y: f64) -> impl Iterator<Item = usize> + '_ {
         let (c, r) = self.cell_of(x, y);
-        let (c0, c1) = (c.saturating_sub(1), (c + 1).min(self.columns - 1));
-        let (r0, r1) = (r.saturating_sub(1), (r + 1).min(self.rows - 1));
-        (r0..=r1)
-            .flat_map(move |row| (c0..=c1).map(move |col| row * self.columns + col))
-            .flat_map(move |cell| self.cells[cell].iter().copied())
+        (r - 1..=r + 1)
+            .flat_map(move |row| (c - 1..=c + 1).map(move |col| (col, row)))
+            .filter_map(move |cell| self.cells.get(&cell))
+            .flat_map(|indices| indices.iter().copied())
     }
 }
