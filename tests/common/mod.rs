@@ -1,5 +1,7 @@
-//! Helpers shared by the behaviour tests: worlds from inline TOML, body readings.
+//! Helpers shared by the behaviour tests: worlds from inline TOML, body readings, fuzzing.
 #![allow(dead_code)]
+
+pub mod fuzz;
 
 use std::path::Path;
 
