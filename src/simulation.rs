@@ -4,7 +4,7 @@ use std::sync::Arc;
 use std::time::Instant;
 
 use nalgebra::Point2;
-use rand::SeedableRng;
+use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use crate::control::{
@@ -16,12 +16,16 @@ use crate::metrics::{
     CollisionSummary, Outcome, RobotStats, RobotSummary, RunSummary, TargetSummary,
 };
 use crate::mission::{
-    CaptureReferee, EventKind, Mailbox, MissionEvent, Radio, StaticMap, is_enclosed,
+    CaptureReferee, EventKind, FaultSchedule, Mailbox, MissionEvent, Radio, StaticMap,
+    describe_fault, is_enclosed,
 };
 use crate::physics::units::JOULES_PER_INTERNAL_ENERGY;
 use crate::physics::{ContactParty, PhysicsScene, RobotKind};
 use crate::sensing::{Observation, Sensor};
-use crate::world::{Algorithm, RobotModelFile, TargetPolicy, WorldSpec, plan_spawn};
+use crate::world::{
+    Algorithm, FaultKind, FaultRobot, RobotModelFile, TargetPolicy, WorldSpec, fault_name,
+    plan_spawn,
+};
 
 /// Fraction of the wheel speed limit hunters patrol at.
 const PATROL_SPEED_FRACTION: f64 = 0.8;
@@ -57,6 +61,9 @@ pub struct Simulation {
     target_map: MapKnowledge,
     radio: Radio,
     referee: CaptureReferee,
+    faults: FaultSchedule,
+    /// Robots stopped dead by a fault: no decisions, no radio, brakes on.
+    failed: Vec<bool>,
     /// Robot index of each target, in target order.
     target_indices: Vec<usize>,
     /// Events of the current step.
@@ -96,6 +103,9 @@ impl Simulation {
         let algorithm = algorithm.unwrap_or(file.algorithm);
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         let spawn = plan_spawn(spec, &mut rng)?;
+        // Random fault times come next in the one stream (nothing is drawn
+        // for worlds without faults).
+        let faults = FaultSchedule::new(&file.faults, &mut rng);
         let scene = PhysicsScene::build(spec, &spawn);
         let static_map = Arc::new(StaticMap::from_spec(spec));
         let hunter_map = map_for(spec, &file.hunters.model, f64::INFINITY, &static_map);
@@ -130,6 +140,8 @@ impl Simulation {
                 file.communication.drop_probability,
             ),
             referee: CaptureReferee::new(target_indices.len(), file.capture.hold_s),
+            faults,
+            failed: vec![false; count],
             target_indices,
             events: Vec::new(),
             spec: spec.clone(),
@@ -207,23 +219,40 @@ impl Simulation {
         self.events.clear();
         let time_s = self.time_s();
         let control_tick = self.step_index.is_multiple_of(self.steps_per_control);
+        self.start_faults(time_s);
         if control_tick {
-            // Messages due by now reach their inboxes.
+            // Messages due by now reach their inboxes (a failed robot hears nothing).
             self.radio.deliver(time_s, &mut self.mailboxes);
+            for (mailbox, _) in self
+                .mailboxes
+                .iter_mut()
+                .zip(&self.failed)
+                .filter(|(_, f)| **f)
+            {
+                mailbox.inbox.clear();
+            }
             // Sense: every robot observes the same, read-only physics state.
+            let miss = self.faults.sensor_miss(time_s);
             let observations: Vec<Observation> = (0..self.scene.robots.len())
                 .map(|i| {
                     let sensor = match self.scene.robots[i].kind {
                         RobotKind::Hunter => &self.hunter_sensor,
                         RobotKind::Target => &self.target_sensor,
                     };
-                    sensor.observe(&self.scene, i, time_s, &mut self.rng)
+                    let mut observation = sensor.observe(&self.scene, i, time_s, &mut self.rng);
+                    if miss > 0.0 && observation.kind == RobotKind::Hunter {
+                        let rng = &mut self.rng;
+                        observation.targets.retain(|_| !rng.random_bool(miss));
+                    }
+                    observation
                 })
                 .collect();
             // Decide: controllers map observations to commands, in index order.
             for (i, observation) in observations.iter().enumerate() {
                 self.commands[i] = if self.stats[i].exhausted_at_s.is_some() {
                     Command::Coast
+                } else if self.failed[i] {
+                    Command::STOP
                 } else if self.is_captured(i) {
                     // The paper's Step 9: a captured target stops moving.
                     Command::STOP
@@ -248,12 +277,27 @@ impl Simulation {
                 .iter()
                 .map(|o| o.kind == RobotKind::Hunter)
                 .collect();
+            // A failed robot has no radio.
+            let hunters: Vec<bool> = hunters
+                .iter()
+                .zip(&self.failed)
+                .map(|(hunter, failed)| *hunter && !failed)
+                .collect();
+            for (mailbox, _) in self
+                .mailboxes
+                .iter_mut()
+                .zip(&self.failed)
+                .filter(|(_, f)| **f)
+            {
+                mailbox.outbox.clear();
+            }
             self.radio.transmit(
                 &mut self.mailboxes,
                 &positions,
                 &hunters,
                 &mut self.rng,
                 &mut self.events,
+                &self.faults.radio(time_s),
             );
         }
         // Actuate: the drive turns commands into bounded wheel impulses.
@@ -305,6 +349,69 @@ impl Simulation {
         Ok(self.outcome.map(|(outcome, _)| outcome))
     }
 
+    /// Start the faults due now, and log those that end.
+    fn start_faults(&mut self, time_s: f64) {
+        for (k, fault) in self.faults.due(time_s) {
+            let robot = match &fault.robot {
+                Some(FaultRobot::Index(i)) => Some(*i),
+                Some(FaultRobot::Role(role)) if role == "follower" => {
+                    self.target_indices.iter().find_map(|&t| {
+                        (0..self.controllers.len()).find(|&i| {
+                            !self.failed[i]
+                                && self.controllers[i]
+                                    .hunt_status()
+                                    .is_some_and(|s| s.target == t && s.leader.is_some())
+                        })
+                    })
+                }
+                Some(FaultRobot::Role(_)) => {
+                    self.target_indices.iter().find_map(|&t| self.leader_of(t))
+                }
+                None => None,
+            };
+            if robot.is_none() && fault.robot.is_some() {
+                // No robot has that role yet: the fault waits for one.
+                continue;
+            }
+            self.faults.start(k, time_s);
+            match (fault.kind, robot) {
+                (FaultKind::Stop, Some(i)) => self.failed[i] = true,
+                (FaultKind::WeakMotor, Some(i)) => {
+                    let limit = fault.max_wheel_speed_cm_s.unwrap_or(0.0) as f32;
+                    let limits = &mut self.scene.robots[i].drive.limits;
+                    limits.max_wheel_speed_cm_s = limits.max_wheel_speed_cm_s.min(limit);
+                }
+                _ => {}
+            }
+            self.events.push(MissionEvent {
+                time_s,
+                robot,
+                kind: EventKind::Fault,
+                text: describe_fault(&fault, robot),
+            });
+        }
+        let dt = self.spec.dt_s();
+        let ended: Vec<String> = self
+            .faults
+            .ending(time_s, dt)
+            .into_iter()
+            .map(|f| format!("fault {} ends", fault_name(f.kind)))
+            .collect();
+        for text in ended {
+            self.events.push(MissionEvent {
+                time_s,
+                robot: None,
+                kind: EventKind::Fault,
+                text,
+            });
+        }
+    }
+
+    /// True when robot `index` was stopped by a fault.
+    pub fn is_failed(&self, index: usize) -> bool {
+        self.failed[index]
+    }
+
     /// The referee checks, from ground truth, whether each target is enclosed.
     fn referee_targets(&mut self, time_s: f64) {
         let capture = &self.spec.file.capture;
@@ -345,6 +452,7 @@ impl Simulation {
         match self.scene.robots[index].kind {
             RobotKind::Target if self.is_captured(index) => "captured target",
             RobotKind::Target => "target",
+            RobotKind::Hunter if self.failed[index] => "failed",
             RobotKind::Hunter => self.controllers[index].role(),
         }
     }
@@ -491,9 +599,10 @@ impl Simulation {
     /// The hunter currently leading the hunt for target `index` (lowest index if several).
     pub fn leader_of(&self, target: usize) -> Option<usize> {
         (0..self.controllers.len()).find(|&i| {
-            self.controllers[i]
-                .hunt_status()
-                .is_some_and(|status| status.target == target && status.leader.is_none())
+            !self.failed[i]
+                && self.controllers[i]
+                    .hunt_status()
+                    .is_some_and(|status| status.target == target && status.leader.is_none())
         })
     }
 

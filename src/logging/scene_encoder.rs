@@ -393,6 +393,7 @@ pub fn event(event: &MissionEvent, time_ns: u64) -> Log {
     let level = match event.kind {
         EventKind::MessageDropped => 1,
         EventKind::EnergyExhausted => 3,
+        EventKind::Fault => 3,
         _ => 2,
     };
     Log {

@@ -10,6 +10,7 @@ pub enum EventKind {
     MessageDropped,
     Capture,
     EnergyExhausted,
+    Fault,
 }
 
 impl EventKind {
@@ -23,6 +24,7 @@ impl EventKind {
             EventKind::MessageDropped => "message_dropped",
             EventKind::Capture => "capture",
             EventKind::EnergyExhausted => "energy_exhausted",
+            EventKind::Fault => "fault",
         }
     }
 }

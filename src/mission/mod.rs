@@ -1,6 +1,7 @@
 //! Mission logic: target location, messages and the radio, slot assignment, the capture referee.
 
 mod capture;
+mod fault_schedule;
 mod location;
 mod mailbox;
 mod message;
@@ -10,6 +11,9 @@ mod slot_assignment;
 mod static_map;
 
 pub use capture::{CaptureReferee, is_enclosed};
+pub use fault_schedule::{
+    FaultSchedule, RadioConditions, ScheduledFault, describe as describe_fault,
+};
 pub use location::{Location, MinimumTeam, classify};
 pub use mailbox::Mailbox;
 pub use message::{Message, MessageBody};

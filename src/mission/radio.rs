@@ -3,6 +3,7 @@
 use nalgebra::Point2;
 use rand::Rng;
 
+use crate::mission::fault_schedule::RadioConditions;
 use crate::mission::mailbox::Mailbox;
 use crate::mission::message::Message;
 use crate::mission::mission_event::{EventKind, MissionEvent};
@@ -42,7 +43,12 @@ impl Radio {
         hunters: &[bool],
         rng: &mut impl Rng,
         events: &mut Vec<MissionEvent>,
+        conditions: &RadioConditions,
     ) {
+        let drop_probability = conditions
+            .drop_probability
+            .map_or(self.drop_probability, |p| p.max(self.drop_probability));
+        let latency_s = self.latency_s + conditions.extra_latency_s;
         for sender in 0..mailboxes.len() {
             let outgoing = std::mem::take(&mut mailboxes[sender].outbox);
             for mut message in outgoing {
@@ -58,7 +64,11 @@ impl Radio {
                         continue;
                     }
                     self.sent += 1;
-                    if self.drop_probability > 0.0 && rng.random_bool(self.drop_probability) {
+                    if conditions.blacked_out(positions_cm[sender], positions_cm[to]) {
+                        self.dropped += 1;
+                        continue;
+                    }
+                    if drop_probability > 0.0 && rng.random_bool(drop_probability) {
                         self.dropped += 1;
                         events.push(MissionEvent {
                             time_s: message.sent_s,
@@ -69,7 +79,7 @@ impl Radio {
                         continue;
                     }
                     self.in_flight
-                        .push((message.sent_s + self.latency_s, to, message.clone()));
+                        .push((message.sent_s + latency_s, to, message.clone()));
                 }
             }
         }
@@ -118,7 +128,14 @@ mod tests {
         let mut radio = Radio::new(100.0, 0.2, 0.0);
         boxes[0].outbox.push(sighting(0));
         let mut events = Vec::new();
-        radio.transmit(&mut boxes, &positions, &[true; 3], &mut rng, &mut events);
+        radio.transmit(
+            &mut boxes,
+            &positions,
+            &[true; 3],
+            &mut rng,
+            &mut events,
+            &RadioConditions::default(),
+        );
         radio.deliver(0.1, &mut boxes);
         assert!(boxes[1].inbox.is_empty(), "not before the latency");
         radio.deliver(0.2, &mut boxes);
@@ -129,7 +146,14 @@ mod tests {
         for _ in 0..1000 {
             boxes[0].outbox.push(sighting(0));
         }
-        lossy.transmit(&mut boxes, &positions, &[true; 3], &mut rng, &mut events);
+        lossy.transmit(
+            &mut boxes,
+            &positions,
+            &[true; 3],
+            &mut rng,
+            &mut events,
+            &RadioConditions::default(),
+        );
         assert!(
             (400..600).contains(&lossy.dropped),
             "dropped {}",

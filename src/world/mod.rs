@@ -9,4 +9,4 @@ mod world_spec;
 pub use obstacle_geometry::obstacle_shape;
 pub use spawn::{SpawnPlan, SpawnPose, plan_spawn};
 pub use world_file::*;
-pub use world_spec::WorldSpec;
+pub use world_spec::{WorldSpec, fault_name};

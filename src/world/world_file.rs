@@ -42,6 +42,56 @@ pub struct WorldFile {
     /// Only read when `algorithm = "scripted"`.
     #[serde(default)]
     pub scripted: ScriptedFile,
+    /// Faults injected during the run (`[[faults]]`).
+    #[serde(default)]
+    pub faults: Vec<FaultFile>,
+}
+
+/// What goes wrong during a hunt.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FaultKind {
+    /// A robot stops dead (brakes to rest, no decisions, no radio) for good.
+    Stop,
+    /// The radio is off everywhere, or in `region_cm`, for `duration_s`.
+    Blackout,
+    /// Each message copy is lost with `drop_probability` for `duration_s`.
+    MessageLoss,
+    /// Every message takes `latency_s` longer for `duration_s`.
+    Latency,
+    /// Hunters miss a target they should see with `probability` for `duration_s`.
+    SensorMiss,
+    /// A robot's wheel-speed limit drops to `max_wheel_speed_cm_s`.
+    WeakMotor,
+}
+
+/// Which robot a fault hits: an index, `"leader"` (the leader of the first
+/// target that has one) or `"follower"` (the lowest index follower of the
+/// first target that has one). A fault on a role waits from its start time
+/// until some robot has that role.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum FaultRobot {
+    Index(usize),
+    Role(String),
+}
+
+/// One `[[faults]]` entry. It starts at `at_s`, or at a time drawn from
+/// the run's RNG in `random_at_s = [from, to]`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FaultFile {
+    pub kind: FaultKind,
+    pub robot: Option<FaultRobot>,
+    pub at_s: Option<f64>,
+    pub random_at_s: Option<[f64; 2]>,
+    /// Windowed faults: how long (default: to the end of the run).
+    pub duration_s: Option<f64>,
+    pub region_cm: Option<[f64; 4]>,
+    pub drop_probability: Option<f64>,
+    pub latency_s: Option<f64>,
+    pub probability: Option<f64>,
+    pub max_wheel_speed_cm_s: Option<f64>,
 }
 
 /// Hunter controllers.

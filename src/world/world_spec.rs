@@ -4,8 +4,21 @@ use std::path::{Path, PathBuf};
 
 use crate::error::{CorralError, Result};
 use crate::world::world_file::{
-    Algorithm, ObstacleShape, RobotModelFile, SpawnFile, TargetPolicy, WorldFile,
+    Algorithm, FaultFile, FaultKind, FaultRobot, ObstacleShape, RobotModelFile, SpawnFile,
+    TargetPolicy, WorldFile,
 };
+
+/// A fault kind's name in world files.
+pub fn fault_name(kind: FaultKind) -> &'static str {
+    match kind {
+        FaultKind::Stop => "stop",
+        FaultKind::Blackout => "blackout",
+        FaultKind::MessageLoss => "message_loss",
+        FaultKind::Latency => "latency",
+        FaultKind::SensorMiss => "sensor_miss",
+        FaultKind::WeakMotor => "weak_motor",
+    }
+}
 
 /// A validated world. Construct it with [`WorldSpec::load`] or [`WorldSpec::from_toml`];
 /// both parse, then validate, so every later stage may trust the numbers.
@@ -269,6 +282,10 @@ impl WorldSpec {
                 "scripted hunters or targets need at least one segment",
             ));
         }
+        self.count_at_most("faults", w.faults.len(), MAX_SEGMENTS)?;
+        for (i, fault) in w.faults.iter().enumerate() {
+            self.validate_fault(i, fault)?;
+        }
         for (i, segment) in w.scripted.segments.iter().enumerate() {
             self.in_range(
                 &format!("scripted.segments[{i}].duration_s"),
@@ -288,6 +305,104 @@ impl WorldSpec {
                 -1e6,
                 1e6,
             )?;
+        }
+        Ok(())
+    }
+
+    fn validate_fault(&self, i: usize, fault: &FaultFile) -> Result<()> {
+        let key = |k: &str| format!("faults[{i}].{k}");
+        let robots = self.file.hunters.count + self.file.targets.count;
+        match (fault.at_s, fault.random_at_s) {
+            (Some(at), None) => self.in_range(&key("at_s"), at, 0.0, 1e9)?,
+            (None, Some([from, to])) => {
+                self.in_range(&key("random_at_s"), from, 0.0, 1e9)?;
+                self.in_range(&key("random_at_s"), to, from, 1e9)?;
+            }
+            _ => {
+                return Err(
+                    self.invalid(key("at_s"), "give either at_s or random_at_s = [from, to]")
+                );
+            }
+        }
+        if let Some(duration) = fault.duration_s {
+            self.positive(&key("duration_s"), duration)?;
+        }
+        let needs_robot = matches!(fault.kind, FaultKind::Stop | FaultKind::WeakMotor);
+        match (&fault.robot, needs_robot) {
+            (None, true) => {
+                return Err(self.invalid(
+                    key("robot"),
+                    "required: an index, \"leader\" or \"follower\"",
+                ));
+            }
+            (Some(_), false) => {
+                return Err(self.invalid(key("robot"), "this kind of fault hits no single robot"));
+            }
+            (Some(FaultRobot::Index(r)), true) if *r >= robots => {
+                return Err(self.invalid(
+                    key("robot"),
+                    format!("robot {r} does not exist ({robots} robots)"),
+                ));
+            }
+            (Some(FaultRobot::Role(role)), true) if role != "leader" && role != "follower" => {
+                return Err(self.invalid(
+                    key("robot"),
+                    format!("`{role}`: give an index, \"leader\" or \"follower\""),
+                ));
+            }
+            _ => {}
+        }
+        let required = |name: &str, value: Option<f64>| {
+            value.ok_or_else(|| {
+                self.invalid(
+                    key(name),
+                    format!("required for kind = \"{}\"", fault_name(fault.kind)),
+                )
+            })
+        };
+        match fault.kind {
+            FaultKind::MessageLoss => {
+                self.in_range(
+                    &key("drop_probability"),
+                    required("drop_probability", fault.drop_probability)?,
+                    0.0,
+                    1.0,
+                )?;
+            }
+            FaultKind::Latency => {
+                self.in_range(
+                    &key("latency_s"),
+                    required("latency_s", fault.latency_s)?,
+                    0.0,
+                    1e6,
+                )?;
+            }
+            FaultKind::SensorMiss => {
+                self.in_range(
+                    &key("probability"),
+                    required("probability", fault.probability)?,
+                    0.0,
+                    1.0,
+                )?;
+            }
+            FaultKind::WeakMotor => {
+                self.positive(
+                    &key("max_wheel_speed_cm_s"),
+                    required("max_wheel_speed_cm_s", fault.max_wheel_speed_cm_s)?,
+                )?;
+            }
+            FaultKind::Stop | FaultKind::Blackout => {}
+        }
+        if let Some([x0, y0, x1, y1]) = fault.region_cm {
+            if fault.kind != FaultKind::Blackout {
+                return Err(self.invalid(key("region_cm"), "only a blackout has a region"));
+            }
+            if !([x0, y0, x1, y1].iter().all(|v| v.is_finite()) && x0 < x1 && y0 < y1) {
+                return Err(self.invalid(
+                    key("region_cm"),
+                    "must be a non-empty [x_min, y_min, x_max, y_max]",
+                ));
+            }
         }
         Ok(())
     }
