@@ -11,8 +11,11 @@ fn main() -> ExitCode {
     // anything is printed, so no run loses its log this way.
     // SAFETY: called first in main, before any thread exists; restoring the
     // default disposition of SIGPIPE has no other effect on this program.
+    // A file-size limit (ulimit -f) makes a write fail with EFBIG, an error
+    // the run reports, instead of killing the process with SIGXFSZ.
     unsafe {
         libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+        libc::signal(libc::SIGXFSZ, libc::SIG_IGN);
     }
     match cli::run() {
         Ok(code) => code,

@@ -20,7 +20,7 @@ use crate::mission::{
     describe_fault, is_enclosed,
 };
 use crate::physics::units::JOULES_PER_INTERNAL_ENERGY;
-use crate::physics::{ContactParty, PhysicsScene, RobotKind};
+use crate::physics::{PhysicsScene, RobotKind};
 use crate::sensing::{Observation, Sensor};
 use crate::world::{
     Algorithm, FaultKind, FaultRobot, RobotModelFile, TargetPolicy, WorldSpec, fault_name,
@@ -523,28 +523,15 @@ impl Simulation {
             Some((outcome, _)) => (outcome, None),
             None => (Outcome::Timeout, None),
         };
-        let mut contact_totals = vec![(0_usize, 0.0_f64, 0.0_f64); self.scene.robots.len()];
-        for contact in self.scene.contacts() {
-            let mut add = |i: usize| {
-                let totals = &mut contact_totals[i];
-                totals.0 += 1;
-                totals.1 = totals.1.max(contact.impact_speed_cm_s);
-                totals.2 += contact.total_impulse_n_s;
-            };
-            add(contact.robot);
-            if let ContactParty::Robot(j) = contact.other {
-                add(j);
-            }
-        }
         let robots: Vec<RobotSummary> = self
             .scene
             .robots
             .iter()
             .enumerate()
             .map(|(i, robot)| RobotSummary {
-                contacts: contact_totals[i].0,
-                max_impact_speed_cm_s: contact_totals[i].1,
-                contact_impulse_n_s: contact_totals[i].2,
+                contacts: self.scene.contact_totals(i).count,
+                max_impact_speed_cm_s: self.scene.contact_totals(i).max_impact_speed_cm_s,
+                contact_impulse_n_s: self.scene.contact_totals(i).ended_impulse_n_s,
                 role: self.role(i).to_owned(),
                 id: i,
                 kind: robot.kind.name().to_owned(),
@@ -580,11 +567,8 @@ impl Simulation {
             wall_time_s,
             steps: self.step_index,
             collisions: self.collisions,
-            max_impact_speed_cm_s: self
-                .scene
-                .contacts()
-                .iter()
-                .map(|c| c.impact_speed_cm_s)
+            max_impact_speed_cm_s: (0..self.scene.robots.len())
+                .map(|i| self.scene.contact_totals(i).max_impact_speed_cm_s)
                 .fold(0.0, f64::max),
             hunter_energy_used_mean: if hunter_energy.is_empty() {
                 0.0

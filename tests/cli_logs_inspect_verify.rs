@@ -315,3 +315,38 @@ fn verify_fails_on_a_log_with_nothing_to_check_or_cut_short() {
         String::from_utf8_lossy(&verify.stdout)
     );
 }
+
+#[test]
+fn a_write_error_mid_run_stops_the_run_with_a_clear_error_and_keeps_what_was_written() {
+    // A file-size limit makes the log's writes fail part-way, as a full disk would.
+    let dir = temp_dir().join("write-error");
+    std::fs::create_dir_all(&dir).unwrap();
+    let log = dir.join("big.mcap");
+    let output = Command::new("sh")
+        .arg("-c")
+        .arg(format!(
+            "ulimit -f 200; exec '{}' run worlds/swarm.toml --duration 30 --out '{}'",
+            env!("CARGO_BIN_EXE_corral"),
+            log.display()
+        ))
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(2), "{stderr}");
+    assert_eq!(stderr.lines().count(), 1, "{stderr}");
+    assert!(
+        stderr.contains("File too large") && stderr.contains("the run stopped at"),
+        "{stderr}"
+    );
+    assert!(!log.exists(), "no whole-looking log at the final path");
+    let kept: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    assert_eq!(kept.len(), 1, "{kept:?}");
+    assert!(
+        stderr.contains(&*kept[0].display().to_string()),
+        "names the kept file: {stderr}"
+    );
+    assert!(std::fs::metadata(&kept[0]).unwrap().len() > 0);
+}

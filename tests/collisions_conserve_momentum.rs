@@ -85,15 +85,16 @@ model.restitution = 0.5
 segments = [{ duration_s = 1.0, v_cm_s = 30.0 }, { duration_s = 100.0, drive = false }]
 "#;
     let mut sim = simulation(toml);
+    sim.scene.keep_contact_history();
     sim.run_for(1.2);
     let (va_before, _) = velocity(&sim, 0);
     let (vb_before, _) = velocity(&sim, 1);
     let closing = va_before - vb_before;
     assert!(closing > 55.0, "closing at {closing} cm/s");
-    assert!(sim.scene.contacts().is_empty());
+    assert_eq!(sim.scene.contact_count(), 0);
     sim.run_for(3.0);
     let (va_after, _) = velocity(&sim, 0);
-    let contacts = sim.scene.contacts();
+    let contacts = sim.scene.contact_history().expect("kept");
     assert_eq!(contacts.len(), 1, "{contacts:?}");
     let contact = &contacts[0];
     assert_eq!(

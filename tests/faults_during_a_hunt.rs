@@ -166,3 +166,45 @@ fn bad_fault_entries_are_refused_naming_the_key() {
         assert!(error.to_string().contains(key), "{fault}: {error}");
     }
 }
+
+#[test]
+fn faults_can_be_given_on_the_command_line() {
+    let dir = std::env::temp_dir().join(format!("corral-fault-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let summary = dir.join("summary.json");
+    let output = std::process::Command::new(env!("CARGO_BIN_EXE_corral"))
+        .args([
+            "run",
+            "worlds/paper.toml",
+            "--seed",
+            "3",
+            "--no-log",
+            "--fault",
+        ])
+        .arg("kind = \"stop\", robot = 4, at_s = 1")
+        .arg("--summary-json")
+        .arg(&summary)
+        .output()
+        .unwrap();
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&summary).unwrap()).unwrap();
+    assert_eq!(json["robots"][4]["role"], "failed");
+    let bad = std::process::Command::new(env!("CARGO_BIN_EXE_corral"))
+        .args([
+            "run",
+            "worlds/paper.toml",
+            "--no-log",
+            "--fault",
+            "kind = \"stop\", at_s = 1",
+        ])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&bad.stderr);
+    assert_eq!(bad.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("faults[0].robot"), "{stderr}");
+}

@@ -228,6 +228,7 @@ fn a_threaded_log_dropped_without_finish_is_complete_and_readable() {
 fn every_contact_is_logged_at_its_start_and_end_with_a_marker() {
     let spec = WorldSpec::load(Path::new("worlds/paper.toml")).unwrap();
     let mut sim = Simulation::new(&spec, Some(3), Some(corral::world::Algorithm::Rigid)).unwrap();
+    sim.scene.keep_contact_history();
     let mut recorder = RunRecorder::start(MemorySink::default(), &sim).unwrap();
     for _ in 0..3600 {
         if sim.step_with(&mut recorder).unwrap().is_some() {
@@ -235,7 +236,7 @@ fn every_contact_is_logged_at_its_start_and_end_with_a_marker() {
         }
     }
     let sink = recorder.finish(&sim, false).unwrap();
-    let records = sim.scene.contacts();
+    let records = sim.scene.contact_history().expect("kept");
     assert!(records.len() > 3, "a hunt has contacts: {}", records.len());
     let messages = sink.on_topic("/contacts");
     let starts: Vec<&serde_json::Value> = messages

@@ -99,6 +99,10 @@ struct CompareArgs {
     /// Output directory (default: runs/compare-<world>).
     #[arg(long)]
     out: Option<PathBuf>,
+    /// Add a fault, written as the keys of a `[[faults]]` entry, e.g.
+    /// --fault 'kind = "stop", robot = "leader", at_s = 10' (repeatable).
+    #[arg(long = "fault")]
+    faults: Vec<String>,
 }
 
 #[derive(Debug, clap::Args)]
@@ -197,7 +201,7 @@ fn world_name(path: &Path) -> String {
 
 fn compare(args: CompareArgs) -> anyhow::Result<ExitCode> {
     let (algorithms, shard, jobs) = trial_settings(&args.trials)?;
-    let spec = WorldSpec::load(&args.world)?;
+    let spec = with_faults(WorldSpec::load(&args.world)?, &args.faults)?;
     let name = world_name(&args.world);
     let plan = plan_trials(
         &algorithms,
@@ -436,6 +440,33 @@ struct RunArgs {
     /// Write no log.
     #[arg(long)]
     no_log: bool,
+    /// Add a fault, written as the keys of a `[[faults]]` entry, e.g.
+    /// --fault 'kind = "stop", robot = "leader", at_s = 10' (repeatable).
+    #[arg(long = "fault")]
+    faults: Vec<String>,
+}
+
+/// `spec` with the `--fault` entries added (validated like the world's own).
+fn with_faults(spec: WorldSpec, faults: &[String]) -> anyhow::Result<WorldSpec> {
+    if faults.is_empty() {
+        return Ok(spec);
+    }
+    #[derive(serde::Deserialize)]
+    struct One {
+        fault: corral::world::FaultFile,
+    }
+    let mut file = spec.file;
+    for text in faults {
+        let one: One = toml::from_str(&format!("fault = {{ {text} }}")).map_err(|e| {
+            anyhow::anyhow!(
+                "--fault `{}`: {}",
+                text.replace('\n', " "),
+                e.message().replace('\n', " ")
+            )
+        })?;
+        file.faults.push(one.fault);
+    }
+    Ok(WorldSpec::from_file(&spec.path, file)?)
 }
 
 fn parse_algorithm(text: &str) -> Result<Algorithm, String> {
@@ -600,7 +631,7 @@ fn run_world(args: RunArgs) -> anyhow::Result<ExitCode> {
     {
         anyhow::bail!("--duration: must be a positive number of seconds, got {duration}");
     }
-    let mut spec = WorldSpec::load(&args.world)?;
+    let mut spec = with_faults(WorldSpec::load(&args.world)?, &args.faults)?;
     if let Some(duration) = args.duration {
         // --duration is this run's time limit, replacing timing.max_time_s.
         spec.file.timing.max_time_s = duration;
@@ -646,10 +677,25 @@ fn run_world(args: RunArgs) -> anyhow::Result<ExitCode> {
         }
     }
     let was_interrupted = interrupted.load(Ordering::SeqCst);
-    if let Some(recorder) = recorder {
-        recorder.finish(&simulation, was_interrupted)?;
-    }
+    let finished = recorder.map(|recorder| recorder.finish(&simulation, was_interrupted));
     if let Some(error) = failure {
+        // The first error is the one to report; say where the log went.
+        let note = match (&finished, &log_path) {
+            (Some(Ok(_)), Some(path)) => format!(
+                "; the run stopped at {:.2} s and its log up to then is finished in {}",
+                simulation.time_s(),
+                path.display()
+            ),
+            (Some(Err(_)), Some(path)) => format!(
+                "; the run stopped at {:.2} s; what was written is in {} (not finished)",
+                simulation.time_s(),
+                McapSink::partial_path(path).display()
+            ),
+            _ => String::new(),
+        };
+        anyhow::bail!("{error}{note}");
+    }
+    if let Some(Err(error)) = finished {
         return Err(error.into());
     }
     let summary = simulation.summary(started.elapsed().as_secs_f64());

@@ -117,9 +117,7 @@ impl McapSink {
                 source: std::io::Error::other("exists and is not a regular file"),
             });
         }
-        let mut partial_name = path.file_name().unwrap_or_default().to_os_string();
-        partial_name.push(format!(".partial-{}", std::process::id()));
-        let partial_path = path.with_file_name(partial_name);
+        let partial_path = Self::partial_path(path);
         let file = File::create(&partial_path).map_err(|source| CorralError::Write {
             path: path.to_owned(),
             source,
@@ -165,6 +163,13 @@ impl McapSink {
         })
     }
 
+    /// Where a log bound for `path` is written until it is finished.
+    pub fn partial_path(path: &Path) -> PathBuf {
+        let mut name = path.file_name().unwrap_or_default().to_os_string();
+        name.push(format!(".partial-{}", std::process::id()));
+        path.with_file_name(name)
+    }
+
     fn writer(&mut self) -> Result<&mut mcap::Writer<PositionedWriter<File>>> {
         let path = self.path.clone();
         self.writer.as_mut().ok_or_else(|| CorralError::Log {
@@ -174,9 +179,14 @@ impl McapSink {
     }
 
     fn error(&self, error: mcap::McapError) -> CorralError {
+        // The I/O cause ("File too large", "No space left on device") is the useful part.
+        let message = match std::error::Error::source(&error) {
+            Some(cause) => format!("{error}: {cause}"),
+            None => error.to_string(),
+        };
         CorralError::Log {
             path: self.path.clone(),
-            message: error.to_string(),
+            message,
         }
     }
 }

@@ -109,18 +109,17 @@ impl<S: LogSink> FrameEncoder<S> {
     /// Contacts that started (a message and a marker) or ended (a message
     /// with the totals) in the last step.
     fn contacts(&mut self, sim: &Simulation) -> Result<()> {
-        let records = sim.scene.contacts();
         let changes = sim.scene.contact_changes();
         let now_s = sim.time_s();
         let t = time_ns(now_s);
-        for &id in &changes.started {
-            let message = ContactMessage::new(id, &records[id], now_s, false);
+        for (id, record) in &changes.started {
+            let message = ContactMessage::new(*id, record, now_s, false);
             self.write(self.channels.contacts, t, &message)?;
-            let marker = scene_encoder::contact_marker(id, &records[id], t);
+            let marker = scene_encoder::contact_marker(*id, record, t);
             self.write(self.channels.contact_markers, t, &marker)?;
         }
-        for &id in &changes.ended {
-            let message = ContactMessage::new(id, &records[id], now_s, true);
+        for (id, record) in &changes.ended {
+            let message = ContactMessage::new(*id, record, now_s, true);
             self.write(self.channels.contacts, t, &message)?;
         }
         Ok(())
@@ -129,12 +128,10 @@ impl<S: LogSink> FrameEncoder<S> {
     /// Contacts still open when the run ends, with their totals so far.
     fn open_contacts(&mut self, sim: &Simulation) -> Result<()> {
         let now_s = sim.time_s();
-        for (id, record) in sim.scene.contacts().iter().enumerate() {
-            if record.end_s.is_none() {
-                let mut message = ContactMessage::new(id, record, now_s, true);
-                message.phase = "open".to_owned();
-                self.write(self.channels.contacts, time_ns(now_s), &message)?;
-            }
+        for (id, record) in sim.scene.open_contacts() {
+            let mut message = ContactMessage::new(id, record, now_s, true);
+            message.phase = "open".to_owned();
+            self.write(self.channels.contacts, time_ns(now_s), &message)?;
         }
         Ok(())
     }

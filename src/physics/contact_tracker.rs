@@ -15,12 +15,21 @@ pub struct CollisionCounts {
     pub robot_wall: u64,
 }
 
-/// Contacts that started and ended in the last step (indices into the
-/// run's contact records).
+/// Contacts that started and ended in the last step, with their numbers in
+/// the run (from 0, in the order they started).
 #[derive(Debug, Default, Clone, PartialEq)]
 pub struct ContactChanges {
-    pub started: Vec<usize>,
-    pub ended: Vec<usize>,
+    pub started: Vec<(usize, ContactRecord)>,
+    pub ended: Vec<(usize, ContactRecord)>,
+}
+
+/// One robot's contacts so far: how many, the fastest impact, and the normal
+/// impulse of those that ended.
+#[derive(Debug, Default, Clone, Copy, PartialEq)]
+pub struct ContactTotals {
+    pub count: usize,
+    pub max_impact_speed_cm_s: f64,
+    pub ended_impulse_n_s: f64,
 }
 
 /// Impulses are kg cm/s inside; N s is kg m/s.
@@ -30,15 +39,22 @@ const NEWTON_SECONDS_PER_IMPULSE: f64 = 0.01;
 /// handler; after each step the tracker measures new contacts (point,
 /// normal, impact speed from the velocities before the step) and adds the
 /// step's normal impulse of every open one from its contact pair.
+///
+/// Memory stays flat over long runs: only open contacts are kept, with
+/// per-robot totals; the whole history is kept only when asked for.
 #[derive(Default)]
 pub struct ContactTracker {
     /// (started, collider, collider) in the order rapier reports them
     /// (deterministic on one thread).
     events: Mutex<Vec<(bool, ColliderHandle, ColliderHandle)>>,
-    records: Vec<ContactRecord>,
-    /// Open contacts by collider pair: the pair and its record.
+    /// Open contacts by collider pair: the pair and the contact's number.
     open: BTreeMap<(u64, u64), (ColliderHandle, ColliderHandle, usize)>,
+    open_records: BTreeMap<usize, ContactRecord>,
+    next_id: usize,
+    totals: Vec<ContactTotals>,
     changes: ContactChanges,
+    /// Every ended contact with its number, when kept (tests, short studies).
+    history: Option<Vec<(usize, ContactRecord)>>,
     /// Robot velocities just before the current step.
     velocities_before: Vec<Vector>,
 }
@@ -97,12 +113,46 @@ fn add_impulse(record: &mut ContactRecord, pair: &ContactPair, dt_s: f64) {
 }
 
 impl ContactTracker {
-    pub fn records(&self) -> &[ContactRecord] {
-        &self.records
+    /// Keep every contact record (for tests and short studies).
+    pub fn keep_history(&mut self) {
+        self.history.get_or_insert_with(Vec::new);
+    }
+
+    /// Every contact so far, in the order they started (open ones as they
+    /// stand), if the history is kept.
+    pub fn history(&self) -> Option<Vec<ContactRecord>> {
+        self.history.as_ref().map(|closed| {
+            let mut records: Vec<(usize, ContactRecord)> = closed.clone();
+            records.extend(self.open_records.iter().map(|(id, r)| (*id, r.clone())));
+            records.sort_by_key(|(id, _)| *id);
+            records.into_iter().map(|(_, r)| r).collect()
+        })
     }
 
     pub fn changes(&self) -> &ContactChanges {
         &self.changes
+    }
+
+    /// Contacts still open, with their numbers.
+    pub fn open_contacts(&self) -> impl Iterator<Item = (usize, &ContactRecord)> {
+        self.open_records.iter().map(|(id, r)| (*id, r))
+    }
+
+    /// Contacts started so far.
+    pub fn count(&self) -> usize {
+        self.next_id
+    }
+
+    /// Robot `index`'s totals, open contacts' impulses included.
+    pub fn totals(&self, index: usize) -> ContactTotals {
+        let mut totals = self.totals.get(index).copied().unwrap_or_default();
+        totals.ended_impulse_n_s += self
+            .open_records
+            .values()
+            .filter(|r| r.involves(index))
+            .map(|r| r.total_impulse_n_s)
+            .sum::<f64>();
+        totals
     }
 
     /// Remember the robots' velocities before rapier steps.
@@ -110,6 +160,9 @@ impl ContactTracker {
         self.velocities_before.clear();
         self.velocities_before
             .extend(robots.iter().map(|r| world.bodies[r.body].linvel()));
+        if self.totals.len() < robots.len() {
+            self.totals.resize(robots.len(), ContactTotals::default());
+        }
     }
 
     /// Take in the step that ended at `time_after_s`; returns the starts counted.
@@ -124,9 +177,12 @@ impl ContactTracker {
         self.changes.ended.clear();
         let mut counts = CollisionCounts::default();
         let dt = f64::from(world.integration_parameters.dt);
-        for &(a, b, index) in self.open.values() {
-            if let Some(pair) = world.narrow_phase.contact_pair(a, b) {
-                add_impulse(&mut self.records[index], pair, dt);
+        for &(a, b, id) in self.open.values() {
+            if let (Some(pair), Some(record)) = (
+                world.narrow_phase.contact_pair(a, b),
+                self.open_records.get_mut(&id),
+            ) {
+                add_impulse(record, pair, dt);
             }
         }
         for (started, a, b) in events {
@@ -142,18 +198,42 @@ impl ContactTracker {
                     ContactParty::Robot(_) => counts.robot_robot += 1,
                     _ => counts.robot_wall += 1,
                 }
-                let index = self.records.len();
-                self.records.push(record);
-                self.changes.started.push(index);
-                if let Some((_, _, old)) = self.open.insert(key, (a, b, index)) {
-                    self.records[old].end_s.get_or_insert(time_after_s);
+                let id = self.next_id;
+                self.next_id += 1;
+                for index in std::iter::once(record.robot).chain(match record.other {
+                    ContactParty::Robot(j) => Some(j),
+                    _ => None,
+                }) {
+                    let totals = &mut self.totals[index];
+                    totals.count += 1;
+                    totals.max_impact_speed_cm_s =
+                        totals.max_impact_speed_cm_s.max(record.impact_speed_cm_s);
                 }
-            } else if let Some((_, _, index)) = self.open.remove(&key) {
-                self.records[index].end_s = Some(time_after_s);
-                self.changes.ended.push(index);
+                self.changes.started.push((id, record.clone()));
+                self.open_records.insert(id, record);
+                if let Some((_, _, old)) = self.open.insert(key, (a, b, id)) {
+                    self.close(old, time_after_s);
+                }
+            } else if let Some((_, _, id)) = self.open.remove(&key) {
+                self.close(id, time_after_s);
             }
         }
         counts
+    }
+
+    fn close(&mut self, id: usize, end_s: f64) {
+        let Some(mut record) = self.open_records.remove(&id) else {
+            return;
+        };
+        record.end_s = Some(end_s);
+        self.totals[record.robot].ended_impulse_n_s += record.total_impulse_n_s;
+        if let ContactParty::Robot(j) = record.other {
+            self.totals[j].ended_impulse_n_s += record.total_impulse_n_s;
+        }
+        if let Some(history) = &mut self.history {
+            history.push((id, record.clone()));
+        }
+        self.changes.ended.push((id, record));
     }
 
     /// A contact starting between colliders `a` and `b`; `None` unless one is a robot.

@@ -7,6 +7,6 @@ mod physics_scene;
 pub mod units;
 
 pub use contact_record::{ContactParty, ContactRecord};
-pub use contact_tracker::{CollisionCounts, ContactChanges};
+pub use contact_tracker::{CollisionCounts, ContactChanges, ContactTotals};
 pub use diff_drive::{DiffDrive, DriveLimits, DriveStep, wheel_ground_speeds};
 pub use physics_scene::{ColliderRole, PhysicsScene, RobotBody, RobotKind};

@@ -3,7 +3,9 @@
 use rapier2d::prelude::*;
 
 use crate::physics::contact_record::ContactRecord;
-use crate::physics::contact_tracker::{CollisionCounts, ContactChanges, ContactTracker};
+use crate::physics::contact_tracker::{
+    CollisionCounts, ContactChanges, ContactTotals, ContactTracker,
+};
 use crate::physics::diff_drive::{DiffDrive, DriveLimits};
 use crate::physics::units::GRAVITY_CM_S2;
 use crate::world::{RobotModelFile, SpawnPlan, SpawnPose, WorldSpec, obstacle_shape};
@@ -221,14 +223,34 @@ impl PhysicsScene {
             .after_step(&self.world, &self.robots, time_after_s)
     }
 
-    /// Every contact of the run so far, in the order they started.
-    pub fn contacts(&self) -> &[ContactRecord] {
-        self.contacts.records()
-    }
-
     /// The contacts that started and ended in the last step.
     pub fn contact_changes(&self) -> &ContactChanges {
         self.contacts.changes()
+    }
+
+    /// Contacts still open, with their numbers.
+    pub fn open_contacts(&self) -> impl Iterator<Item = (usize, &ContactRecord)> {
+        self.contacts.open_contacts()
+    }
+
+    /// Robot `index`'s contact totals so far.
+    pub fn contact_totals(&self, index: usize) -> ContactTotals {
+        self.contacts.totals(index)
+    }
+
+    /// Contacts started so far.
+    pub fn contact_count(&self) -> usize {
+        self.contacts.count()
+    }
+
+    /// Keep every contact record from now on ([`PhysicsScene::contact_history`]).
+    pub fn keep_contact_history(&mut self) {
+        self.contacts.keep_history();
+    }
+
+    /// Every contact so far, in the order they started, if kept.
+    pub fn contact_history(&self) -> Option<Vec<ContactRecord>> {
+        self.contacts.history()
     }
 
     /// Energy the robot's motors drew in the last step (internal units).
