@@ -28,6 +28,8 @@ fn main() -> ExitCode {
                     line = format!("{line}: {cause}");
                 }
             }
+            // One line even when a value in it holds a newline.
+            let line = line.replace('\r', "\\r").replace('\n', "\\n");
             eprintln!("corral: {line}");
             // Every error that reaches here is bad input: a file, key or argument.
             ExitCode::from(2)

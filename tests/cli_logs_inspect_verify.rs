@@ -350,3 +350,70 @@ fn a_write_error_mid_run_stops_the_run_with_a_clear_error_and_keeps_what_was_wri
     );
     assert!(std::fs::metadata(&kept[0]).unwrap().len() > 0);
 }
+
+#[test]
+fn verify_of_a_crafted_log_ends_by_what_the_log_holds() {
+    let dir = temp_dir().join("crafted");
+    std::fs::create_dir_all(&dir).unwrap();
+    let log = dir.join("tiny.mcap");
+    assert!(
+        corral()
+            .args(["run", "worlds/tiny.toml", "--duration", "3", "--out"])
+            .arg(&log)
+            .status()
+            .unwrap()
+            .success()
+    );
+    let bytes = std::fs::read(&log).unwrap();
+    let summary = mcap::Summary::read(&bytes).unwrap().unwrap();
+    let craft =
+        |name: &str, edit: &dyn Fn(&mut std::collections::BTreeMap<String, String>, &str)| {
+            let out = dir.join(name);
+            let mut writer = mcap::WriteOptions::new()
+                .create(std::io::BufWriter::new(
+                    std::fs::File::create(&out).unwrap(),
+                ))
+                .unwrap();
+            for index in &summary.metadata_indexes {
+                let mut metadata = mcap::read::metadata(&bytes, index).unwrap();
+                let record = metadata.name.clone();
+                edit(&mut metadata.metadata, &record);
+                writer.write_metadata(&metadata).unwrap();
+            }
+            for index in &summary.attachment_indexes {
+                writer
+                    .attach(&mcap::read::attachment(&bytes, index).unwrap())
+                    .unwrap();
+            }
+            for message in mcap::MessageStream::new(&bytes).unwrap() {
+                writer.write(&message.unwrap()).unwrap();
+            }
+            writer.finish().unwrap();
+            out
+        };
+    // A step count of 1e18 in the metadata: the replay stops with the frames.
+    let huge_steps = craft("steps.mcap", &|m, record| {
+        if record == "corral.outcome" {
+            m.insert("steps".into(), "1000000000000000000".into());
+        }
+    });
+    let started = std::time::Instant::now();
+    let output = corral().arg("verify").arg(&huge_steps).output().unwrap();
+    assert!(started.elapsed() < Duration::from_secs(20), "verify ran on");
+    assert_eq!(
+        output.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&output.stdout)
+    );
+    // A non-finite time limit is refused.
+    let nan_limit = craft("nan.mcap", &|m, record| {
+        if record == "corral" {
+            m.insert("max_time_s".into(), "NaN".into());
+        }
+    });
+    let output = corral().arg("verify").arg(&nan_limit).output().unwrap();
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("max_time_s"), "{stderr}");
+}

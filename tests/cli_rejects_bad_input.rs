@@ -353,3 +353,15 @@ fn a_huge_arena_with_few_robots_spawns_without_a_grid_over_its_area() {
         String::from_utf8_lossy(&output.stderr)
     );
 }
+
+#[test]
+fn corral_messages_stay_on_one_line_when_a_value_holds_a_newline() {
+    let output = corral()
+        .args(["compare", "worlds/tiny.toml", "--shard", "one\ntwo/2"])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(2), "{stderr}");
+    assert_eq!(stderr.trim_end().lines().count(), 1, "{stderr}");
+    assert!(stderr.contains("--shard"), "{stderr}");
+}
