@@ -89,35 +89,15 @@ fn verify_fails_when_the_attached_world_was_edited() {
             .success()
     );
     // Rewrite the log with an edited world attachment (everything else copied).
-    let bytes = std::fs::read(&log).unwrap();
     let tampered = dir.join("tiny-tampered.mcap");
-    let mut writer = mcap::WriteOptions::new()
-        .create(std::io::BufWriter::new(
-            std::fs::File::create(&tampered).unwrap(),
-        ))
-        .unwrap();
-    let summary = mcap::Summary::read(&bytes).unwrap().unwrap();
-    for index in &summary.metadata_indexes {
-        writer
-            .write_metadata(&mcap::read::metadata(&bytes, index).unwrap())
-            .unwrap();
-    }
-    let original = mcap::read::attachment(&bytes, &summary.attachment_indexes[0]).unwrap();
-    let text = String::from_utf8(original.data.to_vec())
-        .unwrap()
-        .replace("max_speed_cm_s = 15.0", "max_speed_cm_s = 14.0");
-    writer
-        .attach(&mcap::Attachment {
-            data: std::borrow::Cow::Borrowed(text.as_bytes()),
-            name: original.name.clone(),
-            ..original
-        })
-        .unwrap();
-    for message in mcap::MessageStream::new(&bytes).unwrap() {
-        writer.write(&message.unwrap()).unwrap();
-    }
-    writer.finish().unwrap();
-    drop(writer);
+    copy_log(
+        &log,
+        &tampered,
+        LogEdit {
+            world: &|text| text.replace("max_speed_cm_s = 15.0", "max_speed_cm_s = 14.0"),
+            ..LogEdit::NONE
+        },
+    );
     let untouched = corral().arg("verify").arg(&log).output().unwrap();
     assert_eq!(
         untouched.status.code(),
@@ -243,31 +223,66 @@ fn interrupted_run_leaves_a_finished_readable_log(signal: &str) {
     assert!(mcap::MessageStream::new(&bytes).unwrap().all(|m| m.is_ok()));
 }
 
-/// Copy `log` to `out`, keeping metadata and attachments and only the
-/// messages `keep` accepts (by topic and log time in ns).
-fn rewrite_log(log: &std::path::Path, out: &std::path::Path, keep: impl Fn(&str, u64) -> bool) {
+/// What [`copy_log`] changes on the way.
+struct LogEdit<'a> {
+    /// Edit metadata records by name.
+    metadata: &'a dyn Fn(&str, &mut std::collections::BTreeMap<String, String>),
+    /// Edit the attached world file's text.
+    world: &'a dyn Fn(&str) -> String,
+    /// Keep a message (by topic and log time in ns)?
+    keep: &'a dyn Fn(&str, u64) -> bool,
+}
+
+impl LogEdit<'_> {
+    const NONE: LogEdit<'static> = LogEdit {
+        metadata: &|_, _| {},
+        world: &|text| text.to_owned(),
+        keep: &|_, _| true,
+    };
+}
+
+/// Copy `log` to `out` record by record (metadata, attachments, messages), as edited.
+fn copy_log(log: &std::path::Path, out: &std::path::Path, edit: LogEdit<'_>) {
     let bytes = std::fs::read(log).unwrap();
     let mut writer = mcap::WriteOptions::new()
         .create(std::io::BufWriter::new(std::fs::File::create(out).unwrap()))
         .unwrap();
     let summary = mcap::Summary::read(&bytes).unwrap().unwrap();
     for index in &summary.metadata_indexes {
-        writer
-            .write_metadata(&mcap::read::metadata(&bytes, index).unwrap())
-            .unwrap();
+        let mut metadata = mcap::read::metadata(&bytes, index).unwrap();
+        (edit.metadata)(&metadata.name.clone(), &mut metadata.metadata);
+        writer.write_metadata(&metadata).unwrap();
     }
     for index in &summary.attachment_indexes {
+        let original = mcap::read::attachment(&bytes, index).unwrap();
+        let text = (edit.world)(&String::from_utf8(original.data.to_vec()).unwrap());
         writer
-            .attach(&mcap::read::attachment(&bytes, index).unwrap())
+            .attach(&mcap::Attachment {
+                data: std::borrow::Cow::Borrowed(text.as_bytes()),
+                name: original.name.clone(),
+                ..original
+            })
             .unwrap();
     }
     for message in mcap::MessageStream::new(&bytes).unwrap() {
         let message = message.unwrap();
-        if keep(&message.channel.topic, message.log_time) {
+        if (edit.keep)(&message.channel.topic, message.log_time) {
             writer.write(&message).unwrap();
         }
     }
     writer.finish().unwrap();
+}
+
+/// Copy `log` to `out` with only the messages `keep` accepts.
+fn rewrite_log(log: &std::path::Path, out: &std::path::Path, keep: impl Fn(&str, u64) -> bool) {
+    copy_log(
+        log,
+        out,
+        LogEdit {
+            keep: &keep,
+            ..LogEdit::NONE
+        },
+    );
 }
 
 #[test]
@@ -364,31 +379,17 @@ fn verify_of_a_crafted_log_ends_by_what_the_log_holds() {
             .unwrap()
             .success()
     );
-    let bytes = std::fs::read(&log).unwrap();
-    let summary = mcap::Summary::read(&bytes).unwrap().unwrap();
     let craft =
         |name: &str, edit: &dyn Fn(&mut std::collections::BTreeMap<String, String>, &str)| {
             let out = dir.join(name);
-            let mut writer = mcap::WriteOptions::new()
-                .create(std::io::BufWriter::new(
-                    std::fs::File::create(&out).unwrap(),
-                ))
-                .unwrap();
-            for index in &summary.metadata_indexes {
-                let mut metadata = mcap::read::metadata(&bytes, index).unwrap();
-                let record = metadata.name.clone();
-                edit(&mut metadata.metadata, &record);
-                writer.write_metadata(&metadata).unwrap();
-            }
-            for index in &summary.attachment_indexes {
-                writer
-                    .attach(&mcap::read::attachment(&bytes, index).unwrap())
-                    .unwrap();
-            }
-            for message in mcap::MessageStream::new(&bytes).unwrap() {
-                writer.write(&message.unwrap()).unwrap();
-            }
-            writer.finish().unwrap();
+            copy_log(
+                &log,
+                &out,
+                LogEdit {
+                    metadata: &|record, metadata| edit(metadata, record),
+                    ..LogEdit::NONE
+                },
+            );
             out
         };
     // A step count of 1e18 in the metadata: the replay stops with the frames.

@@ -4,11 +4,10 @@ mod common;
 
 use common::{simulation, velocity};
 
-#[test]
-fn head_on_collision_of_coasting_robots_conserves_momentum() {
-    // A hunter (0.3 kg) and a heavier scripted target (0.9 kg) drive at each
-    // other for 1 s, then coast with motors off into a head-on collision.
-    let toml = r#"
+/// A hunter (0.3 kg) and a heavier scripted target (0.9 kg) drive at each
+/// other at 30 cm/s for 1 s, then coast with motors off into a head-on
+/// collision (no rolling resistance, restitution 0.5).
+const HEAD_ON: &str = r#"
 algorithm = "scripted"
 [arena]
 width_cm = 1000.0
@@ -30,6 +29,10 @@ model.restitution = 0.5
 [scripted]
 segments = [{ duration_s = 1.0, v_cm_s = 30.0 }, { duration_s = 100.0, drive = false }]
 "#;
+
+#[test]
+fn head_on_collision_of_coasting_robots_conserves_momentum() {
+    let toml = HEAD_ON;
     let mut sim = simulation(toml);
     let masses = [0.3, 0.9];
     let momentum = |sim: &corral::Simulation| {
@@ -62,28 +65,7 @@ segments = [{ duration_s = 1.0, v_cm_s = 30.0 }, { duration_s = 100.0, drive = f
 fn a_head_on_collision_is_recorded_with_its_impact_speed_and_impulse() {
     // Both robots coast into each other: the light one at about +30 cm/s,
     // the heavy one at about -30 cm/s, so they close at about 60 cm/s.
-    let toml = r#"
-algorithm = "scripted"
-[arena]
-width_cm = 1000.0
-height_cm = 400.0
-[hunters]
-count = 1
-spawn.poses = [[300.0, 200.0, 0.0]]
-model.rolling_resistance = 0.0
-model.mass_kg = 0.3
-model.restitution = 0.5
-[targets]
-count = 1
-policy = "scripted"
-max_speed_cm_s = 30.0
-spawn.poses = [[400.0, 200.0, 180.0]]
-model.rolling_resistance = 0.0
-model.mass_kg = 0.9
-model.restitution = 0.5
-[scripted]
-segments = [{ duration_s = 1.0, v_cm_s = 30.0 }, { duration_s = 100.0, drive = false }]
-"#;
+    let toml = HEAD_ON;
     let mut sim = simulation(toml);
     sim.scene.keep_contact_history();
     sim.run_for(1.2);
