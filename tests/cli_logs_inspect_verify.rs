@@ -255,7 +255,7 @@ fn copy_log(log: &std::path::Path, out: &std::path::Path, edit: LogEdit<'_>) {
     }
     for index in &summary.attachment_indexes {
         let original = mcap::read::attachment(&bytes, index).unwrap();
-        let text = (edit.world)(&String::from_utf8(original.data.to_vec()).unwrap());
+        let text = (edit.world)(std::str::from_utf8(&original.data).unwrap());
         writer
             .attach(&mcap::Attachment {
                 data: std::borrow::Cow::Borrowed(text.as_bytes()),
