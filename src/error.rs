@@ -42,17 +42,3 @@ pub enum CorralError {
 }
 
 pub type Result<T, E = CorralError> = std::result::Result<T, E>;
-
-/// Read a whole input file, refusing anything but a regular file (a FIFO
-/// would block forever, a device could stream without end).
-pub fn read_regular_file(path: &std::path::Path) -> Result<Vec<u8>> {
-    let read_error = |source| CorralError::Read {
-        path: path.to_owned(),
-        source,
-    };
-    let metadata = std::fs::metadata(path).map_err(read_error)?;
-    if !metadata.is_file() {
-        return Err(read_error(std::io::Error::other("not a regular file")));
-    }
-    std::fs::read(path).map_err(read_error)
-}

@@ -9,6 +9,7 @@
 pub mod control;
 pub mod error;
 pub mod experiments;
+pub mod files;
 pub mod logging;
 pub mod metrics;
 pub mod mission;

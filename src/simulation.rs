@@ -528,10 +528,11 @@ impl Simulation {
             .robots
             .iter()
             .enumerate()
-            .map(|(i, robot)| RobotSummary {
-                contacts: self.scene.contact_totals(i).count,
-                max_impact_speed_cm_s: self.scene.contact_totals(i).max_impact_speed_cm_s,
-                contact_impulse_n_s: self.scene.contact_totals(i).ended_impulse_n_s,
+            .map(|(i, robot)| (i, robot, self.scene.contact_totals(i)))
+            .map(|(i, robot, contacts)| RobotSummary {
+                contacts: contacts.count,
+                max_impact_speed_cm_s: contacts.max_impact_speed_cm_s,
+                contact_impulse_n_s: contacts.impulse_n_s,
                 role: self.role(i).to_owned(),
                 id: i,
                 kind: robot.kind.name().to_owned(),
@@ -567,8 +568,9 @@ impl Simulation {
             wall_time_s,
             steps: self.step_index,
             collisions: self.collisions,
-            max_impact_speed_cm_s: (0..self.scene.robots.len())
-                .map(|i| self.scene.contact_totals(i).max_impact_speed_cm_s)
+            max_impact_speed_cm_s: robots
+                .iter()
+                .map(|r| r.max_impact_speed_cm_s)
                 .fold(0.0, f64::max),
             hunter_energy_used_mean: if hunter_energy.is_empty() {
                 0.0

@@ -689,7 +689,7 @@ fn run_world(args: RunArgs) -> anyhow::Result<ExitCode> {
             (Some(Err(_)), Some(path)) => format!(
                 "; the run stopped at {:.2} s; what was written is in {} (not finished)",
                 simulation.time_s(),
-                McapSink::partial_path(path).display()
+                corral::files::partial_path(path).display()
             ),
             _ => String::new(),
         };

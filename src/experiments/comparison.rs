@@ -6,10 +6,10 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{CorralError, Result};
-use crate::experiments::atomic_file::write_atomically;
 use crate::experiments::shard::Shard;
 use crate::experiments::statistics::{Describe, PairedDifference, describe, paired_difference};
 use crate::experiments::trial_result::{CSV_HEADER, TrialResult};
+use crate::files::write_atomically;
 use crate::simulation::Simulation;
 use crate::world::{Algorithm, WorldSpec};
 

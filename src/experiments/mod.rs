@@ -1,6 +1,5 @@
 //! Experiments: paired comparisons across seeds, sweeps, shards and the paper's figures.
 
-mod atomic_file;
 mod comparison;
 mod plots;
 mod shard;
@@ -9,7 +8,6 @@ mod statistics;
 mod sweep;
 mod trial_result;
 
-pub use atomic_file::write_atomically;
 pub use comparison::{
     AlgorithmSummary, ComparisonSummary, PairedSummary, TrialSpec, canonical, plan_trials,
     read_trials, run_trial, run_trials, summarize, table, write_outputs,

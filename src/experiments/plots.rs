@@ -3,7 +3,7 @@
 
 use std::path::Path;
 
-use crate::experiments::atomic_file::write_atomically;
+use crate::files::write_atomically;
 
 use plotters::prelude::*;
 

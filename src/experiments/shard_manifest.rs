@@ -5,8 +5,8 @@ use std::path::Path;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{CorralError, Result};
-use crate::experiments::atomic_file::write_atomically;
 use crate::experiments::shard::Shard;
+use crate::files::write_atomically;
 
 /// `shard.json` in a compare output directory. It is written after every
 /// other output, in one rename, so a directory without it (a task killed

@@ -29,7 +29,7 @@ pub struct LogFile {
 
 impl LogFile {
     pub fn open(path: &Path) -> Result<Self> {
-        let bytes = crate::error::read_regular_file(path)?;
+        let bytes = crate::files::read_regular_file(path)?;
         Ok(Self {
             path: path.to_owned(),
             bytes,

@@ -117,7 +117,7 @@ impl McapSink {
                 source: std::io::Error::other("exists and is not a regular file"),
             });
         }
-        let partial_path = Self::partial_path(path);
+        let partial_path = crate::files::partial_path(path);
         let file = File::create(&partial_path).map_err(|source| CorralError::Write {
             path: path.to_owned(),
             source,
@@ -161,13 +161,6 @@ impl McapSink {
             sequence: 0,
             scratch: Vec::new(),
         })
-    }
-
-    /// Where a log bound for `path` is written until it is finished.
-    pub fn partial_path(path: &Path) -> PathBuf {
-        let mut name = path.file_name().unwrap_or_default().to_os_string();
-        name.push(format!(".partial-{}", std::process::id()));
-        path.with_file_name(name)
     }
 
     fn writer(&mut self) -> Result<&mut mcap::Writer<PositionedWriter<File>>> {

@@ -23,13 +23,13 @@ pub struct ContactChanges {
     pub ended: Vec<(usize, ContactRecord)>,
 }
 
-/// One robot's contacts so far: how many, the fastest impact, and the normal
-/// impulse of those that ended.
+/// One robot's contacts so far: how many, the fastest impact, and the
+/// normal impulse it received.
 #[derive(Debug, Default, Clone, Copy, PartialEq)]
 pub struct ContactTotals {
     pub count: usize,
     pub max_impact_speed_cm_s: f64,
-    pub ended_impulse_n_s: f64,
+    pub impulse_n_s: f64,
 }
 
 /// Impulses are kg cm/s inside; N s is kg m/s.
@@ -146,7 +146,7 @@ impl ContactTracker {
     /// Robot `index`'s totals, open contacts' impulses included.
     pub fn totals(&self, index: usize) -> ContactTotals {
         let mut totals = self.totals.get(index).copied().unwrap_or_default();
-        totals.ended_impulse_n_s += self
+        totals.impulse_n_s += self
             .open_records
             .values()
             .filter(|r| r.involves(index))
@@ -226,9 +226,10 @@ impl ContactTracker {
             return;
         };
         record.end_s = Some(end_s);
-        self.totals[record.robot].ended_impulse_n_s += record.total_impulse_n_s;
+        // Kept per robot for ended contacts; open ones are added when asked.
+        self.totals[record.robot].impulse_n_s += record.total_impulse_n_s;
         if let ContactParty::Robot(j) = record.other {
-            self.totals[j].ended_impulse_n_s += record.total_impulse_n_s;
+            self.totals[j].impulse_n_s += record.total_impulse_n_s;
         }
         if let Some(history) = &mut self.history {
             history.push((id, record.clone()));

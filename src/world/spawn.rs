@@ -35,8 +35,6 @@ pub fn plan_spawn(spec: &WorldSpec, rng: &mut impl Rng) -> Result<SpawnPlan> {
     let obstacles: Vec<(Pose, SharedShape)> = file.obstacles.iter().map(obstacle_shape).collect();
     let mut placed: Vec<(f64, f64, f64)> = Vec::new();
     let mut grid = OccupancyGrid::new(
-        file.arena.width_cm,
-        file.arena.height_cm,
         2.0 * file
             .hunters
             .model
@@ -158,7 +156,7 @@ struct OccupancyGrid {
 }
 
 impl OccupancyGrid {
-    fn new(_width_cm: f64, _height_cm: f64, cell_cm: f64) -> Self {
+    fn new(cell_cm: f64) -> Self {
         Self {
             cell_cm,
             cells: std::collections::BTreeMap::new(),

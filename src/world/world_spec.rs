@@ -32,7 +32,7 @@ pub struct WorldSpec {
 
 impl WorldSpec {
     pub fn load(path: &Path) -> Result<Self> {
-        let bytes = crate::error::read_regular_file(path)?;
+        let bytes = crate::files::read_regular_file(path)?;
         let source = String::from_utf8(bytes).map_err(|_| CorralError::Read {
             path: path.to_owned(),
             source: std::io::Error::other("not UTF-8 text"),

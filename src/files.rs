@@ -1,8 +1,22 @@
-//! Files that appear whole or not at all: written beside their final name, then renamed.
+//! Files in and out: inputs that must be regular files, and outputs that appear whole or not at all (written beside their final name, then renamed).
 
 use std::path::{Path, PathBuf};
 
 use crate::error::{CorralError, Result};
+
+/// Read a whole input file, refusing anything but a regular file (a FIFO
+/// would block forever, a device could stream without end).
+pub fn read_regular_file(path: &Path) -> Result<Vec<u8>> {
+    let read_error = |source| CorralError::Read {
+        path: path.to_owned(),
+        source,
+    };
+    let metadata = std::fs::metadata(path).map_err(read_error)?;
+    if !metadata.is_file() {
+        return Err(read_error(std::io::Error::other("not a regular file")));
+    }
+    std::fs::read(path).map_err(read_error)
+}
 
 /// The temporary name `path` is written under before the rename.
 pub fn partial_path(path: &Path) -> PathBuf {
