@@ -39,6 +39,9 @@ pub enum CorralError {
     Log { path: PathBuf, message: String },
     #[error("{what}: {problem}")]
     Argument { what: String, problem: String },
+    /// The live view's server could not start (a port in use, say).
+    #[error("--live {address}: {message}")]
+    Live { address: String, message: String },
 }
 
 pub type Result<T, E = CorralError> = std::result::Result<T, E>;

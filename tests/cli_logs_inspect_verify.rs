@@ -38,7 +38,8 @@ fn inspect_and_verify_a_fresh_log_then_fail_on_an_edited_world() {
         "/tf",
         "/events",
         "/metrics",
-        "/robot/0/state",
+        "/robot_states",
+        "corral.RobotStates",
         "seed = 3",
         "outcome: captured",
     ] {
@@ -224,6 +225,9 @@ fn interrupted_run_leaves_a_finished_readable_log(signal: &str) {
 }
 
 /// What [`copy_log`] changes on the way.
+/// Rewrites a message's bytes, given its topic and schema.
+type EditData = dyn Fn(&str, &mcap::Schema<'_>, &[u8]) -> Vec<u8>;
+
 struct LogEdit<'a> {
     /// Edit metadata records by name.
     metadata: &'a dyn Fn(&str, &mut std::collections::BTreeMap<String, String>),
@@ -231,6 +235,8 @@ struct LogEdit<'a> {
     world: &'a dyn Fn(&str) -> String,
     /// Keep a message (by topic and log time in ns)?
     keep: &'a dyn Fn(&str, u64) -> bool,
+    /// Edit a kept message's bytes (by topic and its schema).
+    data: &'a EditData,
 }
 
 impl LogEdit<'_> {
@@ -238,6 +244,7 @@ impl LogEdit<'_> {
         metadata: &|_, _| {},
         world: &|text| text.to_owned(),
         keep: &|_, _| true,
+        data: &|_, _, data| data.to_vec(),
     };
 }
 
@@ -267,10 +274,40 @@ fn copy_log(log: &std::path::Path, out: &std::path::Path, edit: LogEdit<'_>) {
     for message in mcap::MessageStream::new(&bytes).unwrap() {
         let message = message.unwrap();
         if (edit.keep)(&message.channel.topic, message.log_time) {
-            writer.write(&message).unwrap();
+            let schema = message.channel.schema.as_ref().expect("a schema");
+            let data = (edit.data)(&message.channel.topic, schema, &message.data);
+            writer
+                .write(&mcap::Message {
+                    data: std::borrow::Cow::Owned(data),
+                    ..message
+                })
+                .unwrap();
         }
     }
     writer.finish().unwrap();
+}
+
+/// A `/robot_states` message re-encoded without robot 1 (with the log's own schema).
+fn without_robot_1(topic: &str, schema: &mcap::Schema<'_>, data: &[u8]) -> Vec<u8> {
+    use prost_reflect::{DescriptorPool, DynamicMessage, Value};
+    if topic != "/robot_states" {
+        return data.to_vec();
+    }
+    let pool = DescriptorPool::decode(&schema.data[..]).unwrap();
+    let descriptor = pool.get_message_by_name(&schema.name).unwrap();
+    let mut message = DynamicMessage::decode(descriptor, data).unwrap();
+    let robots = message.get_field_by_name_mut("robots").unwrap();
+    if let Value::List(list) = robots {
+        list.retain(|r| {
+            r.as_message()
+                .unwrap()
+                .get_field_by_name("id")
+                .unwrap()
+                .as_u32()
+                != Some(1)
+        });
+    }
+    prost::Message::encode_to_vec(&message)
 }
 
 /// Copy `log` to `out` with only the messages `keep` accepts.
@@ -297,14 +334,14 @@ fn verify_fails_on_a_log_with_nothing_to_check_or_cut_short() {
             .unwrap()
             .success()
     );
-    let is_state = |topic: &str| topic.starts_with("/robot/") && topic.ends_with("/state");
+    let is_state = |topic: &str| topic == "/robot_states";
     // Every robot state removed: nothing to verify is a failure, not "identical".
     let stateless = dir.join("stateless.mcap");
     rewrite_log(&log, &stateless, |topic, _| !is_state(topic));
     let verify = corral().arg("verify").arg(&stateless).output().unwrap();
     let text = String::from_utf8_lossy(&verify.stdout);
     assert_eq!(verify.status.code(), Some(1), "{text}");
-    assert!(text.contains("no /robot/<id>/state messages"), "{text}");
+    assert!(text.contains("no /robot_states messages"), "{text}");
     // Frames after 2 s removed: they stop before the recorded end (3 s).
     let cut = dir.join("cut.mcap");
     rewrite_log(&log, &cut, |topic, time| {
@@ -316,7 +353,14 @@ fn verify_fails_on_a_log_with_nothing_to_check_or_cut_short() {
     assert!(text.contains("stop at 2.0"), "{text}");
     // One robot's states removed: a frame without every robot.
     let partial = dir.join("partial.mcap");
-    rewrite_log(&log, &partial, |topic, _| topic != "/robot/1/state");
+    copy_log(
+        &log,
+        &partial,
+        LogEdit {
+            data: &without_robot_1,
+            ..LogEdit::NONE
+        },
+    );
     let verify = corral().arg("verify").arg(&partial).output().unwrap();
     let text = String::from_utf8_lossy(&verify.stdout);
     assert_eq!(verify.status.code(), Some(1), "{text}");

@@ -1,14 +1,11 @@
-//! A run's MCAP log read back with the mcap crate: channels, schemas, counts,
-//! time range, poses identical to the simulation's, and plotted quantities
-//! within their logging step of it.
+//! A run's MCAP log read back: protobuf channels with their schemas, what is
+//! sent how often, poses identical to the simulation's, plotted quantities
+//! within their quantization step, and every layout plot backed by a field.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use corral::logging::{
-    ANGULAR_STEP, ENERGY_STEP, LogFile, McapSink, MemorySink, RunRecorder, SPEED_STEP, run_info,
-    time_ns,
-};
+use corral::logging::{ArenaExtent, LogFile, RunRecorder, foxglove_layout, plotted_paths, time_ns};
 use corral::{Simulation, WorldSpec};
 
 fn temp(name: &str) -> PathBuf {
@@ -17,86 +14,81 @@ fn temp(name: &str) -> PathBuf {
     dir.join(name)
 }
 
+/// (log time, robot) -> (pose bits, [speed, omega, energy]).
+type Truth = BTreeMap<(u64, u32), ([u32; 3], [f64; 3])>;
+
+fn record_truth(sim: &Simulation, truth: &mut Truth) {
+    for i in 0..sim.robot_count() {
+        let body = sim.scene.body(i);
+        let p = body.translation();
+        let pose = [p.x, p.y, body.rotation().angle()];
+        let plotted = [
+            f64::from(body.linvel().length()),
+            f64::from(body.angvel()),
+            sim.energy_used(i),
+        ];
+        truth.insert(
+            (time_ns(sim.time_s()), i as u32),
+            (pose.map(f32::to_bits), plotted),
+        );
+    }
+}
+
+fn counts(bytes: &[u8]) -> BTreeMap<String, (String, u64)> {
+    let summary = mcap::Summary::read(bytes).unwrap().expect("summary");
+    let stats = summary.stats.expect("statistics");
+    let mut counts = BTreeMap::new();
+    for channel in summary.channels.values() {
+        let schema = channel.schema.as_ref().expect("every channel has a schema");
+        assert_eq!(schema.encoding, "protobuf", "{}", channel.topic);
+        assert_eq!(channel.message_encoding, "protobuf", "{}", channel.topic);
+        let count = stats
+            .channel_message_counts
+            .get(&channel.id)
+            .copied()
+            .unwrap_or(0);
+        counts.insert(channel.topic.clone(), (schema.name.clone(), count));
+    }
+    counts
+}
+
 #[test]
-fn log_has_expected_channels_counts_time_range_exact_poses_and_rounded_plots() {
+fn log_has_protobuf_channels_exact_poses_and_quantized_plots() {
     let spec = WorldSpec::load(Path::new("worlds/paper.toml")).unwrap();
     let path = temp("round-trip.mcap");
     let mut sim = Simulation::new(&spec, Some(2), None).unwrap();
-    let mut recorder =
-        RunRecorder::start_threaded(McapSink::create(&path, &run_info(&sim)).unwrap(), &sim)
-            .unwrap();
-    // The simulation's own poses at every logged frame (30 Hz at dt 1/60:
-    // every 2 steps), and its velocities and energy for the plotted values.
-    type Truth = BTreeMap<(u64, usize), ([u64; 3], [f64; 4])>;
-    let mut truth: Truth = BTreeMap::new();
-    let record = |sim: &Simulation, truth: &mut Truth| {
-        for i in 0..sim.robot_count() {
-            let body = sim.scene.body(i);
-            let p = body.translation();
-            let pose = [
-                f64::from(p.x),
-                f64::from(p.y),
-                f64::from(body.rotation().angle()),
-            ];
-            let v = body.linvel();
-            let plotted = [
-                f64::from(v.x),
-                f64::from(v.y),
-                f64::from(body.angvel()),
-                sim.energy_used(i),
-            ];
-            truth.insert(
-                (time_ns(sim.time_s()), i),
-                (pose.map(f64::to_bits), plotted),
-            );
-        }
-    };
-    record(&sim, &mut truth);
-    let steps = 20_000;
-    for _ in 0..steps {
+    let mut recorder = RunRecorder::to_file(&path, &sim).unwrap();
+    // The simulation's own values at every logged frame (30 Hz at dt 1/60: every 2 steps).
+    let mut truth = Truth::new();
+    record_truth(&sim, &mut truth);
+    for _ in 0..20_000 {
         if sim.step_with(&mut recorder).unwrap().is_some() {
             break;
         }
         if sim.steps().is_multiple_of(2) {
-            record(&sim, &mut truth);
+            record_truth(&sim, &mut truth);
         }
     }
     // The recorder closes with a frame at the last step too.
     if !sim.steps().is_multiple_of(2) {
-        record(&sim, &mut truth);
+        record_truth(&sim, &mut truth);
     }
-    recorder.finish(&sim, false).unwrap();
+    assert!(recorder.finish(&sim, false).unwrap().is_none());
     let frames = (truth.len() / sim.robot_count()) as u64;
+    let seconds = sim.time_s();
 
     let bytes = std::fs::read(&path).unwrap();
-    let summary = mcap::Summary::read(&bytes)
-        .unwrap()
-        .expect("summary section");
-    let stats = summary.stats.expect("statistics");
-    let mut counts: BTreeMap<String, (String, u64)> = BTreeMap::new();
-    for channel in summary.channels.values() {
-        let schema = channel.schema.as_ref().expect("every channel has a schema");
-        assert_eq!(schema.encoding, "jsonschema");
-        assert_eq!(channel.message_encoding, "json");
-        counts.insert(
-            channel.topic.clone(),
-            (
-                schema.name.clone(),
-                stats
-                    .channel_message_counts
-                    .get(&channel.id)
-                    .copied()
-                    .unwrap_or(0),
-            ),
-        );
-    }
+    let counts = counts(&bytes);
     for (topic, schema) in [
         ("/arena", "foxglove.SceneUpdate"),
         ("/robots", "foxglove.SceneUpdate"),
         ("/formation", "foxglove.SceneUpdate"),
+        ("/contact_markers", "foxglove.SceneUpdate"),
         ("/tf", "foxglove.FrameTransforms"),
         ("/events", "foxglove.Log"),
         ("/metrics", "corral.Metrics"),
+        ("/robot_states", "corral.RobotStates"),
+        ("/contacts", "corral.Contact"),
     ] {
         assert_eq!(
             counts.get(topic).map(|c| c.0.as_str()),
@@ -104,61 +96,53 @@ fn log_has_expected_channels_counts_time_range_exact_poses_and_rounded_plots() {
             "{topic}"
         );
     }
-    assert_eq!(counts["/arena"].1, 1);
-    for topic in ["/robots", "/formation", "/tf", "/metrics"] {
+    for topic in ["/tf", "/metrics", "/robot_states"] {
         assert_eq!(counts[topic].1, frames, "{topic}");
     }
-    for i in 0..sim.robot_count() {
-        assert_eq!(
-            counts[&format!("/robot/{i}/state")],
-            ("corral.RobotState".to_owned(), frames)
-        );
-    }
-    assert!(
-        counts["/events"].1 > 0,
-        "detections and elections were logged"
-    );
-    assert_eq!(stats.message_start_time, 0);
-    assert_eq!(stats.message_end_time, time_ns(sim.time_s()));
-    assert!(
-        stats.chunk_count > 0 && !summary.chunk_indexes.is_empty(),
-        "chunked and indexed"
-    );
-    for index in &summary.chunk_indexes {
-        assert_eq!(index.compression, "zstd");
-    }
+    // The scenery once a second; robot entities once a second and on role changes, never every frame.
+    let refreshes = (seconds.floor() as u64) + 1;
+    assert_eq!(counts["/arena"].1, refreshes);
+    assert!(counts["/robots"].1 >= refreshes && counts["/robots"].1 < frames / 4);
 
     let log = LogFile::open(&path).unwrap();
     let overview = log.overview().unwrap();
-    assert!(overview.library.starts_with("corral "));
+    assert!(
+        overview.library.contains("foxglove-sdk"),
+        "{}",
+        overview.library
+    );
     assert_eq!(overview.metadata["corral"]["seed"], "2");
     assert_eq!(log.world().unwrap().1, spec.source);
+    assert_eq!(overview.end_ns, time_ns(seconds));
+
     let states = log.robot_states().unwrap();
     assert_eq!(states.len() as u64, frames * sim.robot_count() as u64);
+    let speed_step = 2f64.powi(-10);
     for (time, state) in states {
-        let expected = truth
+        let (pose, plotted) = truth
             .get(&(time, state.id))
             .unwrap_or_else(|| panic!("no truth at {time} for {}", state.id));
         assert_eq!(
-            [state.x_cm, state.y_cm, state.heading_rad].map(|v| f64::from(v).to_bits()),
-            expected.0,
+            [state.x_cm, state.y_cm, state.heading_rad].map(f32::to_bits),
+            *pose,
             "robot {} at {time}",
             state.id
         );
         let logged = [
-            state.vx_cm_s,
-            state.vy_cm_s,
-            state.omega_rad_s,
+            f64::from(state.speed_cm_s),
+            f64::from(state.omega_rad_s),
             state.energy_used,
         ];
         for ((value, truth), step) in
             logged
                 .iter()
-                .zip(expected.1)
-                .zip([SPEED_STEP, SPEED_STEP, ANGULAR_STEP, ENERGY_STEP])
+                .zip(plotted)
+                .zip([speed_step, speed_step, 2f64.powi(-24)])
         {
+            // Half a step of quantization plus the f32 the value is held in.
+            let tolerance = 0.5 * step + truth.abs() * f64::from(f32::EPSILON);
             assert!(
-                (value - truth).abs() <= 0.5 * step + 1e-12 * truth.abs(),
+                (value - truth).abs() <= tolerance,
                 "robot {} at {time}: logged {value}, simulated {truth}",
                 state.id
             );
@@ -167,48 +151,48 @@ fn log_has_expected_channels_counts_time_range_exact_poses_and_rounded_plots() {
 }
 
 #[test]
-fn memory_and_file_sinks_carry_the_same_messages() {
+fn memory_and_file_logs_are_the_same_bytes() {
     let spec = WorldSpec::load(Path::new("worlds/tiny.toml")).unwrap();
-    let run = |threaded: bool| {
+    let path = temp("tiny.mcap");
+    let run = |to_file: bool| {
         let mut sim = Simulation::new(&spec, Some(4), None).unwrap();
-        if threaded {
-            let mut recorder = RunRecorder::start_threaded(MemorySink::default(), &sim).unwrap();
-            for _ in 0..300 {
-                sim.step_with(&mut recorder).unwrap();
-            }
-            let sink = recorder.finish(&sim, false).unwrap();
-            sink.into_inner().expect("the writer handed the sink back")
+        let mut recorder = if to_file {
+            RunRecorder::to_file(&path, &sim).unwrap()
         } else {
-            let mut recorder = RunRecorder::start(MemorySink::default(), &sim).unwrap();
-            for _ in 0..300 {
-                sim.step_with(&mut recorder).unwrap();
-            }
-            recorder.finish(&sim, false).unwrap()
+            RunRecorder::to_memory(&sim).unwrap()
+        };
+        for _ in 0..300 {
+            sim.step_with(&mut recorder).unwrap();
+        }
+        match recorder.finish(&sim, false).unwrap() {
+            Some(bytes) => bytes,
+            None => std::fs::read(&path).unwrap(),
         }
     };
-    let (inline, threaded) = (run(false), run(true));
-    assert_eq!(inline, threaded);
-    let robots = inline.on_topic("/robots");
-    assert_eq!(robots.len(), 151);
-    let entities = robots[10].1["entities"].as_array().unwrap();
-    assert_eq!(entities.len(), 5);
+    let (memory, file) = (run(false), run(true));
+    assert!(memory == file, "the two logs differ");
+    let log = LogFile::from_bytes("tiny", memory);
+    let robots = log.messages_json("/robots").unwrap();
+    let entities = robots[0].1["entities"].as_array().unwrap();
+    assert_eq!(entities.len(), 5, "the first update holds every robot");
     assert_eq!(entities[0]["id"], "robot_0");
     assert_eq!(entities[0]["frame_id"], "robot_0");
-    let tf = inline.on_topic("/tf");
+    assert_eq!(entities[0]["frame_locked"], true);
+    let tf = log.messages_json("/tf").unwrap();
+    assert_eq!(tf.len(), 151);
     assert_eq!(tf[10].1["transforms"].as_array().unwrap().len(), 5);
-    assert!(inline.closing.as_ref().unwrap().contains_key("outcome"));
+    let outcome = &log.overview().unwrap().metadata["corral.outcome"];
+    assert!(outcome.contains_key("outcome"));
 }
 
 /// A recorder dropped mid-run (an error unwinding `corral run`) still lets
-/// the writer thread drain and complete the file.
+/// the logger thread drain and completes the file.
 #[test]
-fn a_threaded_log_dropped_without_finish_is_complete_and_readable() {
+fn a_log_dropped_without_finish_is_complete_and_readable() {
     let spec = WorldSpec::load(Path::new("worlds/paper.toml")).unwrap();
     let path = temp("dropped.mcap");
     let mut sim = Simulation::new(&spec, Some(3), None).unwrap();
-    let mut recorder =
-        RunRecorder::start_threaded(McapSink::create(&path, &run_info(&sim)).unwrap(), &sim)
-            .unwrap();
+    let mut recorder = RunRecorder::to_file(&path, &sim).unwrap();
     for _ in 0..600 {
         sim.step_with(&mut recorder).unwrap();
     }
@@ -229,25 +213,21 @@ fn every_contact_is_logged_at_its_start_and_end_with_a_marker() {
     let spec = WorldSpec::load(Path::new("worlds/paper.toml")).unwrap();
     let mut sim = Simulation::new(&spec, Some(3), Some(corral::world::Algorithm::Rigid)).unwrap();
     sim.scene.keep_contact_history();
-    let mut recorder = RunRecorder::start(MemorySink::default(), &sim).unwrap();
+    let mut recorder = RunRecorder::to_memory(&sim).unwrap();
     for _ in 0..3600 {
         if sim.step_with(&mut recorder).unwrap().is_some() {
             break;
         }
     }
-    let sink = recorder.finish(&sim, false).unwrap();
+    let log = LogFile::from_bytes("contacts", recorder.finish(&sim, false).unwrap().unwrap());
     let records = sim.scene.contact_history().expect("kept");
     assert!(records.len() > 3, "a hunt has contacts: {}", records.len());
-    let messages = sink.on_topic("/contacts");
-    let starts: Vec<&serde_json::Value> = messages
-        .iter()
-        .filter(|(_, m)| m["phase"] == "start")
-        .map(|(_, m)| m)
-        .collect();
-    assert_eq!(starts.len(), records.len());
+    let messages = log.messages_json("/contacts").unwrap();
+    let starts = messages.iter().filter(|(_, m)| m["phase"] == 0).count();
+    assert_eq!(starts, records.len());
     let closed = messages
         .iter()
-        .filter(|(_, m)| m["phase"] == "end" || m["phase"] == "open")
+        .filter(|(_, m)| m["phase"] == 1 || m["phase"] == 2)
         .count();
     assert_eq!(
         closed,
@@ -263,9 +243,9 @@ fn every_contact_is_logged_at_its_start_and_end_with_a_marker() {
             record.impact_speed_cm_s
         );
         let logged_at_s = *time as f64 * 1e-9;
-        match message["phase"].as_str().unwrap() {
-            "start" => assert!((logged_at_s - record.start_s).abs() < 1e-6),
-            "end" => {
+        match message["phase"].as_u64().unwrap() {
+            0 => assert!((logged_at_s - record.start_s).abs() < 1e-6),
+            1 => {
                 assert!((logged_at_s - record.end_s.unwrap()).abs() < 1e-6);
                 assert_eq!(
                     message["total_impulse_n_s"].as_f64().unwrap(),
@@ -275,16 +255,79 @@ fn every_contact_is_logged_at_its_start_and_end_with_a_marker() {
             _ => assert!(record.end_s.is_none()),
         }
     }
-    let markers = sink.on_topic("/contact_markers");
+    let markers = log.messages_json("/contact_markers").unwrap();
     assert_eq!(markers.len(), records.len());
     let first = &markers[0].1["entities"][0];
-    assert_eq!(first["lifetime"]["sec"], 1);
+    assert_eq!(first["lifetime"], "1s", "{first}");
     let x_m = first["spheres"][0]["pose"]["position"]["x"]
         .as_f64()
         .unwrap();
-    // Scene positions are rounded to the scene step (well under a millimetre).
-    assert!(
-        (x_m - records[0].point_cm.x * 0.01).abs() <= 0.5e-4 + 1e-12,
-        "{x_m}"
-    );
+    assert!((x_m - records[0].point_cm.x * 0.01).abs() < 1e-12, "{x_m}");
+}
+
+/// Follow a plot path's fields (`.robots[:]{id==0}.energy_used`,
+/// `{phase==0}.impact_speed_cm_s`) through a JSON message, as Foxglove does.
+fn plotted_values(message: &serde_json::Value, fields: &str) -> Vec<f64> {
+    let mut values = vec![message.clone()];
+    for part in fields.split('.').filter(|p| !p.is_empty()) {
+        let name_end = part.find(['[', '{']).unwrap_or(part.len());
+        let (name, rest) = part.split_at(name_end);
+        let slice = rest.starts_with("[:]");
+        let filter = rest
+            .split_once('{')
+            .map(|(_, f)| f.trim_end_matches('}').split_once("==").unwrap());
+        let mut next = Vec::new();
+        for value in values {
+            let inner = if name.is_empty() {
+                value
+            } else {
+                value[name].clone()
+            };
+            let items = if slice {
+                inner.as_array().cloned().unwrap_or_default()
+            } else {
+                vec![inner]
+            };
+            next.extend(items.into_iter().filter(|item| {
+                filter.is_none_or(|(key, wanted)| {
+                    item[key].as_f64().is_some() && wanted.parse::<f64>().ok() == item[key].as_f64()
+                })
+            }));
+        }
+        values = next;
+    }
+    values.iter().filter_map(|v| v.as_f64()).collect()
+}
+
+/// Every path the layout plots names a topic of the log and a field that
+/// holds numbers in it: no plot of the layout stays empty.
+#[test]
+fn every_layout_plot_draws_from_the_log() {
+    let spec = WorldSpec::load(Path::new("worlds/paper.toml")).unwrap();
+    let mut sim = Simulation::new(&spec, Some(3), None).unwrap();
+    let mut recorder = RunRecorder::to_memory(&sim).unwrap();
+    while sim.step_with(&mut recorder).unwrap().is_none() {}
+    let log = LogFile::from_bytes("paper", recorder.finish(&sim, false).unwrap().unwrap());
+    let layout = foxglove_layout(ArenaExtent::default());
+    let paths = plotted_paths(&layout);
+    assert!(paths.len() >= 6, "{paths:?}");
+    for path in paths {
+        let (topic, fields) = path.split_at(path[1..].find(['.', '{']).unwrap() + 1);
+        let (topic, fields) = match topic.split_once('{') {
+            Some((t, _)) => (t.to_owned(), path[t.len()..].to_owned()),
+            None => (topic.to_owned(), fields.to_owned()),
+        };
+        let messages = log.messages_json(&topic).unwrap();
+        assert!(!messages.is_empty(), "{path}: no messages on {topic}");
+        let values: Vec<f64> = messages
+            .iter()
+            .flat_map(|(_, m)| plotted_values(m, &fields))
+            .collect();
+        assert!(
+            values.len() * 4 >= messages.len(),
+            "{path}: {} values from {} messages",
+            values.len(),
+            messages.len()
+        );
+    }
 }

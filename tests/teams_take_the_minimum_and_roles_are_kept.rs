@@ -98,7 +98,8 @@ segments = [{{ duration_s = 5.0, v_cm_s = 10.0 }}]
                 "{policy}: summary of robot {i}"
             );
             assert_eq!(
-                frame.robots[i].role, "target",
+                frame.states.robots[i].role,
+                corral::logging::Role::Free,
                 "{policy}: logged role of robot {i}"
             );
         }

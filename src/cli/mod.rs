@@ -13,9 +13,7 @@ use corral::experiments::{
     MANIFEST_FILE, Shard, ShardManifest, SweepAxis, TrialResult, combinations, plan_trials,
     read_trials, run_trials, table, with_setting, write_outputs,
 };
-use corral::logging::{
-    LogFile, McapSink, RunRecorder, Verification, foxglove_layout, run_info, verify,
-};
+use corral::logging::{ArenaExtent, LogFile, RunRecorder, Verification, foxglove_layout, verify};
 use corral::world::{Algorithm, plan_spawn};
 use corral::{Simulation, WorldSpec};
 
@@ -50,8 +48,12 @@ enum CommandLine {
         #[arg(long)]
         world: Option<PathBuf>,
     },
-    /// Print a Foxglove layout for corral logs (`corral layout > corral.json`).
-    Layout,
+    /// Print a Foxglove layout for corral logs (`corral layout worlds/paper.toml > corral.json`),
+    /// its 3D view fitted to the world's arena (the paper's arena without one).
+    Layout {
+        /// The world whose arena the 3D view shows whole.
+        world: Option<PathBuf>,
+    },
     /// Run algorithms on the same seeds in parallel and compare them (the paper's Figs. 9 and 10).
     Compare(CompareArgs),
     /// Sweep world parameters (`--set key=v1,v2`), one CSV row per run.
@@ -444,6 +446,16 @@ struct RunArgs {
     /// --fault 'kind = "stop", robot = "leader", at_s = 10' (repeatable).
     #[arg(long = "fault")]
     faults: Vec<String>,
+    /// Serve the run live over the Foxglove WebSocket protocol, paced at
+    /// real time x --speed (the log file is still written unless --no-log).
+    #[arg(long)]
+    live: bool,
+    /// Port of the live server (with --live; 0 picks a free one).
+    #[arg(long, default_value_t = 8765, requires = "live")]
+    port: u16,
+    /// Live pace: simulated seconds per wall-clock second (with --live).
+    #[arg(long, default_value_t = 1.0, requires = "live")]
+    speed: f64,
 }
 
 /// `spec` with the `--fault` entries added (validated like the world's own).
@@ -517,10 +529,20 @@ pub fn run() -> anyhow::Result<ExitCode> {
             out,
             allow_partial,
         } => merge(&shards, &out, allow_partial),
-        CommandLine::Layout => {
+        CommandLine::Layout { world } => {
+            let arena = match world {
+                Some(world) => {
+                    let spec = WorldSpec::load(&world)?;
+                    ArenaExtent {
+                        width_cm: spec.file.arena.width_cm,
+                        height_cm: spec.file.arena.height_cm,
+                    }
+                }
+                None => ArenaExtent::default(),
+            };
             println!(
                 "{}",
-                serde_json::to_string_pretty(&foxglove_layout()).expect("layout serialises")
+                serde_json::to_string_pretty(&foxglove_layout(arena)).expect("layout serialises")
             );
             Ok(ExitCode::SUCCESS)
         }
@@ -631,6 +653,12 @@ fn run_world(args: RunArgs) -> anyhow::Result<ExitCode> {
     {
         anyhow::bail!("--duration: must be a positive number of seconds, got {duration}");
     }
+    if !(args.speed.is_finite() && args.speed > 0.0 && args.speed <= 1e6) {
+        anyhow::bail!(
+            "--speed: must be a positive factor of real time up to 1e6, got {}",
+            args.speed
+        );
+    }
     let mut spec = with_faults(WorldSpec::load(&args.world)?, &args.faults)?;
     if let Some(duration) = args.duration {
         // --duration is this run's time limit, replacing timing.max_time_s.
@@ -654,15 +682,31 @@ fn run_world(args: RunArgs) -> anyhow::Result<ExitCode> {
     let duration = args.duration.unwrap_or(spec.file.timing.max_time_s);
     let end_step = (duration / spec.dt_s()).round() as u64;
     let started = Instant::now();
-    let mut recorder = match &log_path {
-        Some(path) => Some(RunRecorder::start_threaded(
-            McapSink::create(path, &run_info(&simulation))?,
-            &simulation,
-        )?),
-        None => None,
+    let mut recorder = match (&log_path, args.live) {
+        (Some(path), _) => Some(RunRecorder::to_file(path, &simulation)?),
+        (None, true) => Some(RunRecorder::without_file(&simulation)?),
+        (None, false) => None,
     };
+    if let Some(recorder) = recorder.as_mut().filter(|_| args.live) {
+        let port = recorder.serve("127.0.0.1", args.port)?;
+        println!(
+            "live: in Foxglove, Open connection → Foxglove WebSocket → ws://127.0.0.1:{port} \
+             (layout: corral layout {}); Ctrl-C ends the run",
+            args.world.display()
+        );
+        use std::io::Write;
+        let _ = std::io::stdout().flush();
+    }
+    let pace = args.live.then(|| (Instant::now(), args.speed));
     let mut failure = None;
     while simulation.steps() < end_step && !interrupted.load(Ordering::SeqCst) {
+        if let Some((start, speed)) = pace {
+            // Live: no faster than real time x --speed.
+            let due = std::time::Duration::from_secs_f64(simulation.time_s() / speed);
+            if let Some(wait) = due.checked_sub(start.elapsed()) {
+                std::thread::sleep(wait);
+            }
+        }
         let step = match recorder.as_mut() {
             Some(recorder) => simulation.step_with(recorder),
             None => Ok(simulation.step()),

@@ -1,10 +1,12 @@
-//! Reads corral logs back: channels, counts, metadata, the world, recorded robot states.
+//! Reads corral logs back: channels, counts, metadata, the world, and messages decoded with the schemas the log embeds.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
+use prost_reflect::{DescriptorPool, DynamicMessage, MessageDescriptor, ReflectMessage, Value};
+
 use crate::error::{CorralError, Result};
-use crate::logging::frame::RobotState;
+use crate::logging::corral_messages::{Kind, RobotState, Role};
 
 /// What `corral inspect` shows of a log.
 #[derive(Debug, Clone, PartialEq)]
@@ -34,6 +36,14 @@ impl LogFile {
             path: path.to_owned(),
             bytes,
         })
+    }
+
+    /// A log already in memory (a recorder's [`finish`](super::RunRecorder::finish)).
+    pub fn from_bytes(name: &str, bytes: Vec<u8>) -> Self {
+        Self {
+            path: PathBuf::from(name),
+            bytes,
+        }
     }
 
     fn error(&self, message: impl std::fmt::Display) -> CorralError {
@@ -120,19 +130,140 @@ impl LogFile {
         Ok((attachment.name, text))
     }
 
-    /// Every message on `/robot/<id>/state`, in file order: (log time, state).
-    pub fn robot_states(&self) -> Result<Vec<(u64, RobotState)>> {
-        let mut states = Vec::new();
+    /// Every message on `topic`, in file order, decoded with the protobuf
+    /// schema the log holds for it: (log time, message).
+    pub fn messages(&self, topic: &str) -> Result<Vec<(u64, DynamicMessage)>> {
+        let mut descriptor: Option<(u16, MessageDescriptor)> = None;
+        let mut decoded = Vec::new();
         for message in mcap::MessageStream::new(&self.bytes).map_err(|e| self.error(e))? {
             let message = message.map_err(|e| self.error(e))?;
-            if message.channel.topic.starts_with("/robot/")
-                && message.channel.topic.ends_with("/state")
-            {
-                let state: RobotState = serde_json::from_slice(&message.data)
-                    .map_err(|e| self.error(format!("{}: {e}", message.channel.topic)))?;
-                states.push((message.log_time, state));
+            if message.channel.topic != topic {
+                continue;
+            }
+            let known = descriptor
+                .as_ref()
+                .filter(|(id, _)| *id == message.channel.id);
+            let message_descriptor = match known {
+                Some((_, d)) => d.clone(),
+                None => {
+                    let d = self.descriptor(&message.channel)?;
+                    descriptor = Some((message.channel.id, d.clone()));
+                    d
+                }
+            };
+            let value = DynamicMessage::decode(message_descriptor, &message.data[..])
+                .map_err(|e| self.error(format!("{topic}: {e}")))?;
+            decoded.push((message.log_time, value));
+        }
+        Ok(decoded)
+    }
+
+    /// Messages on `topic` as JSON (proto field names, defaults included,
+    /// enums as numbers as Foxglove shows them): for tests and tools.
+    pub fn messages_json(&self, topic: &str) -> Result<Vec<(u64, serde_json::Value)>> {
+        let options = prost_reflect::SerializeOptions::new()
+            .use_proto_field_name(true)
+            .skip_default_fields(false)
+            .stringify_64_bit_integers(false)
+            .use_enum_numbers(true);
+        self.messages(topic)?
+            .into_iter()
+            .map(|(t, m)| {
+                let value = m
+                    .serialize_with_options(serde_json::value::Serializer, &options)
+                    .map_err(|e| self.error(format!("{topic}: {e}")))?;
+                Ok((t, value))
+            })
+            .collect()
+    }
+
+    fn descriptor(&self, channel: &mcap::Channel<'_>) -> Result<MessageDescriptor> {
+        let topic = &channel.topic;
+        let schema = channel
+            .schema
+            .as_ref()
+            .ok_or_else(|| self.error(format!("{topic}: no schema")))?;
+        if schema.encoding != "protobuf" {
+            return Err(self.error(format!(
+                "{topic}: schema encoding `{}`, not protobuf (a log from an older corral?)",
+                schema.encoding
+            )));
+        }
+        let pool = DescriptorPool::decode(&schema.data[..])
+            .map_err(|e| self.error(format!("{topic}: schema {}: {e}", schema.name)))?;
+        pool.get_message_by_name(&schema.name)
+            .ok_or_else(|| self.error(format!("{topic}: schema lacks message {}", schema.name)))
+    }
+
+    /// Every robot in every `/robot_states` message, in file order: (log time, state).
+    pub fn robot_states(&self) -> Result<Vec<(u64, RobotState)>> {
+        let mut states = Vec::new();
+        for (time, message) in self.messages("/robot_states")? {
+            let robots = message
+                .get_field_by_name("robots")
+                .ok_or_else(|| self.error("/robot_states: no field `robots`"))?;
+            for robot in robots.as_list().unwrap_or_default() {
+                let robot = robot
+                    .as_message()
+                    .ok_or_else(|| self.error("/robot_states: a robot is not a message"))?;
+                states.push((time, self.robot_state(robot)?));
             }
         }
         Ok(states)
+    }
+
+    fn robot_state(&self, message: &DynamicMessage) -> Result<RobotState> {
+        let field = |name: &str| -> Result<Option<Value>> {
+            let descriptor = message.descriptor();
+            let field = descriptor
+                .get_field_by_name(name)
+                .ok_or_else(|| self.error(format!("/robot_states: no field `{name}`")))?;
+            let absent = field.supports_presence() && !message.has_field(&field);
+            Ok((!absent).then(|| message.get_field(&field).into_owned()))
+        };
+        let f32_of = |name: &str| -> Result<f32> {
+            Ok(field(name)?.and_then(|v| v.as_f32()).unwrap_or(0.0))
+        };
+        let optional_f32 =
+            |name: &str| -> Result<Option<f32>> { Ok(field(name)?.and_then(|v| v.as_f32())) };
+        let optional_u32 =
+            |name: &str| -> Result<Option<u32>> { Ok(field(name)?.and_then(|v| v.as_u32())) };
+        let enum_of = |name: &str| -> Result<i32> {
+            Ok(field(name)?.and_then(|v| v.as_enum_number()).unwrap_or(0))
+        };
+        let role = [
+            Role::Patrolling,
+            Role::Leader,
+            Role::Follower,
+            Role::Free,
+            Role::Captured,
+            Role::Failed,
+        ]
+        .into_iter()
+        .find(|r| *r as i32 == enum_of("role").unwrap_or(0))
+        .unwrap_or(Role::Patrolling);
+        Ok(RobotState {
+            id: optional_u32("id")?.unwrap_or(0),
+            kind: if enum_of("kind")? == Kind::Target as i32 {
+                Kind::Target
+            } else {
+                Kind::Hunter
+            },
+            role,
+            x_cm: f32_of("x_cm")?,
+            y_cm: f32_of("y_cm")?,
+            heading_rad: f32_of("heading_rad")?,
+            speed_cm_s: f32_of("speed_cm_s")?,
+            omega_rad_s: f32_of("omega_rad_s")?,
+            cmd_v_cm_s: optional_f32("cmd_v_cm_s")?,
+            cmd_omega_rad_s: optional_f32("cmd_omega_rad_s")?,
+            wheel_left_cm_s: f32_of("wheel_left_cm_s")?,
+            wheel_right_cm_s: f32_of("wheel_right_cm_s")?,
+            energy_used: field("energy_used")?
+                .and_then(|v| v.as_f64())
+                .unwrap_or(0.0),
+            target: optional_u32("target")?,
+            leader: optional_u32("leader")?,
+        })
     }
 }

@@ -4,9 +4,8 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 use crate::error::{CorralError, Result};
-use crate::logging::frame::RobotState;
+use crate::logging::corral_messages::RobotState;
 use crate::logging::log_reader::LogFile;
-use crate::logging::log_sink::MemorySink;
 use crate::logging::run_recorder::RunRecorder;
 use crate::simulation::Simulation;
 use crate::world::{Algorithm, WorldSpec};
@@ -88,7 +87,7 @@ pub fn verify(log: &LogFile, world_override: Option<&Path>) -> Result<Verificati
     let last_ns = recorded.keys().next_back().copied().unwrap_or(0);
     if recorded.is_empty() {
         return Ok(Verification::Incomplete {
-            detail: "the log holds no /robot/<id>/state messages: there is nothing to verify"
+            detail: "the log holds no /robot_states messages: there is nothing to verify"
                 .to_owned(),
         });
     }
@@ -119,7 +118,7 @@ pub fn verify(log: &LogFile, world_override: Option<&Path>) -> Result<Verificati
             ),
         });
     }
-    let mut recorder = RunRecorder::start(MemorySink::default(), &sim)?;
+    let mut recorder = RunRecorder::to_memory(&sim)?;
     // The replay goes no further than the log's own frames, whatever its
     // metadata claims (a crafted step count must not replay for ever).
     let steps_per_frame = ((1.0 / (spec.file.logging.rate_hz * spec.dt_s())).round() as u64).max(1);
@@ -132,20 +131,18 @@ pub fn verify(log: &LogFile, world_override: Option<&Path>) -> Result<Verificati
             break;
         }
     }
-    let sink = recorder.finish(&sim, false)?;
+    let bytes = recorder
+        .finish(&sim, false)?
+        .expect("a log in memory comes back");
     let mut replayed: BTreeMap<u64, Vec<RobotState>> = BTreeMap::new();
-    for (channel, time, data) in &sink.messages {
-        let topic = &sink.channels[usize::from(*channel)].0;
-        if topic.starts_with("/robot/") && topic.ends_with("/state") {
-            let state: RobotState = serde_json::from_slice(data).expect("own messages parse");
-            replayed.entry(*time).or_default().push(state);
-        }
+    for (time, state) in LogFile::from_bytes("<replay>", bytes).robot_states()? {
+        replayed.entry(time).or_default().push(state);
     }
     let mut poses = 0;
     for (time, states) in &recorded {
         let time_s = *time as f64 * 1e-9;
         let Some(replay) = replayed.get(time) else {
-            let robot = states.first().map_or(0, |s| s.id);
+            let robot = states.first().map_or(0, |s| s.id as usize);
             return Ok(Verification::Diverged {
                 time_s,
                 robot,
@@ -156,7 +153,7 @@ pub fn verify(log: &LogFile, world_override: Option<&Path>) -> Result<Verificati
             let Some(again) = replay.iter().find(|r| r.id == state.id) else {
                 return Ok(Verification::Diverged {
                     time_s,
-                    robot: state.id,
+                    robot: state.id as usize,
                     detail: "robot missing from the replay".to_owned(),
                 });
             };
@@ -170,7 +167,7 @@ pub fn verify(log: &LogFile, world_override: Option<&Path>) -> Result<Verificati
             if !same {
                 return Ok(Verification::Diverged {
                     time_s,
-                    robot: state.id,
+                    robot: state.id as usize,
                     detail: format!(
                         "logged ({}, {}, {}) but replayed ({}, {}, {})",
                         state.x_cm,

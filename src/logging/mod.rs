@@ -1,24 +1,23 @@
-//! Logging: runs recorded as MCAP that Foxglove opens (scene, robots, formation, events, plots).
+//! Logging: runs recorded through the Foxglove SDK as protobuf MCAP (scene, robots, formation, events, plots), and served live.
 
-mod foxglove_types;
+mod corral_channel;
+mod corral_messages;
 mod frame;
-mod frame_writer;
-mod json_out;
+mod frame_logger;
 mod layout;
 mod log_reader;
-mod log_sink;
 mod log_verifier;
 mod positioned_writer;
 mod run_recorder;
 mod scene_encoder;
-pub mod schema_text;
-mod threaded_sink;
 
-pub use foxglove_types::*;
-pub use frame::{ANGULAR_STEP, ENERGY_STEP, Frame, Metrics, RobotState, SPEED_STEP, time_ns};
-pub use layout::foxglove_layout;
+pub use corral_channel::corral_schema;
+pub use corral_messages::{
+    Contact, ContactOther, ContactPhase, Kind, Metrics, RobotState, RobotStates, Role,
+};
+pub use frame::{Frame, time_ns};
+pub use layout::{ArenaExtent, foxglove_layout, plotted_paths};
 pub use log_reader::{LogFile, LogOverview};
-pub use log_sink::{LogSink, McapSink, MemorySink, RunInfo};
 pub use log_verifier::{Verification, verify};
-pub use run_recorder::{RunRecorder, run_info};
-pub use threaded_sink::ThreadedSink;
+pub use run_recorder::{RunInfo, RunRecorder, run_info};
+pub use scene_encoder::event_level;

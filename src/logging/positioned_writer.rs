@@ -9,6 +9,33 @@
 //! in a chunk header) flushes and seeks.
 
 use std::io::{self, Seek, SeekFrom, Write};
+use std::sync::{Arc, Mutex};
+
+/// The first I/O error a writer met, shared with whoever drives it: the SDK
+/// reports write errors only to its own tracing, so the recorder asks here.
+#[derive(Debug, Clone, Default)]
+pub struct IoErrorSlot(Arc<Mutex<Option<String>>>);
+
+impl IoErrorSlot {
+    fn set(&self, error: &io::Error) {
+        let mut slot = self.0.lock().expect("not poisoned");
+        if slot.is_none() {
+            *slot = Some(error.to_string());
+        }
+    }
+
+    /// The first error's text, if one happened.
+    pub fn get(&self) -> Option<String> {
+        self.0.lock().expect("not poisoned").clone()
+    }
+
+    fn note<T>(&self, result: io::Result<T>) -> io::Result<T> {
+        if let Err(error) = &result {
+            self.set(error);
+        }
+        result
+    }
+}
 
 /// Buffers writes to `inner` and tracks the logical position itself.
 pub struct PositionedWriter<W: Write + Seek> {
@@ -17,18 +44,30 @@ pub struct PositionedWriter<W: Write + Seek> {
     capacity: usize,
     /// Position in `inner` where `buffer` starts.
     buffer_start: u64,
+    errors: IoErrorSlot,
 }
 
 impl<W: Write + Seek> PositionedWriter<W> {
     /// `inner` must be at its start position (a freshly created file).
-    pub fn with_capacity(capacity: usize, mut inner: W) -> io::Result<Self> {
+    /// Errors writing to `inner` are also noted in `errors`.
+    pub fn with_capacity(capacity: usize, mut inner: W, errors: IoErrorSlot) -> io::Result<Self> {
         let buffer_start = inner.stream_position()?;
         Ok(Self {
             inner,
             buffer: Vec::with_capacity(capacity),
             capacity,
             buffer_start,
+            errors,
         })
+    }
+
+    /// Flush and hand back the inner writer.
+    pub fn into_inner(mut self) -> W
+    where
+        W: Default,
+    {
+        let _ = self.flush_buffer();
+        std::mem::take(&mut self.inner)
     }
 
     fn position(&self) -> u64 {
@@ -37,20 +76,11 @@ impl<W: Write + Seek> PositionedWriter<W> {
 
     /// Write the buffer out; the inner writer's position becomes `position()`.
     fn flush_buffer(&mut self) -> io::Result<()> {
-        self.inner.write_all(&self.buffer)?;
+        let written = self.inner.write_all(&self.buffer);
+        self.errors.note(written)?;
         self.buffer_start += self.buffer.len() as u64;
         self.buffer.clear();
         Ok(())
-    }
-
-    /// Flush and hand back the inner writer.
-    #[cfg(test)]
-    fn into_inner(mut self) -> io::Result<W>
-    where
-        W: Default,
-    {
-        self.flush_buffer()?;
-        Ok(std::mem::take(&mut self.inner))
     }
 }
 
@@ -68,7 +98,8 @@ impl<W: Write + Seek> Write for PositionedWriter<W> {
         if self.buffer.len() + data.len() > self.capacity {
             self.flush_buffer()?;
             if data.len() >= self.capacity {
-                let written = self.inner.write(data)?;
+                let written = self.inner.write(data);
+                let written = self.errors.note(written)?;
                 self.buffer_start += written as u64;
                 return Ok(written);
             }
@@ -79,7 +110,8 @@ impl<W: Write + Seek> Write for PositionedWriter<W> {
 
     fn flush(&mut self) -> io::Result<()> {
         self.flush_buffer()?;
-        self.inner.flush()
+        let flushed = self.inner.flush();
+        self.errors.note(flushed)
     }
 }
 
@@ -89,7 +121,8 @@ impl<W: Write + Seek> Seek for PositionedWriter<W> {
             return Ok(self.position());
         }
         self.flush_buffer()?;
-        self.buffer_start = self.inner.seek(target)?;
+        let moved = self.inner.seek(target);
+        self.buffer_start = self.errors.note(moved)?;
         Ok(self.buffer_start)
     }
 
@@ -108,7 +141,9 @@ mod tests {
     #[test]
     fn behaves_like_the_unbuffered_writer() {
         let mut plain = Cursor::new(Vec::new());
-        let mut buffered = PositionedWriter::with_capacity(16, Cursor::new(Vec::new())).unwrap();
+        let mut buffered =
+            PositionedWriter::with_capacity(16, Cursor::new(Vec::new()), IoErrorSlot::default())
+                .unwrap();
         let chunk: Vec<u8> = (0u8..40).collect();
         for step in 0..60usize {
             let n = (step * 7) % 23;
@@ -133,9 +168,6 @@ mod tests {
                 );
             }
         }
-        assert_eq!(
-            buffered.into_inner().unwrap().into_inner(),
-            plain.into_inner()
-        );
+        assert_eq!(buffered.into_inner().into_inner(), plain.into_inner());
     }
 }

@@ -1,153 +1,96 @@
-//! Records a run as Foxglove-ready messages: the arena once, then frames at
-//! the log rate and every event, encoded as they happen; a
-//! [`ThreadedSink`] moves compression and I/O to a writer thread.
+//! Records a run through the Foxglove SDK: one `Context` per run, an MCAP
+//! writer (a file or memory) and optionally a live WebSocket server on it.
+//! The simulation only takes snapshots; a logger thread turns them into
+//! messages, encodes and compresses them (see [`FrameLogger`] for what is
+//! sent when).
 
 use std::collections::BTreeMap;
+use std::fs::File;
+use std::io::{Cursor, Seek, SeekFrom, Write};
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::sync::mpsc::{SyncSender, sync_channel};
+use std::thread::JoinHandle;
 
-use serde::Serialize;
+use foxglove::{Context, McapAttachment, McapWriteOptions, McapWriterHandle};
 
-use crate::error::Result;
-use crate::logging::foxglove_types::SceneUpdate;
-use crate::logging::frame::{ContactMessage, Frame, time_ns};
-use crate::logging::frame_writer::FrameWriter;
-use crate::logging::log_sink::{LogSink, RunInfo};
+use crate::error::{CorralError, Result};
+use crate::logging::corral_messages::{Contact, ContactPhase};
+use crate::logging::frame::{Frame, time_ns};
+use crate::logging::frame_logger::{FrameLogger, LogItem};
+use crate::logging::positioned_writer::{IoErrorSlot, PositionedWriter};
 use crate::logging::scene_encoder;
-use crate::logging::schema_text;
-use crate::logging::threaded_sink::ThreadedSink;
-use crate::mission::MissionEvent;
 use crate::simulation::{RunLog, Simulation};
 
-struct Channels {
-    robots: u16,
-    formation: u16,
-    tf: u16,
-    events: u16,
-    metrics: u16,
-    contacts: u16,
-    contact_markers: u16,
-    robot_states: Vec<u16>,
+/// What a run log says about itself before the first message.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunInfo {
+    /// The `corral` metadata record: seed, algorithm, world path, version, build...
+    pub metadata: BTreeMap<String, String>,
+    /// Name and text of the world file, attached verbatim.
+    pub world_name: String,
+    pub world_text: String,
 }
 
-/// Turns frames and events into messages on a sink.
-struct FrameEncoder<S: LogSink> {
-    sink: S,
-    channels: Channels,
-    frame_writer: FrameWriter,
+/// Where the MCAP bytes go: a file (written under a partial name and renamed
+/// when finished) or memory (tests, `verify`'s replay).
+pub enum LogTarget {
+    File(File),
+    Memory(Cursor<Vec<u8>>),
 }
 
-impl<S: LogSink> FrameEncoder<S> {
-    fn start(mut sink: S, robot_count: usize, arena: &SceneUpdate) -> Result<Self> {
-        let arena_channel =
-            sink.add_channel("/arena", "foxglove.SceneUpdate", schema_text::SCENE_UPDATE)?;
-        let robots =
-            sink.add_channel("/robots", "foxglove.SceneUpdate", schema_text::SCENE_UPDATE)?;
-        let formation = sink.add_channel(
-            "/formation",
-            "foxglove.SceneUpdate",
-            schema_text::SCENE_UPDATE,
-        )?;
-        let tf = sink.add_channel(
-            "/tf",
-            "foxglove.FrameTransforms",
-            schema_text::FRAME_TRANSFORMS,
-        )?;
-        let events = sink.add_channel("/events", "foxglove.Log", schema_text::LOG)?;
-        let metrics = sink.add_channel("/metrics", "corral.Metrics", schema_text::METRICS)?;
-        let contacts = sink.add_channel("/contacts", "corral.Contact", schema_text::CONTACT)?;
-        let contact_markers = sink.add_channel(
-            "/contact_markers",
-            "foxglove.SceneUpdate",
-            schema_text::SCENE_UPDATE,
-        )?;
-        let robot_states = (0..robot_count)
-            .map(|i| {
-                sink.add_channel(
-                    &format!("/robot/{i}/state"),
-                    "corral.RobotState",
-                    schema_text::ROBOT_STATE,
-                )
-            })
-            .collect::<Result<Vec<u16>>>()?;
-        let mut encoder = Self {
-            sink,
-            channels: Channels {
-                robots,
-                formation,
-                tf,
-                events,
-                metrics,
-                contacts,
-                contact_markers,
-                robot_states,
-            },
-            frame_writer: FrameWriter::default(),
-        };
-        encoder.write(arena_channel, 0, arena)?;
-        Ok(encoder)
-    }
-
-    fn write<T: Serialize>(&mut self, channel: u16, log_time_ns: u64, message: &T) -> Result<()> {
-        self.sink.write_encoded(channel, log_time_ns, &mut |out| {
-            serde_json::to_writer(out, message).expect("log messages serialise")
-        })
-    }
-
-    fn frame(&mut self, frame: &Frame) -> Result<()> {
-        let t = frame.time_ns;
-        let (writer, sink, channels) = (&mut self.frame_writer, &mut self.sink, &self.channels);
-        sink.write_encoded(channels.robots, t, &mut |out| writer.robots(frame, out))?;
-        sink.write_encoded(channels.formation, t, &mut |out| {
-            writer.formation(frame, out)
-        })?;
-        sink.write_encoded(channels.tf, t, &mut |out| writer.transforms(frame, out))?;
-        for (state, &channel) in frame.robots.iter().zip(&channels.robot_states) {
-            sink.write_encoded(channel, t, &mut |out| writer.robot_state(state, out))?;
+impl Write for LogTarget {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        match self {
+            Self::File(f) => f.write(buf),
+            Self::Memory(m) => m.write(buf),
         }
-        self.write(self.channels.metrics, t, &frame.metrics)
     }
-
-    /// Contacts that started (a message and a marker) or ended (a message
-    /// with the totals) in the last step.
-    fn contacts(&mut self, sim: &Simulation) -> Result<()> {
-        let changes = sim.scene.contact_changes();
-        let now_s = sim.time_s();
-        let t = time_ns(now_s);
-        for (id, record) in &changes.started {
-            let message = ContactMessage::new(*id, record, now_s, false);
-            self.write(self.channels.contacts, t, &message)?;
-            let marker = scene_encoder::contact_marker(*id, record, t);
-            self.write(self.channels.contact_markers, t, &marker)?;
+    fn write_all(&mut self, buf: &[u8]) -> std::io::Result<()> {
+        match self {
+            Self::File(f) => f.write_all(buf),
+            Self::Memory(m) => m.write_all(buf),
         }
-        for (id, record) in &changes.ended {
-            let message = ContactMessage::new(*id, record, now_s, true);
-            self.write(self.channels.contacts, t, &message)?;
-        }
-        Ok(())
     }
-
-    /// Contacts still open when the run ends, with their totals so far.
-    fn open_contacts(&mut self, sim: &Simulation) -> Result<()> {
-        let now_s = sim.time_s();
-        for (id, record) in sim.scene.open_contacts() {
-            let mut message = ContactMessage::new(id, record, now_s, true);
-            message.phase = "open".to_owned();
-            self.write(self.channels.contacts, time_ns(now_s), &message)?;
+    fn flush(&mut self) -> std::io::Result<()> {
+        match self {
+            Self::File(f) => f.flush(),
+            Self::Memory(m) => m.flush(),
         }
-        Ok(())
-    }
-
-    fn events(&mut self, events: &[MissionEvent]) -> Result<()> {
-        for event in events {
-            let t = time_ns(event.time_s);
-            self.write(self.channels.events, t, &scene_encoder::event(event, t))?;
-        }
-        Ok(())
     }
 }
 
-/// Writes a run to a [`LogSink`]. Log time is simulation time in ns from 0.
-pub struct RunRecorder<S: LogSink + 'static> {
-    encoder: FrameEncoder<S>,
+impl Seek for LogTarget {
+    fn seek(&mut self, pos: SeekFrom) -> std::io::Result<u64> {
+        match self {
+            Self::File(f) => f.seek(pos),
+            Self::Memory(m) => m.seek(pos),
+        }
+    }
+}
+
+/// The file a log goes to: its final path and the partial one used until then.
+struct LogPaths {
+    path: PathBuf,
+    partial: PathBuf,
+}
+
+/// Batches queued for the logger thread before the simulation waits for it.
+const QUEUE: usize = 8;
+/// Items per batch: waking the logger thread for every frame costs the
+/// simulation more than the frame does. A live run sends every frame at once.
+const BATCH: usize = 16;
+
+/// Writes a run. Log time is simulation time in ns from 0.
+pub struct RunRecorder {
+    context: Arc<Context>,
+    mcap: Option<McapWriterHandle<PositionedWriter<LogTarget>>>,
+    paths: Option<LogPaths>,
+    io_error: IoErrorSlot,
+    live: Option<foxglove::WebSocketServerHandle>,
+    logger: Option<(SyncSender<Vec<LogItem>>, JoinHandle<()>)>,
+    /// Items not yet handed to the logger thread.
+    batch: Vec<LogItem>,
     steps_per_frame: u64,
 }
 
@@ -182,27 +125,252 @@ pub fn run_info(sim: &Simulation) -> RunInfo {
     }
 }
 
-impl<S: LogSink + 'static> RunRecorder<S> {
-    /// Register channels and write the arena and the frame at t = 0.
-    pub fn start(sink: S, sim: &Simulation) -> Result<Self> {
-        let encoder =
-            FrameEncoder::start(sink, sim.robot_count(), &scene_encoder::arena(&sim.spec))?;
+fn mcap_options() -> McapWriteOptions {
+    McapWriteOptions::new()
+        .compression(Some(foxglove::McapCompression::Zstd))
+        .compression_level(1)
+        // zstd worker threads per chunk cost more than they save here and
+        // compete with the simulation.
+        .compression_threads(0)
+        .profile("")
+        .library(format!("corral {}", env!("CARGO_PKG_VERSION")))
+}
+
+impl RunRecorder {
+    /// Log to the MCAP file `path`: written as `<path>.partial-<pid>` and
+    /// renamed when finished (also when the recorder is dropped by an error
+    /// unwinding the run), so a file at `path` is always a whole log. An
+    /// existing `path` that is not a regular file is refused.
+    pub fn to_file(path: &Path, sim: &Simulation) -> Result<Self> {
+        let write_error = |source| CorralError::Write {
+            path: path.to_owned(),
+            source,
+        };
+        if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
+            std::fs::create_dir_all(parent).map_err(write_error)?;
+        }
+        if let Ok(metadata) = std::fs::metadata(path)
+            && !metadata.is_file()
+        {
+            return Err(write_error(std::io::Error::other(
+                "exists and is not a regular file",
+            )));
+        }
+        let partial = crate::files::partial_path(path);
+        let file = File::create(&partial).map_err(write_error)?;
+        let paths = LogPaths {
+            path: path.to_owned(),
+            partial,
+        };
+        Self::start(Some((LogTarget::File(file), Some(paths))), sim)
+    }
+
+    /// Log to memory; [`RunRecorder::finish`] hands the MCAP bytes back.
+    pub fn to_memory(sim: &Simulation) -> Result<Self> {
+        Self::start(
+            Some((LogTarget::Memory(Cursor::new(Vec::new())), None)),
+            sim,
+        )
+    }
+
+    /// No file: only a live server (`corral run --live --no-log`).
+    pub fn without_file(sim: &Simulation) -> Result<Self> {
+        Self::start(None, sim)
+    }
+
+    fn start(target: Option<(LogTarget, Option<LogPaths>)>, sim: &Simulation) -> Result<Self> {
+        let context = Context::new();
+        let io_error = IoErrorSlot::default();
+        let (mcap, paths) = match target {
+            Some((target, paths)) => {
+                let name = paths
+                    .as_ref()
+                    .map_or_else(|| PathBuf::from("<memory>"), |p| p.path.clone());
+                let error = |message: String| CorralError::Log {
+                    path: name.clone(),
+                    message,
+                };
+                let writer = PositionedWriter::with_capacity(1 << 20, target, io_error.clone())
+                    .map_err(|e| error(e.to_string()))?;
+                let handle = context
+                    .mcap_writer_with_options(mcap_options())
+                    .create(writer)
+                    .map_err(|e| error(e.to_string()))?;
+                // Metadata and the world go first: a chunk holding records
+                // but no message is rejected by older Foxglove readers.
+                let info = run_info(sim);
+                handle
+                    .write_metadata("corral", info.metadata)
+                    .map_err(|e| error(e.to_string()))?;
+                handle
+                    .attach(&McapAttachment {
+                        log_time: 0,
+                        create_time: 0,
+                        name: info.world_name,
+                        media_type: "application/toml".to_owned(),
+                        data: std::borrow::Cow::Owned(info.world_text.into_bytes()),
+                    })
+                    .map_err(|e| error(e.to_string()))?;
+                (Some(handle), paths)
+            }
+            None => (None, None),
+        };
+        let mut logger = FrameLogger::new(
+            &context,
+            scene_encoder::arena(&sim.spec, 0),
+            sim.robot_count(),
+        );
+        let (sender, queue) = sync_channel::<Vec<LogItem>>(QUEUE);
+        let thread = std::thread::Builder::new()
+            .name("corral-log".to_owned())
+            .spawn(move || {
+                for batch in queue {
+                    for item in batch {
+                        logger.log(item);
+                    }
+                }
+            })
+            .map_err(|source| CorralError::Write {
+                path: paths
+                    .as_ref()
+                    .map_or_else(|| PathBuf::from("<memory>"), |p| p.path.clone()),
+                source,
+            })?;
         let rate = sim.spec.file.logging.rate_hz;
         let steps_per_frame = ((1.0 / (rate * sim.spec.dt_s())).round() as u64).max(1);
         let mut recorder = Self {
-            encoder,
+            context,
+            mcap,
+            paths,
+            io_error,
+            live: None,
+            logger: Some((sender, thread)),
+            batch: Vec::with_capacity(BATCH),
             steps_per_frame,
         };
-        recorder.encoder.frame(&Frame::capture(sim))?;
+        recorder.send(LogItem::Frame(Box::new(Frame::capture(sim))))?;
         Ok(recorder)
     }
 
-    /// Write the last frame and how the run ended, complete the log, return the sink.
-    pub fn finish(mut self, sim: &Simulation, interrupted: bool) -> Result<S> {
-        if !sim.steps().is_multiple_of(self.steps_per_frame) {
-            self.encoder.frame(&Frame::capture(sim))?;
+    /// Serve this run's channels over the Foxglove WebSocket protocol on
+    /// `host:port` (port 0: any free port); returns the bound port.
+    pub fn serve(&mut self, host: &str, port: u16) -> Result<u16> {
+        let handle = self
+            .context
+            .websocket_server()
+            .name("corral")
+            .bind(host, port)
+            .capabilities([foxglove::websocket::Capability::Time])
+            .start_blocking()
+            .map_err(|e| CorralError::Live {
+                address: format!("{host}:{port}"),
+                message: e.to_string(),
+            })?;
+        let bound = handle.port();
+        self.live = Some(handle);
+        // A client that connects now sees the scene at once.
+        self.send(LogItem::Refresh)?;
+        Ok(bound)
+    }
+
+    /// Queue `item` for the logger thread; hand over the batch when it is
+    /// full (waiting while the thread's queue is full).
+    fn send(&mut self, item: LogItem) -> Result<()> {
+        self.batch.push(item);
+        if self.batch.len() >= BATCH || self.live.is_some() {
+            self.flush_batch()?;
         }
-        self.encoder.open_contacts(sim)?;
+        Ok(())
+    }
+
+    fn flush_batch(&mut self) -> Result<()> {
+        if self.batch.is_empty() {
+            return Ok(());
+        }
+        let batch = std::mem::replace(&mut self.batch, Vec::with_capacity(BATCH));
+        if let Some((sender, _)) = &self.logger
+            && sender.send(batch).is_err()
+        {
+            return Err(CorralError::Log {
+                path: self.name(),
+                message: "the logger thread stopped".to_owned(),
+            });
+        }
+        self.check_io()
+    }
+
+    /// Let the logger thread write everything queued, and stop it.
+    fn stop_logger(&mut self) {
+        let _ = self.flush_batch();
+        if let Some((sender, thread)) = self.logger.take() {
+            drop(sender);
+            // A panic there is a bug; it has been printed already.
+            let _ = thread.join();
+        }
+    }
+
+    /// The log file's path, if the log goes to one.
+    fn name(&self) -> PathBuf {
+        self.paths
+            .as_ref()
+            .map_or_else(|| PathBuf::from("<memory>"), |p| p.path.clone())
+    }
+
+    /// The first write error the file met, if any.
+    fn check_io(&self) -> Result<()> {
+        match self.io_error.get() {
+            Some(message) => Err(CorralError::Log {
+                path: self.name(),
+                message,
+            }),
+            None => Ok(()),
+        }
+    }
+
+    fn frame(&mut self, sim: &Simulation) -> Result<()> {
+        let frame = Frame::capture(sim);
+        if let Some(live) = &self.live {
+            live.broadcast_time(frame.time_ns);
+        }
+        self.send(LogItem::Frame(Box::new(frame)))
+    }
+
+    /// Contacts that started or ended in the last step.
+    fn contacts(&mut self, sim: &Simulation) -> Result<()> {
+        let changes = sim.scene.contact_changes();
+        if changes.started.is_empty() && changes.ended.is_empty() {
+            return Ok(());
+        }
+        let now_s = sim.time_s();
+        let t = time_ns(now_s);
+        let started = changes
+            .started
+            .iter()
+            .map(|(id, record)| (t, Contact::new(*id, record, now_s, ContactPhase::Start)));
+        let ended = changes
+            .ended
+            .iter()
+            .map(|(id, record)| (t, Contact::new(*id, record, now_s, ContactPhase::End)));
+        self.send(LogItem::Contacts(started.chain(ended).collect()))
+    }
+
+    /// Write the last frame, open contacts and how the run ended, and complete
+    /// the log. Returns the MCAP bytes of a log kept in memory.
+    pub fn finish(mut self, sim: &Simulation, interrupted: bool) -> Result<Option<Vec<u8>>> {
+        if !sim.steps().is_multiple_of(self.steps_per_frame) {
+            self.frame(sim)?;
+        }
+        let now_s = sim.time_s();
+        let open = sim
+            .scene
+            .open_contacts()
+            .map(|(id, record)| {
+                let message = Contact::new(id, record, now_s, ContactPhase::Open);
+                (time_ns(now_s), message)
+            })
+            .collect();
+        self.send(LogItem::Contacts(open))?;
+        self.stop_logger();
         let summary = sim.summary(0.0);
         let mut closing = BTreeMap::new();
         closing.insert("outcome".to_owned(), summary.outcome.name().to_owned());
@@ -212,29 +380,78 @@ impl<S: LogSink + 'static> RunRecorder<S> {
                 .capture_time_s
                 .map_or_else(|| "null".to_owned(), |t| t.to_string()),
         );
-        closing.insert("sim_time_s".to_owned(), sim.time_s().to_string());
+        closing.insert("sim_time_s".to_owned(), now_s.to_string());
         closing.insert("steps".to_owned(), sim.steps().to_string());
         closing.insert("interrupted".to_owned(), interrupted.to_string());
-        self.encoder.sink.finish(closing)?;
-        Ok(self.encoder.sink)
+        if let Some(live) = self.live.take() {
+            live.stop().wait_blocking();
+        }
+        let Some(mcap) = self.mcap.take() else {
+            return Ok(None);
+        };
+        let name = self.name();
+        let error = |message: String| CorralError::Log {
+            path: name.clone(),
+            message,
+        };
+        mcap.write_metadata("corral.outcome", closing)
+            .map_err(|e| error(e.to_string()))?;
+        let closed = mcap.close();
+        // The I/O cause ("File too large", "No space left on device") is the useful part.
+        self.check_io()?;
+        let mut writer = closed.map_err(|e| error(e.to_string()))?;
+        writer.flush().map_err(|e| error(e.to_string()))?;
+        match writer.into_inner() {
+            LogTarget::Memory(bytes) => Ok(Some(bytes.into_inner())),
+            LogTarget::File(file) => {
+                drop(file);
+                if let Some(paths) = self.paths.take() {
+                    std::fs::rename(&paths.partial, &paths.path).map_err(|source| {
+                        CorralError::Write {
+                            path: paths.path.clone(),
+                            source,
+                        }
+                    })?;
+                }
+                Ok(None)
+            }
+        }
     }
 }
 
-impl<S: LogSink + 'static> RunRecorder<ThreadedSink<S>> {
-    /// As [`RunRecorder::start`], with compression and I/O on a writer
-    /// thread ([`ThreadedSink`]); what `corral run` uses.
-    pub fn start_threaded(sink: S, sim: &Simulation) -> Result<Self> {
-        Self::start(ThreadedSink::new(sink), sim)
+impl Drop for RunRecorder {
+    /// A recorder dropped without `finish` (an error unwinding the run)
+    /// still completes its file so that what was written stays readable.
+    fn drop(&mut self) {
+        self.stop_logger();
+        if let Some(live) = self.live.take() {
+            live.stop().wait_blocking();
+        }
+        if let Some(mcap) = self.mcap.take()
+            && let Ok(mut writer) = mcap.close()
+            && writer.flush().is_ok()
+            && let Some(paths) = self.paths.take()
+        {
+            let _ = std::fs::rename(&paths.partial, &paths.path);
+        }
     }
 }
 
-impl<S: LogSink + 'static> RunLog for RunRecorder<S> {
+impl RunLog for RunRecorder {
     fn record(&mut self, sim: &Simulation) -> Result<()> {
-        self.encoder.events(sim.step_events())?;
-        self.encoder.contacts(sim)?;
+        if !sim.step_events().is_empty() {
+            self.send(LogItem::Events(sim.step_events().to_vec()))?;
+        }
+        self.contacts(sim)?;
         if sim.steps().is_multiple_of(self.steps_per_frame) {
-            self.encoder.frame(&Frame::capture(sim))?;
+            self.frame(sim)?;
         }
         Ok(())
+    }
+}
+
+impl Default for LogTarget {
+    fn default() -> Self {
+        Self::Memory(Cursor::new(Vec::new()))
     }
 }

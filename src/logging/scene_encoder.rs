@@ -1,121 +1,147 @@
-//! Turns frames, the arena and events into Foxglove messages (scene in metres, z up).
+//! Turns frames, the arena and events into Foxglove messages (the SDK's `foxglove.*` types; scene in metres, z up).
+
+use foxglove::schemas::{
+    ArrowPrimitive, Color, CubePrimitive, CylinderPrimitive, Duration, FrameTransform,
+    FrameTransforms, KeyValuePair, LinePrimitive, Log, Point3, Pose, Quaternion, SceneEntity,
+    SceneEntityDeletion, SceneUpdate, SpherePrimitive, TextPrimitive, Timestamp,
+    TriangleListPrimitive, Vector3, line_primitive, log, scene_entity_deletion,
+};
 
 use crate::control::{FormationView, Slot};
-use crate::logging::foxglove_types::*;
-use crate::logging::frame::{Frame, RobotState};
+use crate::logging::corral_messages::{Contact, Kind, RobotState, Role};
+use crate::logging::frame::{Frame, quantize};
 use crate::mission::{EventKind, MissionEvent};
-use crate::physics::ContactRecord;
 use crate::world::{ObstacleShape, WorldSpec};
 
 const CM: f64 = 0.01;
 const ROBOT_HEIGHT_M: f64 = 0.04;
 const RING_Z_M: f64 = 0.002;
 
-fn rgba(r: f64, g: f64, b: f64, a: f64) -> Color {
-    Color { r, g, b, a }
+/// Log time (simulation ns) as a Foxglove timestamp.
+pub fn timestamp(time_ns: u64) -> Timestamp {
+    Timestamp::new(
+        (time_ns / 1_000_000_000) as u32,
+        (time_ns % 1_000_000_000) as u32,
+    )
 }
 
-/// The color of a role: patrolling, leader, follower, target, captured target.
-pub fn role_color(role: &str) -> Color {
-    match role {
-        "leader" => rgba(0.85, 0.1, 0.1, 1.0),
-        "follower" => rgba(1.0, 0.6, 0.0, 1.0),
-        "target" => rgba(0.1, 0.75, 0.2, 1.0),
-        "captured target" => rgba(0.55, 0.2, 0.8, 1.0),
-        _ => rgba(0.35, 0.5, 0.85, 1.0),
+fn rgba(r: f64, g: f64, b: f64, a: f64) -> Option<Color> {
+    Some(Color { r, g, b, a })
+}
+
+fn vector(x: f64, y: f64, z: f64) -> Option<Vector3> {
+    Some(Vector3 { x, y, z })
+}
+
+/// Rotation by `yaw_rad` about +z.
+fn yaw(yaw_rad: f64) -> Quaternion {
+    let half = 0.5 * yaw_rad;
+    Quaternion {
+        x: 0.0,
+        y: 0.0,
+        z: half.sin(),
+        w: half.cos(),
     }
 }
 
-/// Points of a circle about the origin: the same every frame for one radius.
-fn circle_points(radius_cm: f64, z_m: f64) -> Vec<Vector3> {
-    const SEGMENTS: usize = 32;
-    (0..SEGMENTS)
-        .map(|k| {
-            let a = std::f64::consts::TAU * k as f64 / SEGMENTS as f64;
-            Vector3::scene(radius_cm * a.cos() * CM, radius_cm * a.sin() * CM, z_m)
-        })
-        .collect()
+/// A pose in the plane, metres and radians.
+fn planar(x_m: f64, y_m: f64, z_m: f64, yaw_rad: f64) -> Option<Pose> {
+    Some(Pose {
+        position: vector(x_m, y_m, z_m),
+        orientation: Some(yaw(yaw_rad)),
+    })
 }
 
-/// A flat translucent disc (one primitive instead of a ring of points).
-fn disc(cx_cm: f64, cy_cm: f64, radius_cm: f64, color: Color) -> CylinderPrimitive {
+fn entity(time_ns: u64, id: String) -> SceneEntity {
+    SceneEntity {
+        timestamp: Some(timestamp(time_ns)),
+        frame_id: "world".to_owned(),
+        id,
+        ..Default::default()
+    }
+}
+
+/// The color of a role.
+pub fn role_color(role: Role) -> Option<Color> {
+    match role {
+        Role::Leader => rgba(0.85, 0.1, 0.1, 1.0),
+        Role::Follower => rgba(1.0, 0.6, 0.0, 1.0),
+        Role::Free => rgba(0.1, 0.75, 0.2, 1.0),
+        Role::Captured => rgba(0.55, 0.2, 0.8, 1.0),
+        Role::Failed => rgba(0.3, 0.3, 0.3, 1.0),
+        Role::Patrolling => rgba(0.35, 0.5, 0.85, 1.0),
+    }
+}
+
+/// A flat translucent disc.
+fn disc(cx_cm: f64, cy_cm: f64, radius_cm: f64, color: Option<Color>) -> CylinderPrimitive {
     let d = 2.0 * radius_cm * CM;
     CylinderPrimitive {
-        pose: Pose::planar(cx_cm * CM, cy_cm * CM, 0.0005, 0.0),
-        size: Vector3 {
-            x: d,
-            y: d,
-            z: 0.001,
-        },
+        pose: planar(cx_cm * CM, cy_cm * CM, 0.0005, 0.0),
+        size: vector(d, d, 0.001),
         bottom_scale: 1.0,
         top_scale: 1.0,
         color,
     }
 }
 
-/// `/arena`: walls and obstacles, sent once with lifetime 0 (forever).
-pub fn arena(spec: &WorldSpec) -> SceneUpdate {
+/// `/arena`: floor, walls and obstacles. Republished about once a second
+/// (same entity ids, so each copy replaces the last) so that the scenery
+/// is on screen again after a seek.
+pub fn arena(spec: &WorldSpec, time_ns: u64) -> SceneUpdate {
     let arena = &spec.file.arena;
     let (w, h, t) = (arena.width_cm, arena.height_cm, arena.wall_thickness_cm);
     let wall_color = rgba(0.45, 0.45, 0.45, 1.0);
-    let mut walls = SceneEntity::new(Time::ZERO, "walls".to_owned());
+    let mut walls = entity(time_ns, "walls".to_owned());
     for (x, y, sx, sy) in [
         (0.5 * w, -0.5 * t, w + 2.0 * t, t),
         (0.5 * w, h + 0.5 * t, w + 2.0 * t, t),
         (-0.5 * t, 0.5 * h, t, h + 2.0 * t),
         (w + 0.5 * t, 0.5 * h, t, h + 2.0 * t),
     ] {
-        walls.cubes.push(BoxPrimitive {
-            pose: Pose::planar(x * CM, y * CM, 0.05, 0.0),
-            size: Vector3 {
-                x: sx * CM,
-                y: sy * CM,
-                z: 0.1,
-            },
+        walls.cubes.push(CubePrimitive {
+            pose: planar(x * CM, y * CM, 0.05, 0.0),
+            size: vector(sx * CM, sy * CM, 0.1),
             color: wall_color,
         });
     }
-    let mut floor = SceneEntity::new(Time::ZERO, "floor".to_owned());
-    floor.cubes.push(BoxPrimitive {
-        pose: Pose::planar(0.5 * w * CM, 0.5 * h * CM, -0.001, 0.0),
-        size: Vector3 {
-            x: w * CM,
-            y: h * CM,
-            z: 0.002,
-        },
+    let mut floor = entity(time_ns, "floor".to_owned());
+    floor.cubes.push(CubePrimitive {
+        pose: planar(0.5 * w * CM, 0.5 * h * CM, -0.001, 0.0),
+        size: vector(w * CM, h * CM, 0.002),
         color: rgba(0.93, 0.93, 0.9, 1.0),
     });
-    let mut obstacles = SceneEntity::new(Time::ZERO, "obstacles".to_owned());
+    let mut obstacles = entity(time_ns, "obstacles".to_owned());
     let obstacle_color = rgba(0.3, 0.3, 0.35, 1.0);
     for obstacle in &spec.file.obstacles {
-        let yaw = obstacle.angle_deg.to_radians();
+        let angle = obstacle.angle_deg.to_radians();
         let (x, y) = (obstacle.x_cm * CM, obstacle.y_cm * CM);
         match obstacle.shape {
-            ObstacleShape::Box => obstacles.cubes.push(BoxPrimitive {
-                pose: Pose::planar(x, y, 0.05, yaw),
-                size: Vector3 {
-                    x: 2.0 * obstacle.half_width_cm.unwrap_or(0.0) * CM,
-                    y: 2.0 * obstacle.half_height_cm.unwrap_or(0.0) * CM,
-                    z: 0.1,
-                },
+            ObstacleShape::Box => obstacles.cubes.push(CubePrimitive {
+                pose: planar(x, y, 0.05, angle),
+                size: vector(
+                    2.0 * obstacle.half_width_cm.unwrap_or(0.0) * CM,
+                    2.0 * obstacle.half_height_cm.unwrap_or(0.0) * CM,
+                    0.1,
+                ),
                 color: obstacle_color,
             }),
             ObstacleShape::Disc => {
                 let d = 2.0 * obstacle.radius_cm.unwrap_or(0.0) * CM;
                 obstacles.cylinders.push(CylinderPrimitive {
-                    pose: Pose::planar(x, y, 0.05, 0.0),
-                    size: Vector3 { x: d, y: d, z: 0.1 },
+                    pose: planar(x, y, 0.05, 0.0),
+                    size: vector(d, d, 0.1),
                     bottom_scale: 1.0,
                     top_scale: 1.0,
                     color: obstacle_color,
                 });
             }
             ObstacleShape::Polygon => {
-                let points: Vec<Vector3> = obstacle
+                let points: Vec<Point3> = obstacle
                     .points_cm
                     .iter()
                     .flatten()
-                    .map(|[px, py]| Vector3 {
+                    .map(|[px, py]| Point3 {
                         x: px * CM,
                         y: py * CM,
                         z: 0.1,
@@ -125,7 +151,7 @@ pub fn arena(spec: &WorldSpec) -> SceneUpdate {
                     .flat_map(|k| [0, k, k + 1])
                     .collect();
                 obstacles.triangles.push(TriangleListPrimitive {
-                    pose: Pose::planar(x, y, 0.0, yaw),
+                    pose: planar(x, y, 0.0, angle),
                     points,
                     color: obstacle_color,
                     colors: Vec::new(),
@@ -140,86 +166,97 @@ pub fn arena(spec: &WorldSpec) -> SceneUpdate {
     }
 }
 
-/// One robot's entity, drawn in its own tf frame `robot_<id>` and locked to
-/// it, so that its content changes only with its role (color and label).
-pub fn robot_entity(time: Time, robot: &RobotState, radius_cm: f64) -> SceneEntity {
-    let mut entity = SceneEntity::new(time, format!("robot_{}", robot.id));
-    entity.frame_id = format!("robot_{}", robot.id);
+/// The tf frame a robot is drawn in.
+pub fn robot_frame(id: u32) -> String {
+    format!("robot_{id}")
+}
+
+/// One robot's entity, drawn in its own tf frame and locked to it, so that
+/// it changes only with the robot's role (color). A body, a heading arrow,
+/// and a short label ("H3", "T10") behind the robot, clear of its body.
+pub fn robot_entity(time_ns: u64, robot: &RobotState, radius_cm: f64) -> SceneEntity {
+    let mut entity = entity(time_ns, robot_frame(robot.id));
+    entity.frame_id = robot_frame(robot.id);
     entity.frame_locked = true;
-    let color = role_color(&robot.role);
     let diameter = 2.0 * radius_cm * CM;
     entity.cylinders.push(CylinderPrimitive {
-        pose: Pose::planar(0.0, 0.0, 0.5 * ROBOT_HEIGHT_M, 0.0),
-        size: Vector3::scene(diameter, diameter, ROBOT_HEIGHT_M),
+        pose: planar(0.0, 0.0, 0.5 * ROBOT_HEIGHT_M, 0.0),
+        size: vector(diameter, diameter, ROBOT_HEIGHT_M),
         bottom_scale: 1.0,
         top_scale: 1.0,
-        color,
+        color: role_color(robot.role),
     });
-    let size = |factor: f64| round_to(factor * diameter, SCENE_STEP_M);
     entity.arrows.push(ArrowPrimitive {
-        pose: Pose::planar(0.0, 0.0, ROBOT_HEIGHT_M + 0.005, 0.0),
-        shaft_length: size(0.7),
-        shaft_diameter: size(0.15),
-        head_length: size(0.35),
-        head_diameter: size(0.4),
+        pose: planar(0.0, 0.0, ROBOT_HEIGHT_M + 0.005, 0.0),
+        shaft_length: 0.7 * diameter,
+        shaft_diameter: 0.15 * diameter,
+        head_length: 0.35 * diameter,
+        head_diameter: 0.4 * diameter,
         color: rgba(0.1, 0.1, 0.1, 1.0),
     });
+    let letter = match robot.kind {
+        Kind::Hunter => 'H',
+        Kind::Target => 'T',
+    };
+    // Text in metres (not scale invariant), so it keeps its distance from
+    // the body at every zoom.
+    let font_m = 0.8 * diameter;
     entity.texts.push(TextPrimitive {
-        pose: Pose::planar(0.0, 0.0, ROBOT_HEIGHT_M + 0.06, 0.0),
+        pose: planar(-(0.5 * diameter + 0.9 * font_m), 0.0, ROBOT_HEIGHT_M, 0.0),
         billboard: true,
-        font_size: 12.0,
-        scale_invariant: true,
-        color: rgba(0.0, 0.0, 0.0, 1.0),
-        text: format!("{} {} ({})", robot.kind, robot.id, robot.role),
+        font_size: font_m,
+        scale_invariant: false,
+        color: rgba(0.1, 0.1, 0.1, 1.0),
+        text: format!("{letter}{}", robot.id),
     });
     entity.metadata = vec![
         KeyValuePair {
             key: "kind".to_owned(),
-            value: robot.kind.to_string(),
+            value: match robot.kind {
+                Kind::Hunter => "hunter",
+                Kind::Target => "target",
+            }
+            .to_owned(),
         },
         KeyValuePair {
             key: "role".to_owned(),
-            value: robot.role.to_string(),
+            value: robot.role.name().to_owned(),
         },
     ];
     entity
 }
 
 /// A slot of a formation: real slots small and green, virtual ones larger and grey.
-pub fn slot_marker(slot: &Slot) -> BoxPrimitive {
-    let (sx, sy) = (slot.position_cm.x, slot.position_cm.y);
+fn slot_marker(slot: &Slot) -> CubePrimitive {
     let (color, size) = if slot.is_virtual {
         (rgba(0.6, 0.6, 0.6, 0.35), 0.05)
     } else {
         (rgba(0.1, 0.7, 0.3, 0.9), 0.035)
     };
-    BoxPrimitive {
-        pose: Pose::planar(sx * CM, sy * CM, 0.01, 0.0),
-        size: Vector3 {
-            x: size,
-            y: size,
-            z: size,
-        },
+    CubePrimitive {
+        pose: planar(
+            scene(slot.position_cm.x * CM),
+            scene(slot.position_cm.y * CM),
+            0.01,
+            0.0,
+        ),
+        size: vector(size, size, size),
         color,
     }
 }
 
-/// How long a contact's marker stays in the 3D view, ns.
-const CONTACT_MARKER_NS: u64 = 1_000_000_000;
+/// How long a contact's marker stays in the 3D view, s.
+const CONTACT_MARKER_S: i32 = 1;
 
-/// `/contact_markers`: a disc where a contact started, redder the harder
+/// `/contact_markers`: a ball where a contact started, redder the harder
 /// the impact (full red at 60 cm/s), shown for a second.
-pub fn contact_marker(id: usize, contact: &ContactRecord, time_ns: u64) -> SceneUpdate {
-    let mut entity = SceneEntity::new(Time::from_ns(time_ns), format!("contact_{id}"));
-    entity.lifetime = Time::from_ns(CONTACT_MARKER_NS);
+pub fn contact_marker(contact: &Contact, time_ns: u64) -> SceneUpdate {
+    let mut entity = entity(time_ns, format!("contact_{}", contact.id));
+    entity.lifetime = Some(Duration::new(CONTACT_MARKER_S, 0));
     let hardness = (contact.impact_speed_cm_s / 60.0).clamp(0.0, 1.0);
-    entity.spheres.push(BoxPrimitive {
-        pose: Pose::planar(contact.point_cm.x * CM, contact.point_cm.y * CM, 0.03, 0.0),
-        size: Vector3 {
-            x: 0.025,
-            y: 0.025,
-            z: 0.025,
-        },
+    entity.spheres.push(SpherePrimitive {
+        pose: planar(contact.x_cm * CM, contact.y_cm * CM, 0.03, 0.0),
+        size: vector(0.025, 0.025, 0.025),
         color: rgba(1.0, 0.85 * (1.0 - hardness), 0.0, 0.9),
     });
     entity.metadata = vec![KeyValuePair {
@@ -232,74 +269,30 @@ pub fn contact_marker(id: usize, contact: &ContactRecord, time_ns: u64) -> Scene
     }
 }
 
-/// The link from a hunter to the slot it holds.
-pub fn holder_link(holder: &RobotState, slot: &Slot) -> LinePrimitive {
-    LinePrimitive {
-        line_type: 0,
-        pose: Pose::planar(0.0, 0.0, 0.0, 0.0),
-        thickness: 0.003,
-        scale_invariant: false,
-        points: vec![
-            Vector3::scene(
-                f64::from(holder.x_cm) * CM,
-                f64::from(holder.y_cm) * CM,
-                0.02,
-            ),
-            Vector3::scene(slot.position_cm.x * CM, slot.position_cm.y * CM, 0.02),
-        ],
-        color: rgba(1.0, 0.6, 0.0, 0.9),
-        colors: Vec::new(),
-        indices: Vec::new(),
+/// Scene coordinates that change every frame are kept to 2^-16 m (15 µm),
+/// so that they compress (see [`quantize`]).
+fn scene(value_m: f64) -> f64 {
+    quantize(value_m, 16)
+}
+
+/// A point in the plane (z from the primitive's pose), cm in, m out.
+fn point(x_cm: f64, y_cm: f64) -> Point3 {
+    Point3 {
+        x: scene(x_cm * CM),
+        y: scene(y_cm * CM),
+        z: 0.0,
     }
 }
 
-/// The formation's slot circle, posed at its center. Its `points` (the same
-/// for every formation of one radius) are [`formation_ring_points`].
-pub fn formation_ring(view: &FormationView, points: Vec<Vector3>) -> LinePrimitive {
-    LinePrimitive {
-        line_type: 1,
-        pose: Pose::planar(view.center_cm.x * CM, view.center_cm.y * CM, 0.0, 0.0),
-        thickness: 0.004,
-        scale_invariant: false,
-        points,
-        color: rgba(0.2, 0.2, 0.2, 0.8),
-        colors: Vec::new(),
-        indices: Vec::new(),
-    }
-}
-
-pub fn formation_ring_points(view: &FormationView) -> Vec<Vector3> {
-    circle_points(view.radius_cm, RING_Z_M)
-}
-
-/// The leader of `view`'s hunt, if one is logged.
-pub fn formation_leader<'a>(frame: &'a Frame, view: &FormationView) -> Option<&'a RobotState> {
-    frame
-        .robots
-        .iter()
-        .find(|r| r.role == "leader" && r.target == Some(view.target))
-}
-
-/// A leader's detection radius and communication range, as flat discs.
-pub fn leader_discs(frame: &Frame, leader: &RobotState) -> [CylinderPrimitive; 2] {
-    let (x, y) = (f64::from(leader.x_cm), f64::from(leader.y_cm));
-    [
-        disc(x, y, frame.detection_radius_cm, rgba(0.85, 0.1, 0.1, 0.12)),
-        disc(
-            x,
-            y,
-            frame.communication_range_cm,
-            rgba(0.85, 0.1, 0.1, 0.05),
-        ),
-    ]
-}
-
-/// A robot's `/tf` translation and rotation in `world`.
-pub fn robot_transform(robot: &RobotState) -> (Vector3, Quaternion) {
-    (
-        Vector3::scene(f64::from(robot.x_cm) * CM, f64::from(robot.y_cm) * CM, 0.0),
-        Quaternion::yaw(f64::from(robot.heading_rad)),
-    )
+/// Points of a closed circle about the origin.
+fn circle_points(radius_cm: f64) -> Vec<Point3> {
+    const SEGMENTS: usize = 32;
+    (0..=SEGMENTS)
+        .map(|k| {
+            let a = std::f64::consts::TAU * k as f64 / SEGMENTS as f64;
+            point(radius_cm * a.cos(), radius_cm * a.sin())
+        })
+        .collect()
 }
 
 /// The entity id of the formation around `target`.
@@ -307,98 +300,153 @@ pub fn formation_id(target: usize) -> String {
     format!("formation_{target}")
 }
 
-/// `/robots` built whole with serde: what [`FrameWriter`](super::frame_writer::FrameWriter) must reproduce.
-#[cfg(test)]
-pub fn robots(frame: &Frame) -> SceneUpdate {
-    let time = Time::from_ns(frame.time_ns);
-    SceneUpdate {
-        deletions: Vec::new(),
-        entities: frame
-            .robots
-            .iter()
-            .zip(&frame.radii_cm)
-            .map(|(r, radius)| robot_entity(time, r, *radius))
-            .collect(),
-    }
-}
-
-/// `/formation` built whole with serde: per leader its slot circle, real and
-/// virtual slots, each holder's link to its slot, and the leader's r and R
-/// rings; formations that ended are deleted. What the writer must reproduce.
-#[cfg(test)]
-pub fn formation(frame: &Frame, previous_ids: &mut Vec<String>) -> SceneUpdate {
-    let time = Time::from_ns(frame.time_ns);
-    let mut entities = Vec::new();
+/// `/formation`: per leader its slot circle, real and virtual slots, each
+/// holder's link to its slot, and the leader's detection radius and
+/// communication range. Formations shown before and gone now are deleted
+/// (`shown` holds the targets shown last time and is updated).
+pub fn formation(frame: &Frame, shown: &mut Vec<usize>) -> SceneUpdate {
+    let time_ns = frame.time_ns;
+    let robots = &frame.states.robots;
+    let mut entities = Vec::with_capacity(frame.formations.len());
     for view in &frame.formations {
-        let mut entity = SceneEntity::new(time, formation_id(view.target));
-        entity
-            .lines
-            .push(formation_ring(view, formation_ring_points(view)));
-        for (slot, holder) in &view.slots {
-            entity.spheres.push(slot_marker(slot));
-            if let Some(h) = holder.and_then(|h| frame.robots.get(h)) {
-                entity.lines.push(holder_link(h, slot));
-            }
-        }
-        if let Some(leader) = formation_leader(frame, view) {
-            entity.cylinders.extend(leader_discs(frame, leader));
-        }
-        entity.metadata = vec![KeyValuePair {
-            key: "location".to_owned(),
-            value: view.location.name().to_owned(),
-        }];
-        entities.push(entity);
+        entities.push(formation_entity(frame, view, time_ns, robots));
     }
-    let ids: Vec<String> = entities.iter().map(|e| e.id.clone()).collect();
-    let deletions = previous_ids
+    let deletions = shown
         .iter()
-        .filter(|id| !ids.contains(id))
-        .map(|id| SceneEntityDeletion {
-            timestamp: time,
-            deletion_type: 0,
-            id: id.clone(),
+        .filter(|target| frame.formations.iter().all(|v| v.target != **target))
+        .map(|&target| SceneEntityDeletion {
+            timestamp: Some(timestamp(time_ns)),
+            r#type: scene_entity_deletion::Type::MatchingId as i32,
+            id: formation_id(target),
         })
         .collect();
-    *previous_ids = ids;
+    shown.clear();
+    shown.extend(frame.formations.iter().map(|v| v.target));
     SceneUpdate {
         deletions,
         entities,
     }
 }
 
-/// `/tf` built whole with serde: a frame `robot_<id>` per robot under `world`.
-#[cfg(test)]
-pub fn transforms(frame: &Frame) -> FrameTransforms {
-    let time = Time::from_ns(frame.time_ns);
+fn formation_entity(
+    frame: &Frame,
+    view: &FormationView,
+    time_ns: u64,
+    robots: &[RobotState],
+) -> SceneEntity {
+    let mut entity = entity(time_ns, formation_id(view.target));
+    let center = (scene(view.center_cm.x * CM), scene(view.center_cm.y * CM));
+    entity.lines.push(LinePrimitive {
+        r#type: line_primitive::Type::LineStrip as i32,
+        pose: planar(center.0, center.1, RING_Z_M, 0.0),
+        thickness: 0.004,
+        scale_invariant: false,
+        points: circle_points(view.radius_cm),
+        color: rgba(0.2, 0.2, 0.2, 0.8),
+        colors: Vec::new(),
+        indices: Vec::new(),
+    });
+    // Every holder's link to its slot, as one list of segments.
+    let mut links = Vec::new();
+    for (slot, holder) in &view.slots {
+        entity.cubes.push(slot_marker(slot));
+        if let Some(h) = holder.and_then(|h| robots.get(h)) {
+            links.push(point(f64::from(h.x_cm), f64::from(h.y_cm)));
+            links.push(point(slot.position_cm.x, slot.position_cm.y));
+        }
+    }
+    if !links.is_empty() {
+        entity.lines.push(LinePrimitive {
+            r#type: line_primitive::Type::LineList as i32,
+            pose: planar(0.0, 0.0, 0.02, 0.0),
+            thickness: 0.003,
+            scale_invariant: false,
+            points: links,
+            color: rgba(1.0, 0.6, 0.0, 0.9),
+            colors: Vec::new(),
+            indices: Vec::new(),
+        });
+    }
+    let leader = robots
+        .iter()
+        .find(|r| r.role == Role::Leader && r.target == Some(view.target as u32));
+    if let Some(leader) = leader {
+        let (x, y) = (
+            scene(f64::from(leader.x_cm) * CM) / CM,
+            scene(f64::from(leader.y_cm) * CM) / CM,
+        );
+        entity.cylinders.push(disc(
+            x,
+            y,
+            frame.detection_radius_cm,
+            rgba(0.85, 0.1, 0.1, 0.12),
+        ));
+        entity.cylinders.push(disc(
+            x,
+            y,
+            frame.communication_range_cm,
+            rgba(0.85, 0.1, 0.1, 0.05),
+        ));
+    }
+    entity.metadata = vec![KeyValuePair {
+        key: "location".to_owned(),
+        value: view.location.name().to_owned(),
+    }];
+    entity
+}
+
+/// `/tf` translations are drawn, not replayed (exact poses are on
+/// `/robot_states`): kept to 2^-16 m (15 µm), rotations to 2^-20.
+const TF_TRANSLATION_BITS: i32 = 16;
+const TF_ROTATION_BITS: i32 = 20;
+
+/// `/tf`: a frame `robot_<id>` per robot under `world`, in metres.
+pub fn transforms(frame: &Frame, frame_ids: &[String]) -> FrameTransforms {
+    let stamp = timestamp(frame.time_ns);
     FrameTransforms {
         transforms: frame
+            .states
             .robots
             .iter()
-            .map(|r| {
-                let (translation, rotation) = robot_transform(r);
-                FrameTransform {
-                    timestamp: time,
-                    parent_frame_id: "world".to_owned(),
-                    child_frame_id: format!("robot_{}", r.id),
-                    translation,
-                    rotation,
-                }
+            .zip(frame_ids)
+            .map(|(robot, child)| FrameTransform {
+                timestamp: Some(stamp),
+                parent_frame_id: "world".to_owned(),
+                child_frame_id: child.clone(),
+                translation: vector(
+                    quantize(f64::from(robot.x_cm) * CM, TF_TRANSLATION_BITS),
+                    quantize(f64::from(robot.y_cm) * CM, TF_TRANSLATION_BITS),
+                    0.0,
+                ),
+                rotation: Some({
+                    let q = yaw(f64::from(robot.heading_rad));
+                    Quaternion {
+                        z: quantize(q.z, TF_ROTATION_BITS),
+                        w: quantize(q.w, TF_ROTATION_BITS),
+                        ..q
+                    }
+                }),
             })
             .collect(),
     }
 }
 
+/// How much an event matters in the Log panel: lost messages, exhausted
+/// energy and injected faults are warnings; the hunt's progress is info.
+pub fn event_level(kind: EventKind) -> log::Level {
+    match kind {
+        EventKind::MessageDropped | EventKind::EnergyExhausted | EventKind::Fault => {
+            log::Level::Warning
+        }
+        _ => log::Level::Info,
+    }
+}
+
 /// `/events`: one Log per mission event.
 pub fn event(event: &MissionEvent, time_ns: u64) -> Log {
-    let level = match event.kind {
-        EventKind::MessageDropped => 1,
-        EventKind::EnergyExhausted => 3,
-        EventKind::Fault => 3,
-        _ => 2,
-    };
     Log {
-        timestamp: Time::from_ns(time_ns),
-        level,
+        timestamp: Some(timestamp(time_ns)),
+        level: event_level(event.kind) as i32,
         message: event.text.clone(),
         name: event
             .robot

@@ -74,7 +74,10 @@ impl Radio {
                             time_s: message.sent_s,
                             robot: Some(sender),
                             kind: EventKind::MessageDropped,
-                            text: format!("{} from {} to {} lost", message.body.kind(), sender, to),
+                            text: format!(
+                                "{} message from robot {sender} to robot {to} was lost",
+                                message.body.kind()
+                            ),
                         });
                         continue;
                     }

@@ -246,14 +246,18 @@ impl<F: Formation> Hunter<F> {
                 me,
                 EventKind::SlotAssignment,
                 format!(
-                    "leader {me}: target {} {} slots {:?}",
-                    state.target,
+                    "leader {me} assigns {} slots around target {}: {}",
                     state.table.len(),
+                    state.target,
                     state
                         .table
                         .iter()
-                        .map(|(a, h)| (format!("{:.0}deg", a.to_degrees()), *h))
+                        .map(|(a, h)| match h {
+                            Some(h) => format!("hunter {h} at {:.0}°", a.to_degrees()),
+                            None => format!("{:.0}° open", a.to_degrees()),
+                        })
                         .collect::<Vec<_>>()
+                        .join(", ")
                 ),
             );
         }

@@ -1,0 +1,160 @@
+//! Turns frames, events and contacts into SDK messages on a run's channels, and decides what each frame needs to send.
+//!
+//! What is written, and how often:
+//! - `/tf` (robot poses), `/robot_states` (every robot in one message),
+//!   `/metrics` and `/formation`: every frame, at `logging.rate_hz`;
+//! - `/robots` (one entity per robot, locked to its tf frame): a robot's
+//!   entity when its role changes, and every robot once a second;
+//! - `/arena` (floor, walls, obstacles): once a second;
+//! - `/events`, `/contacts`, `/contact_markers`: when they happen.
+//!
+//! The once-a-second copies keep the scene on screen after a seek, and
+//! show a live viewer the whole scene within a second of connecting.
+
+use std::sync::Arc;
+
+use foxglove::schemas::{FrameTransforms, Log, SceneUpdate};
+use foxglove::{Channel, Context};
+
+use crate::logging::corral_channel::CorralChannel;
+use crate::logging::corral_messages::{Contact, ContactPhase, Metrics, RobotStates, Role};
+use crate::logging::frame::{Frame, time_ns};
+use crate::logging::scene_encoder;
+use crate::mission::MissionEvent;
+
+/// How often the scenery and every robot entity are sent again.
+const REFRESH_NS: u64 = 1_000_000_000;
+
+/// The run's channels, all on its own context.
+struct Channels {
+    arena: Channel<SceneUpdate>,
+    robots: Channel<SceneUpdate>,
+    formation: Channel<SceneUpdate>,
+    contact_markers: Channel<SceneUpdate>,
+    tf: Channel<FrameTransforms>,
+    events: Channel<Log>,
+    robot_states: CorralChannel<RobotStates>,
+    metrics: CorralChannel<Metrics>,
+    contacts: CorralChannel<Contact>,
+}
+
+/// What the simulation hands the logger.
+pub enum LogItem {
+    Frame(Box<Frame>),
+    Events(Vec<MissionEvent>),
+    /// Contact messages and their log times.
+    Contacts(Vec<(u64, Contact)>),
+    /// Send the scenery and every robot with the next frame (a viewer connected).
+    Refresh,
+}
+
+/// Per-run state of the messages: channels and what was last sent.
+pub struct FrameLogger {
+    channels: Channels,
+    /// The arena, built once; its timestamps are set when it is sent.
+    arena: SceneUpdate,
+    next_refresh_ns: u64,
+    /// Per robot: the role its entity was last sent with.
+    shown_roles: Vec<Option<Role>>,
+    /// Targets whose formation the last frame showed.
+    shown_formations: Vec<usize>,
+    /// `robot_<id>`, built once.
+    frame_ids: Vec<String>,
+}
+
+impl FrameLogger {
+    pub fn new(context: &Arc<Context>, arena: SceneUpdate, robot_count: usize) -> Self {
+        Self {
+            channels: Channels {
+                arena: context.channel_builder("/arena").build(),
+                robots: context.channel_builder("/robots").build(),
+                formation: context.channel_builder("/formation").build(),
+                contact_markers: context.channel_builder("/contact_markers").build(),
+                tf: context.channel_builder("/tf").build(),
+                events: context.channel_builder("/events").build(),
+                robot_states: CorralChannel::new(context, "/robot_states"),
+                metrics: CorralChannel::new(context, "/metrics"),
+                contacts: CorralChannel::new(context, "/contacts"),
+            },
+            arena,
+            next_refresh_ns: 0,
+            shown_roles: vec![None; robot_count],
+            shown_formations: Vec::new(),
+            frame_ids: (0..robot_count as u32)
+                .map(scene_encoder::robot_frame)
+                .collect(),
+        }
+    }
+
+    pub fn log(&mut self, item: LogItem) {
+        match item {
+            LogItem::Frame(frame) => self.frame(&frame),
+            LogItem::Events(events) => self.events(&events),
+            LogItem::Contacts(contacts) => self.contacts(&contacts),
+            LogItem::Refresh => self.next_refresh_ns = 0,
+        }
+    }
+
+    fn frame(&mut self, frame: &Frame) {
+        let t = frame.time_ns;
+        let channels = &mut self.channels;
+        let refresh = t >= self.next_refresh_ns;
+        if refresh {
+            let stamp = scene_encoder::timestamp(t);
+            for entity in &mut self.arena.entities {
+                entity.timestamp = Some(stamp);
+            }
+            channels.arena.log_with_time(&self.arena, t);
+            self.next_refresh_ns = t.saturating_add(REFRESH_NS);
+        }
+        let changed: Vec<_> = frame
+            .states
+            .robots
+            .iter()
+            .zip(&frame.radii_cm)
+            .zip(&mut self.shown_roles)
+            .filter(|((robot, _), shown)| refresh || **shown != Some(robot.role))
+            .map(|((robot, radius), shown)| {
+                *shown = Some(robot.role);
+                scene_encoder::robot_entity(t, robot, *radius)
+            })
+            .collect();
+        if !changed.is_empty() {
+            let update = SceneUpdate {
+                deletions: Vec::new(),
+                entities: changed,
+            };
+            channels.robots.log_with_time(&update, t);
+        }
+        let transforms = scene_encoder::transforms(frame, &self.frame_ids);
+        channels.tf.log_with_time(&transforms, t);
+        let formation = scene_encoder::formation(frame, &mut self.shown_formations);
+        if !(formation.entities.is_empty() && formation.deletions.is_empty()) {
+            channels.formation.log_with_time(&formation, t);
+        }
+        channels.robot_states.log(&frame.states, t);
+        channels.metrics.log(&frame.metrics, t);
+    }
+
+    /// Contacts that started (a message and a marker), ended or are still
+    /// open at the end (a message with the totals).
+    fn contacts(&mut self, contacts: &[(u64, Contact)]) {
+        for (t, contact) in contacts {
+            let t = *t;
+            self.channels.contacts.log(contact, t);
+            if contact.phase == ContactPhase::Start {
+                let marker = scene_encoder::contact_marker(contact, t);
+                self.channels.contact_markers.log_with_time(&marker, t);
+            }
+        }
+    }
+
+    fn events(&mut self, events: &[MissionEvent]) {
+        for event in events {
+            let t = time_ns(event.time_s);
+            self.channels
+                .events
+                .log_with_time(&scene_encoder::event(event, t), t);
+        }
+    }
+}
