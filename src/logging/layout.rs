@@ -22,8 +22,8 @@ impl Default for ArenaExtent {
 /// How far the orthographic camera stands per metre of arena width, and per
 /// metre of height: measured in the Foxglove app with the layout's panel
 /// split and the 3D settings sidebar open, with a margin.
-const DISTANCE_PER_WIDTH: f64 = 1.75;
-const DISTANCE_PER_HEIGHT: f64 = 2.6;
+const DISTANCE_PER_WIDTH: f64 = 1.5;
+const DISTANCE_PER_HEIGHT: f64 = 2.3;
 
 /// The layout `corral layout` prints, with the 3D view fitted to `arena`.
 pub fn foxglove_layout(arena: ArenaExtent) -> Value {
@@ -40,11 +40,6 @@ pub fn foxglove_layout(arena: ArenaExtent) -> Value {
             "yAxisLabel": unit,
         })
     };
-    let grid_step = [0.1, 0.5, 1.0, 5.0, 10.0, 50.0, 100.0]
-        .into_iter()
-        .find(|step| w_m.max(h_m) / step <= 40.0)
-        .unwrap_or(500.0);
-    let grid_size = (w_m.max(h_m) / grid_step).ceil() * grid_step;
     json!({
         "configById": {
             "3D!corral": {
@@ -73,16 +68,7 @@ pub fn foxglove_layout(arena: ArenaExtent) -> Value {
                     "/formation": { "visible": true },
                     "/contact_markers": { "visible": true }
                 },
-                "layers": {
-                    "grid": {
-                        "layerId": "foxglove.Grid",
-                        "visible": true,
-                        "frameId": "world",
-                        "size": grid_size,
-                        "divisions": (grid_size / grid_step).round(),
-                        "position": [0.5 * w_m, 0.5 * h_m, -0.002]
-                    }
-                }
+                "layers": {}
             },
             "Plot!energy": plot(
                 "Energy used (fraction of budget)",

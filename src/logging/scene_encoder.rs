@@ -200,9 +200,9 @@ pub fn robot_entity(time_ns: u64, robot: &RobotState, radius_cm: f64) -> SceneEn
     };
     // Text in metres (not scale invariant), so it keeps its distance from
     // the body at every zoom.
-    let font_m = 0.8 * diameter;
+    let font_m = 1.2 * diameter;
     entity.texts.push(TextPrimitive {
-        pose: planar(-(0.5 * diameter + 0.9 * font_m), 0.0, ROBOT_HEIGHT_M, 0.0),
+        pose: planar(-(0.5 * diameter + 0.8 * font_m), 0.0, ROBOT_HEIGHT_M, 0.0),
         billboard: true,
         font_size: font_m,
         scale_invariant: false,
