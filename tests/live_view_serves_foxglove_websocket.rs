@@ -104,8 +104,7 @@ fn next_tf(
     loop {
         if let Message::Binary(data) = socket.read().unwrap() {
             // Opcode 1 (message data), subscription id, log time, payload.
-            if data[0] == 1 && u32::from_le_bytes(data[1..5].try_into().unwrap()) == subscription
-            {
+            if data[0] == 1 && u32::from_le_bytes(data[1..5].try_into().unwrap()) == subscription {
                 let time = u64::from_le_bytes(data[5..13].try_into().unwrap());
                 let message = FrameTransforms::decode(&data[13..]).unwrap();
                 return (time, Instant::now(), message);
@@ -132,7 +131,10 @@ fn a_websocket_client_subscribes_and_receives_tf_paced_by_speed() {
     let mut socket = connect(port);
     let (tf, topics) = subscribe_all(&mut socket);
     for topic in ["/tf", "/robots", "/arena", "/robot_states", "/metrics"] {
-        assert!(topics.iter().any(|t| t == topic), "{topic} not in {topics:?}");
+        assert!(
+            topics.iter().any(|t| t == topic),
+            "{topic} not in {topics:?}"
+        );
     }
     let (first_ns, first_at, transforms) = next_tf(&mut socket, tf);
     assert_eq!(transforms.transforms.len(), 11, "one transform per robot");

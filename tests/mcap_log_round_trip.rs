@@ -331,3 +331,37 @@ fn every_layout_plot_draws_from_the_log() {
         );
     }
 }
+
+/// Events read as sentences, at levels that mean something: lost messages
+/// are warnings, the hunt's progress is info.
+#[test]
+fn events_are_sentences_with_meaningful_levels() {
+    let text = std::fs::read_to_string("worlds/paper.toml")
+        .unwrap()
+        .replace("[communication]", "[communication]\ndrop_probability = 0.2");
+    let spec = WorldSpec::from_toml(Path::new("lossy.toml"), &text).unwrap();
+    let mut sim = Simulation::new(&spec, Some(3), None).unwrap();
+    let mut recorder = RunRecorder::to_memory(&sim).unwrap();
+    while sim.step_with(&mut recorder).unwrap().is_none() {}
+    let log = LogFile::from_bytes("events", recorder.finish(&sim, false).unwrap().unwrap());
+    let events = log.messages_json("/events").unwrap();
+    let (mut dropped, mut slots) = (0, 0);
+    for (_, event) in &events {
+        let message = event["message"].as_str().unwrap();
+        for dump in ["Some(", "None", "[(", "\")"] {
+            assert!(!message.contains(dump), "a debug dump: {message}");
+        }
+        // Foxglove's levels: 2 INFO, 3 WARNING.
+        let expected = match event["file"].as_str().unwrap() {
+            "message_dropped" | "energy_exhausted" | "fault" => 3,
+            _ => 2,
+        };
+        assert_eq!(event["level"], expected, "{message}");
+        dropped += usize::from(event["file"] == "message_dropped");
+        slots += usize::from(event["file"] == "slot_assignment");
+    }
+    assert!(
+        dropped > 0 && slots > 0,
+        "{dropped} drops, {slots} slot assignments"
+    );
+}

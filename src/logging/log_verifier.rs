@@ -39,7 +39,7 @@ fn parse_algorithm(name: &str) -> Option<Algorithm> {
 }
 
 /// Re-run the simulation the log records (from the attached world, or
-/// `world_override` if given) and compare every `/robot/<id>/state` pose.
+/// `world_override` if given) and compare every pose on `/robot_states`.
 pub fn verify(log: &LogFile, world_override: Option<&Path>) -> Result<Verification> {
     let overview = log.overview()?;
     let missing = |key: &str| CorralError::Log {
