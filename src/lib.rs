@@ -11,6 +11,7 @@ pub mod error;
 pub mod experiments;
 pub mod files;
 pub mod logging;
+pub mod math;
 pub mod metrics;
 pub mod mission;
 pub mod physics;

@@ -54,7 +54,8 @@ fn different_seed_changes_the_random_spawn() {
 #[test]
 fn every_world_file_loads_and_spawns() {
     let mut count = 0;
-    for entry in std::fs::read_dir("worlds").unwrap() {
+    let golden = std::fs::read_dir("worlds/golden").unwrap();
+    for entry in std::fs::read_dir("worlds").unwrap().chain(golden) {
         let path = entry.unwrap().path();
         if path.extension().is_some_and(|e| e == "toml") {
             let spec = WorldSpec::load(&path).unwrap_or_else(|e| panic!("{e}"));
@@ -62,5 +63,5 @@ fn every_world_file_loads_and_spawns() {
             count += 1;
         }
     }
-    assert!(count >= 4, "found {count} worlds");
+    assert!(count >= 16, "found {count} worlds");
 }

@@ -599,9 +599,11 @@ fn verify_log(path: &Path, world: Option<&Path>) -> anyhow::Result<ExitCode> {
             time_s,
             robot,
             detail,
+            build_note,
         } => {
+            let note = build_note.map_or_else(String::new, |n| format!(" ({n})"));
             println!(
-                "{}: diverged at t = {time_s:.6} s, robot {robot}: {detail}",
+                "{}: diverged at t = {time_s:.6} s, robot {robot}: {detail}{note}",
                 path.display()
             );
             Ok(ExitCode::from(1))

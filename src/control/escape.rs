@@ -39,7 +39,7 @@ impl Escape {
             .iter()
             .map(|h| {
                 let d = h.position_cm - me;
-                d.y.atan2(d.x)
+                crate::math::atan2(d.y, d.x)
             })
             .collect();
         if angles.is_empty() {

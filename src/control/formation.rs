@@ -78,7 +78,8 @@ pub(crate) fn slot_at(
     Slot {
         angle_rad,
         position_cm: center_cm
-            + nalgebra::Vector2::new(angle_rad.cos(), angle_rad.sin()) * radius_cm,
+            + nalgebra::Vector2::new(crate::math::cos(angle_rad), crate::math::sin(angle_rad))
+                * radius_cm,
         is_virtual,
     }
 }

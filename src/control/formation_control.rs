@@ -61,7 +61,7 @@ impl CenterController {
         });
         let dt = (time_s - state.time_s).max(0.0);
         let followed = state.center_cm + (target_cm - state.target_cm);
-        let gain = 1.0 - (-dt / self.time_constant_s).exp();
+        let gain = 1.0 - crate::math::exp(-dt / self.time_constant_s);
         let center = followed + (target_cm - followed) * gain;
         *state = CenterState {
             center_cm: center,
@@ -112,7 +112,7 @@ pub fn formation_goal(
     neighbour: Option<(f64, f64)>,
 ) -> Point2<f64> {
     let offset = hunter_cm - center_cm;
-    let theta_i = offset.y.atan2(offset.x);
+    let theta_i = crate::math::atan2(offset.y, offset.x);
     let to_slot = wrap_angle(slot_angle_rad - theta_i);
     // f2 applies while the neighbour is behind this hunter by less than two
     // preset angles; a hunter on the wrong side of it goes to its slot first.
@@ -129,7 +129,7 @@ pub fn formation_goal(
     let theta_goal = theta_i + delta_theta.clamp(-MAX_ANGLE_STEP_RAD, MAX_ANGLE_STEP_RAD);
     let rho = offset.norm();
     let rho_goal = rho + radius_correction(radius_cm, hunter_cm, center_cm);
-    center_cm + Vector2::new(theta_goal.cos(), theta_goal.sin()) * rho_goal
+    center_cm + Vector2::new(crate::math::cos(theta_goal), crate::math::sin(theta_goal)) * rho_goal
 }
 
 #[cfg(test)]
@@ -151,20 +151,26 @@ mod tests {
         }
         // It starts from the team (not on the target)...
         assert!(
-            (errors[0] - 30.0 * (-0.1_f64 / tau).exp()).abs() < 1e-9,
+            (errors[0] - 30.0 * crate::math::exp(-0.1_f64 / tau)).abs() < 1e-9,
             "{}",
             errors[0]
         );
         // ...keeps up with the target's motion and closes the rest as exp(-t/tau).
         for (k, e) in errors.iter().enumerate() {
             let t = 0.1 * (k + 1) as f64;
-            assert!((e - 30.0 * (-t / tau).exp()).abs() < 1e-9, "tick {k}: {e}");
+            assert!(
+                (e - 30.0 * crate::math::exp(-t / tau)).abs() < 1e-9,
+                "tick {k}: {e}"
+            );
         }
         // A slower law converges more slowly: the gain matters.
         let mut slow = CenterController::new(5.0);
         slow.start(Point2::new(70.0, 50.0), Point2::new(100.0, 50.0), 0.0);
         let c = slow.update(Point2::new(100.0, 50.0), 1.0);
-        assert!(((Point2::new(100.0, 50.0) - c).norm() - 30.0 * (-0.2_f64).exp()).abs() < 1e-9);
+        assert!(
+            ((Point2::new(100.0, 50.0) - c).norm() - 30.0 * crate::math::exp(-0.2_f64)).abs()
+                < 1e-9
+        );
     }
 
     #[test]

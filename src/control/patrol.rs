@@ -63,7 +63,7 @@ impl Patrol {
             if let Some(other) = nearest {
                 let away = position - other.position_cm;
                 if away.norm() > 1e-9 {
-                    let away_heading = away.y.atan2(away.x);
+                    let away_heading = crate::math::atan2(away.y, away.x);
                     // Only turn if currently heading towards the other hunter.
                     if wrap_angle(away_heading - heading).abs() > std::f64::consts::FRAC_PI_2 {
                         heading = away_heading;
@@ -75,13 +75,14 @@ impl Patrol {
             && distance < WALL_MARGIN_RADII * context.map.robot_radius_cm
         {
             let away = position - wall_point;
-            let away_heading = away.y.atan2(away.x);
+            let away_heading = crate::math::atan2(away.y, away.x);
             if wrap_angle(away_heading - heading).abs() > std::f64::consts::FRAC_PI_2 * 0.9 {
                 // Reflect off the wall: keep the tangential part, flip the normal part.
-                let incoming = nalgebra::Vector2::new(heading.cos(), heading.sin());
+                let incoming =
+                    nalgebra::Vector2::new(crate::math::cos(heading), crate::math::sin(heading));
                 let normal = away / away.norm().max(1e-9);
                 let reflected = incoming - normal * 2.0 * incoming.dot(&normal);
-                heading = reflected.y.atan2(reflected.x);
+                heading = crate::math::atan2(reflected.y, reflected.x);
             }
         }
         self.heading_rad = Some(heading);

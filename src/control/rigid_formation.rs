@@ -33,7 +33,7 @@ impl Formation for RigidFormation {
         let n = team_size.clamp(1, layout.full_count.max(1));
         let orientation = *self.orientation_rad.get_or_insert_with(|| {
             let towards = leader_cm - center_cm;
-            towards.y.atan2(towards.x)
+            crate::math::atan2(towards.y, towards.x)
         });
         (0..n)
             .map(|k| {

@@ -30,7 +30,7 @@ pub fn steer_to_heading(
 ) -> Twist {
     let error = wrap_angle(heading_rad - pose.heading_rad);
     let omega = (HEADING_GAIN_PER_S * error).clamp(-map.max_omega_rad_s, map.max_omega_rad_s);
-    let v = speed_cm_s.min(map.max_speed_cm_s) * error.cos().max(0.0).powi(2);
+    let v = speed_cm_s.min(map.max_speed_cm_s) * crate::math::cos(error).max(0.0).powi(2);
     Twist {
         v_cm_s: v,
         omega_rad_s: omega,
@@ -63,7 +63,12 @@ pub fn follow_velocity(pose: &PoseInWorld, wanted_cm_s: Vector2<f64>, map: &MapK
     if speed < STOP_BELOW_CM_S {
         return Twist::default();
     }
-    steer_to_heading(pose, wanted_cm_s.y.atan2(wanted_cm_s.x), speed, map)
+    steer_to_heading(
+        pose,
+        crate::math::atan2(wanted_cm_s.y, wanted_cm_s.x),
+        speed,
+        map,
+    )
 }
 
 #[cfg(test)]

@@ -20,6 +20,9 @@ pub enum Verification {
         time_s: f64,
         robot: usize,
         detail: String,
+        /// Why bits may differ beyond the simulation: the log was written
+        /// by another build, or one without enhanced determinism.
+        build_note: Option<String>,
     },
     /// The log does not hold what a verification needs: no robot states, a
     /// frame without every robot, or frames that stop before the run's
@@ -36,6 +39,24 @@ fn parse_algorithm(name: &str) -> Option<Algorithm> {
     ]
     .into_iter()
     .find(|a| a.name() == name)
+}
+
+/// What to say about a divergence given the build that wrote the log.
+fn build_note(written_by: Option<&str>) -> Option<String> {
+    let this = crate::logging::run_recorder::build_name();
+    match written_by {
+        Some(build) if build != this => Some(format!(
+            "the log was written by a {build} build and this is a {this} build: \
+             the two do not give the same bits"
+        )),
+        Some("enhanced-determinism") => None,
+        Some(_) => Some(
+            "written by a build without enhanced determinism: its results hold \
+             bit for bit only on the machine that ran it"
+                .to_owned(),
+        ),
+        None => Some("the log does not say which build wrote it".to_owned()),
+    }
 }
 
 /// Re-run the simulation the log records (from the attached world, or
@@ -107,6 +128,7 @@ pub fn verify(log: &LogFile, world_override: Option<&Path>) -> Result<Verificati
         });
     }
 
+    let build_note = build_note(corral.get("build").map(String::as_str));
     let mut sim = Simulation::new(&spec, Some(seed), Some(algorithm))?;
     let robot_count = sim.robot_count();
     if let Some((time, states)) = recorded.iter().find(|(_, s)| s.len() != robot_count) {
@@ -145,6 +167,7 @@ pub fn verify(log: &LogFile, world_override: Option<&Path>) -> Result<Verificati
             let robot = states.first().map_or(0, |s| s.id as usize);
             return Ok(Verification::Diverged {
                 time_s,
+                build_note: build_note.clone(),
                 robot,
                 detail: "the replay has no frame at this time".to_owned(),
             });
@@ -153,6 +176,7 @@ pub fn verify(log: &LogFile, world_override: Option<&Path>) -> Result<Verificati
             let Some(again) = replay.iter().find(|r| r.id == state.id) else {
                 return Ok(Verification::Diverged {
                     time_s,
+                    build_note: build_note.clone(),
                     robot: state.id as usize,
                     detail: "robot missing from the replay".to_owned(),
                 });
@@ -167,6 +191,7 @@ pub fn verify(log: &LogFile, world_override: Option<&Path>) -> Result<Verificati
             if !same {
                 return Ok(Verification::Diverged {
                     time_s,
+                    build_note: build_note.clone(),
                     robot: state.id as usize,
                     detail: format!(
                         "logged ({}, {}, {}) but replayed ({}, {}, {})",

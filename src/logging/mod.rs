@@ -19,5 +19,5 @@ pub use frame::{Frame, time_ns};
 pub use layout::{ArenaExtent, foxglove_layout, plotted_paths};
 pub use log_reader::{LogFile, LogOverview};
 pub use log_verifier::{Verification, verify};
-pub use run_recorder::{RunInfo, RunRecorder, run_info};
+pub use run_recorder::{RunInfo, RunRecorder, build_name, run_info};
 pub use scene_encoder::event_level;

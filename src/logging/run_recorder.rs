@@ -94,6 +94,16 @@ pub struct RunRecorder {
     steps_per_frame: u64,
 }
 
+/// Which build writes logs: `enhanced-determinism` (the same bits on every
+/// machine) or `default` (bit-identical only on the machine that ran it).
+pub fn build_name() -> &'static str {
+    if cfg!(feature = "enhanced-determinism") {
+        "enhanced-determinism"
+    } else {
+        "default"
+    }
+}
+
 /// The metadata a log opens with.
 pub fn run_info(sim: &Simulation) -> RunInfo {
     let spec = &sim.spec;
@@ -110,6 +120,7 @@ pub fn run_info(sim: &Simulation) -> RunInfo {
         spec.file.logging.rate_hz.to_string(),
     );
     metadata.insert("physics_dt_s".to_owned(), spec.dt_s().to_string());
+    metadata.insert("build".to_owned(), build_name().to_owned());
     // The run's time limit, which `--duration` may have changed from the world file's.
     metadata.insert(
         "max_time_s".to_owned(),

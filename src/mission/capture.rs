@@ -95,7 +95,7 @@ fn common_point(a: &Blocker<'_>, b: &Blocker<'_>, start_cm: Point2<f64>) -> Opti
 /// Signed angle swept, as seen from `eye`, going straight from `from` to `to`.
 fn swept_angle(eye: Point2<f64>, from: Point2<f64>, to: Point2<f64>) -> f64 {
     let (u, v) = (from - eye, to - eye);
-    (u.x * v.y - u.y * v.x).atan2(u.dot(&v))
+    crate::math::atan2(u.x * v.y - u.y * v.x, u.dot(&v))
 }
 
 /// Is the target enclosed: is there no gap, between hunters' bodies and
@@ -264,7 +264,8 @@ mod tests {
             .map(|a| {
                 let a = a.to_radians();
                 (
-                    center + nalgebra::Vector2::new(a.cos(), a.sin()) * radius,
+                    center
+                        + nalgebra::Vector2::new(crate::math::cos(a), crate::math::sin(a)) * radius,
                     5.0,
                 )
             })
@@ -417,7 +418,7 @@ mod tests {
         // the target's diameter between bodies (centres 20.2 apart), then
         // just under (19.8).
         let with_gap = |chord_cm: f64| {
-            let gap_deg = 2.0 * (chord_cm / 40.0_f64).asin().to_degrees();
+            let gap_deg = 2.0 * crate::math::asin(chord_cm / 40.0_f64).to_degrees();
             let spacing = (360.0 - gap_deg) / 6.0;
             let angles: Vec<f64> = (0..7).map(|k| f64::from(k) * spacing).collect();
             at(c, 20.0, &angles)
@@ -553,7 +554,11 @@ mod tests {
                     let a =
                         std::f64::consts::TAU * k as f64 / n as f64 + rng.random_range(-0.4..0.4);
                     let d = rng.random_range(10.5..24.0);
-                    (target + nalgebra::Vector2::new(a.cos(), a.sin()) * d, r_h)
+                    (
+                        target
+                            + nalgebra::Vector2::new(crate::math::cos(a), crate::math::sin(a)) * d,
+                        r_h,
+                    )
                 })
                 .filter(|(p, _)| map.clearance_cm(*p) >= r_h - 1.0)
                 .collect();

@@ -21,7 +21,7 @@ pub fn assign_slots(
     const KEEP_MARGIN_RAD: f64 = 0.1;
     let angle = |p: &Point2<f64>| {
         let d = p - center_cm;
-        d.y.atan2(d.x)
+        crate::math::atan2(d.y, d.x)
     };
     let slot_angles: Vec<f64> = slots_cm.iter().map(angle).collect();
     let hunter_angles: Vec<f64> = hunters.iter().map(|(_, p)| angle(p)).collect();
@@ -212,7 +212,7 @@ mod tests {
         (0..n)
             .map(|k| {
                 let a = std::f64::consts::TAU * k as f64 / n as f64;
-                Point2::new(20.0 * a.cos(), 20.0 * a.sin())
+                Point2::new(20.0 * crate::math::cos(a), 20.0 * crate::math::sin(a))
             })
             .collect()
     }
@@ -249,7 +249,7 @@ mod tests {
         let slots: Vec<Point2<f64>> = (0..5)
             .map(|k| {
                 let a = std::f64::consts::FRAC_PI_4 * k as f64;
-                Point2::new(20.0 * a.cos(), 20.0 * a.sin())
+                Point2::new(20.0 * crate::math::cos(a), 20.0 * crate::math::sin(a))
             })
             .collect();
         let hunters: Vec<(usize, Point2<f64>)> =
@@ -258,7 +258,10 @@ mod tests {
                 .map(|&(id, deg)| {
                     (
                         id,
-                        Point2::new(30.0 * deg.to_radians().cos(), 30.0 * deg.to_radians().sin()),
+                        Point2::new(
+                            30.0 * crate::math::cos(deg.to_radians()),
+                            30.0 * crate::math::sin(deg.to_radians()),
+                        ),
                     )
                 })
                 .collect();

@@ -124,7 +124,7 @@ fn place_group(
             let heading_rad = rng.random_range(-std::f64::consts::PI..std::f64::consts::PI);
             let clear_of_robots = grid.near(x, y).all(|j| {
                 let (px, py, pr) = placed[j];
-                (px - x).hypot(py - y) >= pr + radius_cm + SPAWN_CLEARANCE_CM
+                crate::math::hypot(px - x, py - y) >= pr + radius_cm + SPAWN_CLEARANCE_CM
             });
             let point = Vector::new(x as f32, y as f32);
             let clear_of_obstacles = obstacles.iter().all(|(pose, shape)| {

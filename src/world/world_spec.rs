@@ -571,7 +571,7 @@ fn is_convex(points: &[[f64; 2]]) -> bool {
         let [bx, by] = points[(i + 1) % n];
         let [cx, cy] = points[(i + 2) % n];
         let (u, v) = ((bx - ax, by - ay), (cx - bx, cy - by));
-        turning += (u.0 * v.1 - u.1 * v.0).atan2(u.0 * v.0 + u.1 * v.1);
+        turning += crate::math::atan2(u.0 * v.1 - u.1 * v.0, u.0 * v.0 + u.1 * v.1);
     }
     convex_turns(points) && (turning.abs() - std::f64::consts::TAU).abs() < 1e-6
 }

@@ -95,7 +95,9 @@ impl<F: Formation> Hunter<F> {
         let positions: Vec<Point2<f64>> = state
             .table
             .iter()
-            .map(|(a, _)| center + Vector2::new(a.cos(), a.sin()) * state.radius_cm)
+            .map(|(a, _)| {
+                center + Vector2::new(crate::math::cos(*a), crate::math::sin(*a)) * state.radius_cm
+            })
             .collect();
         let holders: Vec<Option<usize>> = state.table.iter().map(|e| e.1).collect();
         let assigned = holders.iter().position(|h| *h == Some(me));
@@ -109,7 +111,7 @@ impl<F: Formation> Hunter<F> {
         // holds would make the two cross on the ring: keep the leader's
         // (order-preserving) assignment instead.
         let offset = position - center;
-        let theta = offset.y.atan2(offset.x);
+        let theta = crate::math::atan2(offset.y, offset.x);
         let to_choice = wrap_angle(state.table[choice].0 - theta);
         let crosses = state.table.iter().any(|(angle, holder)| {
             let ahead = wrap_angle(angle - theta);

@@ -49,7 +49,7 @@ impl<F: Formation> Hunter<F> {
                     })
                     .map(|h| {
                         let d = h.position_cm - center;
-                        d.y.atan2(d.x)
+                        crate::math::atan2(d.y, d.x)
                     })
                     .unwrap_or(slot_angle);
                 (theta_next, preset)
@@ -73,7 +73,7 @@ impl<F: Formation> Hunter<F> {
                 // robot along it and the push pins it by friction: turn on
                 // the spot until the heading leaves the wall.
                 let heading = observation.pose_in_world.heading_rad;
-                let ahead = Vector2::new(heading.cos(), heading.sin());
+                let ahead = Vector2::new(crate::math::cos(heading), crate::math::sin(heading));
                 facing_wall = distance < map.robot_radius_cm + 1.0 && ahead.dot(&normal) < -0.05;
             }
         }
@@ -96,7 +96,7 @@ impl<F: Formation> Hunter<F> {
         map: &MapKnowledge,
     ) -> f64 {
         let offset = observation.position_cm() - center;
-        let theta = offset.y.atan2(offset.x);
+        let theta = crate::math::atan2(offset.y, offset.x);
         let to_slot = wrap_angle(slot_angle_rad - theta);
         let body_cm = 2.0 * map.robot_radius_cm;
         // Angle one body width subtends on the circle.
@@ -116,7 +116,7 @@ impl<F: Formation> Hunter<F> {
             let relative = other.position_cm - center;
             let distance = relative.norm();
             let in_the_way = distance > radius_cm - body_cm && distance < radius_cm + body_cm + 1.0;
-            let ahead = wrap_angle(relative.y.atan2(relative.x) - theta);
+            let ahead = wrap_angle(crate::math::atan2(relative.y, relative.x) - theta);
             in_the_way && ahead * to_slot > 0.0 && ahead.abs() < to_slot.abs() + body_rad
         });
         if blocked { lane } else { radius_cm }
@@ -184,7 +184,11 @@ impl<F: Formation> Hunter<F> {
                         };
                         estimate + away * 2.0 * radius
                     },
-                    |(angle, _)| center + Vector2::new(angle.cos(), angle.sin()) * radius,
+                    |(angle, _)| {
+                        center
+                            + Vector2::new(crate::math::cos(angle), crate::math::sin(angle))
+                                * radius
+                    },
                 );
                 let aim = if target_approaches(position, estimate, track.velocity_cm_s) {
                     interception_point(position, max_speed, estimate, track.velocity_cm_s)

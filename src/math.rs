@@ -1,0 +1,63 @@
+//! Elementary functions for the simulation: the standard library's by default, the `libm` crate's (the same bits on every machine) with the `enhanced-determinism` feature.
+//!
+//! `f64::sin` and friends call the platform's C library, which may pick a
+//! different implementation per CPU (with or without FMA); rapier and parry
+//! switch to `libm` under their own `enhanced-determinism`, and so does
+//! corral here.
+
+macro_rules! unary {
+    ($($name:ident),*) => {$(
+        #[inline]
+        pub fn $name(x: f64) -> f64 {
+            #[cfg(feature = "enhanced-determinism")]
+            {
+                libm::$name(x)
+            }
+            #[cfg(not(feature = "enhanced-determinism"))]
+            {
+                x.$name()
+            }
+        }
+    )*};
+}
+
+unary!(sin, cos, asin, exp);
+
+/// The angle of (x, y), as `y.atan2(x)`.
+#[inline]
+pub fn atan2(y: f64, x: f64) -> f64 {
+    #[cfg(feature = "enhanced-determinism")]
+    {
+        libm::atan2(y, x)
+    }
+    #[cfg(not(feature = "enhanced-determinism"))]
+    {
+        y.atan2(x)
+    }
+}
+
+/// sqrt(x² + y²), as `x.hypot(y)`.
+#[inline]
+pub fn hypot(x: f64, y: f64) -> f64 {
+    #[cfg(feature = "enhanced-determinism")]
+    {
+        libm::hypot(x, y)
+    }
+    #[cfg(not(feature = "enhanced-determinism"))]
+    {
+        x.hypot(y)
+    }
+}
+
+/// sin and cos of `x` in single precision (the physics' own precision).
+#[inline]
+pub fn sin_cos_f32(x: f32) -> (f32, f32) {
+    #[cfg(feature = "enhanced-determinism")]
+    {
+        (libm::sinf(x), libm::cosf(x))
+    }
+    #[cfg(not(feature = "enhanced-determinism"))]
+    {
+        x.sin_cos()
+    }
+}
