@@ -450,6 +450,10 @@ struct RunArgs {
     /// real time x --speed (the log file is still written unless --no-log).
     #[arg(long)]
     live: bool,
+    /// Check invariants after every step (robots inside the arena, overlaps,
+    /// wheel speeds, energy, finite state); stop at the first violation, report it, exit 1.
+    #[arg(long)]
+    check_invariants: bool,
     /// Port of the live server (with --live; 0 picks a free one).
     #[arg(long, default_value_t = 8765, requires = "live")]
     port: u16,
@@ -700,8 +704,14 @@ fn run_world(args: RunArgs) -> anyhow::Result<ExitCode> {
         let _ = std::io::stdout().flush();
     }
     let pace = args.live.then(|| (Instant::now(), args.speed));
+    let mut invariants = args
+        .check_invariants
+        .then(corral::metrics::InvariantCheck::new);
     let mut failure = None;
     while simulation.steps() < end_step && !interrupted.load(Ordering::SeqCst) {
+        if invariants.as_ref().is_some_and(|c| c.violation().is_some()) {
+            break;
+        }
         if let Some((start, speed)) = pace {
             // Live: no faster than real time x --speed.
             let due = std::time::Duration::from_secs_f64(simulation.time_s() / speed);
@@ -709,9 +719,13 @@ fn run_world(args: RunArgs) -> anyhow::Result<ExitCode> {
                 std::thread::sleep(wait);
             }
         }
-        let step = match recorder.as_mut() {
-            Some(recorder) => simulation.step_with(recorder),
-            None => Ok(simulation.step()),
+        let step = match (recorder.as_mut(), invariants.as_mut()) {
+            (Some(recorder), Some(check)) => {
+                simulation.step_with(&mut corral::metrics::BothLogs(check, recorder))
+            }
+            (Some(recorder), None) => simulation.step_with(recorder),
+            (None, Some(check)) => simulation.step_with(check),
+            (None, None) => Ok(simulation.step()),
         };
         match step {
             Ok(Some(_)) => break,
@@ -759,6 +773,15 @@ fn run_world(args: RunArgs) -> anyhow::Result<ExitCode> {
         let json = serde_json::to_string_pretty(&summary).context("serialising the summary")?;
         std::fs::write(path, json + "\n")
             .with_context(|| format!("{}: cannot write summary", path.display()))?;
+    }
+    if let Some(check) = &invariants {
+        match check.violation() {
+            Some(violation) => {
+                println!("invariant violated: {violation}");
+                return Ok(ExitCode::from(1));
+            }
+            None => println!("invariants held over {} steps", check.steps_checked()),
+        }
     }
     Ok(if was_interrupted {
         ExitCode::from(130)

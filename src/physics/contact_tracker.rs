@@ -138,6 +138,25 @@ impl ContactTracker {
         self.open_records.iter().map(|(id, r)| (*id, r))
     }
 
+    /// How deep each open contact's bodies overlap now, cm (0 when they
+    /// only touch): (robot, what it touches, depth).
+    pub fn open_depths<'a>(
+        &'a self,
+        world: &'a PhysicsWorld,
+    ) -> impl Iterator<Item = (usize, ContactParty, f64)> + 'a {
+        self.open.values().filter_map(move |&(a, b, id)| {
+            let record = self.open_records.get(&id)?;
+            let pair = world.narrow_phase.contact_pair(a, b)?;
+            let deepest = pair
+                .manifolds()
+                .iter()
+                .flat_map(|m| m.points.iter())
+                .map(|p| -f64::from(p.dist))
+                .fold(0.0, f64::max);
+            Some((record.robot, record.other, deepest))
+        })
+    }
+
     /// Contacts started so far.
     pub fn count(&self) -> usize {
         self.next_id

@@ -205,11 +205,25 @@ impl DiffDrive {
                 // in one step when the robot is free; the integral part winds
                 // up on what a steady load (a push, a wall) kept it from, so a loaded wheel
                 // ends at its force limit or its setpoint whatever the step.
+                // When a wheel overshoots its setpoint in the direction the
+                // integral pushes, the load it held is gone (a wall left
+                // behind): the overshoot comes off the integral at once, as
+                // the proportional part would, and never past zero. Without
+                // this the wound-up term drove a robot leaving a wall up to
+                // a quarter above its wheel-speed limit for seconds (found
+                // by `corral run --check-invariants`).
                 let mut force = [0.0; 2];
                 for i in 0..2 {
-                    self.integral_force[i] = (self.integral_force[i]
-                        + DRIVE_INTEGRAL_GAIN_PER_S2 * 0.5 * mass * shortfall[i] * dt_s)
-                        .clamp(-max_force, max_force);
+                    let wound = self.integral_force[i];
+                    let mut integral =
+                        wound + DRIVE_INTEGRAL_GAIN_PER_S2 * 0.5 * mass * shortfall[i] * dt_s;
+                    if shortfall[i] * wound < 0.0 {
+                        integral = wound + 0.5 * mass * shortfall[i] / dt_s;
+                        if integral * wound < 0.0 {
+                            integral = 0.0;
+                        }
+                    }
+                    self.integral_force[i] = integral.clamp(-max_force, max_force);
                     force[i] =
                         (proportional[i] + self.integral_force[i]).clamp(-max_force, max_force);
                 }

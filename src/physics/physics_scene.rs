@@ -233,6 +233,14 @@ impl PhysicsScene {
         self.contacts.open_contacts()
     }
 
+    /// How deep each open contact's bodies overlap now, cm: (robot, what
+    /// it touches, depth).
+    pub fn open_depths(
+        &self,
+    ) -> impl Iterator<Item = (usize, crate::physics::ContactParty, f64)> + '_ {
+        self.contacts.open_depths(&self.world)
+    }
+
     /// Robot `index`'s contact totals so far.
     pub fn contact_totals(&self, index: usize) -> ContactTotals {
         self.contacts.totals(index)

@@ -1,0 +1,68 @@
+//! `--check-invariants` over many hunts: 200 seeded paper hunts per
+//! algorithm and 20 per algorithm on the border, corner, obstacle and
+//! two-target worlds, with no violation; and the check can fail.
+
+use std::path::Path;
+
+use corral::metrics::InvariantCheck;
+use corral::world::Algorithm;
+use corral::{Simulation, WorldSpec};
+use rayon::prelude::*;
+
+fn violations(world: &str, seeds: u64) -> Vec<String> {
+    let spec = WorldSpec::load(Path::new(world)).unwrap();
+    let runs: Vec<(Algorithm, u64)> = [Algorithm::Adaptive, Algorithm::Rigid]
+        .into_iter()
+        .flat_map(|a| (1..=seeds).map(move |s| (a, s)))
+        .collect();
+    runs.par_iter()
+        .filter_map(|&(algorithm, seed)| {
+            let mut sim = Simulation::new(&spec, Some(seed), Some(algorithm)).unwrap();
+            let mut check = InvariantCheck::new();
+            while sim.step_with(&mut check).unwrap().is_none() && check.violation().is_none() {}
+            check
+                .violation()
+                .map(|v| format!("{world} {} seed {seed}: {v}", algorithm.name()))
+        })
+        .collect()
+}
+
+#[test]
+fn invariants_hold_over_200_paper_hunts_per_algorithm() {
+    let found = violations("worlds/paper.toml", 200);
+    assert!(found.is_empty(), "{}", found.join("\n"));
+}
+
+#[test]
+fn invariants_hold_at_borders_corners_obstacles_and_two_targets() {
+    let mut found = Vec::new();
+    for world in [
+        "worlds/border.toml",
+        "worlds/corner.toml",
+        "worlds/obstacles.toml",
+        "worlds/two_targets.toml",
+    ] {
+        found.extend(violations(world, 20));
+    }
+    assert!(found.is_empty(), "{}", found.join("\n"));
+}
+
+/// A robot moved outside the arena is reported with the time, the robot,
+/// the quantity, its value and the limit.
+#[test]
+fn a_robot_outside_the_arena_is_reported() {
+    let spec = WorldSpec::load(Path::new("worlds/tiny.toml")).unwrap();
+    let mut sim = Simulation::new(&spec, Some(1), None).unwrap();
+    let mut check = InvariantCheck::new();
+    sim.step_with(&mut check).unwrap();
+    assert!(check.violation().is_none());
+    // Teleported by the test (the simulator never writes poses): 1 cm past the left wall.
+    let handle = sim.scene.robots[2].body;
+    let body = sim.scene.world.bodies.get_mut(handle).unwrap();
+    body.set_translation(rapier2d::math::Vector::new(-1.0, 75.0), true);
+    check.record_now(&sim);
+    let violation = check.violation().expect("reported").clone();
+    assert_eq!(violation.robot, 2);
+    assert!(violation.quantity.contains("arena"), "{violation}");
+    assert!(violation.value < violation.limit, "{violation}");
+}
