@@ -48,6 +48,22 @@ enum CommandLine {
         #[arg(long)]
         world: Option<PathBuf>,
     },
+    /// Compare two logs of one world frame by frame: per robot the largest
+    /// position, heading and energy difference and when, the first divergence
+    /// beyond --tolerance-cm, and whether the captures agree (exit 0 within
+    /// tolerance, 1 beyond it, 2 for bad input).
+    Diff {
+        /// The reference log.
+        a: PathBuf,
+        /// The log compared with it.
+        b: PathBuf,
+        /// Position difference allowed, cm (0: every pose bit for bit).
+        #[arg(long, default_value_t = 0.0)]
+        tolerance_cm: f64,
+        /// Write the deviation over time (one row per frame and robot) here.
+        #[arg(long)]
+        csv: Option<PathBuf>,
+    },
     /// Print a Foxglove layout for corral logs (`corral layout worlds/paper.toml > corral.json`),
     /// its 3D view fitted to the world's arena (the paper's arena without one).
     Layout {
@@ -526,6 +542,12 @@ pub fn run() -> anyhow::Result<ExitCode> {
         CommandLine::Run(args) => run_world(args),
         CommandLine::Inspect { log } => inspect(&log),
         CommandLine::Verify { log, world } => verify_log(&log, world.as_deref()),
+        CommandLine::Diff {
+            a,
+            b,
+            tolerance_cm,
+            csv,
+        } => diff_logs(&a, &b, tolerance_cm, csv.as_deref()),
         CommandLine::Compare(args) => compare(args),
         CommandLine::Sweep(args) => sweep(args),
         CommandLine::Merge {
@@ -587,6 +609,92 @@ fn inspect(path: &Path) -> anyhow::Result<ExitCode> {
         None => println!("outcome: not recorded"),
     }
     Ok(ExitCode::SUCCESS)
+}
+
+fn diff_logs(
+    a: &Path,
+    b: &Path,
+    tolerance_cm: f64,
+    csv: Option<&Path>,
+) -> anyhow::Result<ExitCode> {
+    if !(tolerance_cm.is_finite() && tolerance_cm >= 0.0) {
+        anyhow::bail!("--tolerance-cm: must be a distance of 0 cm or more, got {tolerance_cm}");
+    }
+    if let Some(out) = csv {
+        for input in [a, b] {
+            refuse_output_over_input(out, input, "--csv")?;
+        }
+    }
+    let (log_a, log_b) = (LogFile::open(a)?, LogFile::open(b)?);
+    let found = corral::logging::diff(&log_a, &log_b, tolerance_cm)?;
+    if let Some(path) = csv {
+        let mut text =
+            String::from("time_s,robot,position_diff_cm,heading_diff_rad,energy_used_diff\n");
+        for d in &found.deviations {
+            text.push_str(&format!(
+                "{},{},{},{},{}\n",
+                d.time_s, d.robot, d.position_cm, d.heading_rad, d.energy_used
+            ));
+        }
+        corral::files::write_atomically(path, text.as_bytes())
+            .with_context(|| format!("{}: cannot write the deviation CSV", path.display()))?;
+    }
+    println!(
+        "{} against {}: {} common frames, {} robots",
+        b.display(),
+        a.display(),
+        found.frames,
+        found.robots.len()
+    );
+    println!(
+        "robot  largest position difference   largest heading difference   largest energy difference"
+    );
+    for robot in &found.robots {
+        println!(
+            "{:>5}  {:>12.6} cm at {:>9.3} s   {:>10.6} rad at {:>9.3} s   {:>10.3e} at {:>9.3} s",
+            robot.robot,
+            robot.position_cm.value,
+            robot.position_cm.time_s,
+            robot.heading_rad.value,
+            robot.heading_rad.time_s,
+            robot.energy_used.value,
+            robot.energy_used.time_s
+        );
+    }
+    let what = if tolerance_cm > 0.0 {
+        format!("beyond {tolerance_cm} cm")
+    } else {
+        "bit for bit".to_owned()
+    };
+    match found.first_divergence {
+        Some((time_s, robot, cm)) => println!(
+            "first divergence ({what}): t = {time_s:.6} s, robot {robot}, {cm:.6} cm apart"
+        ),
+        None => println!("no divergence ({what})"),
+    }
+    let (a_end, b_end) = (&found.endings.a, &found.endings.b);
+    println!(
+        "endings: {} (capture {} s) and {} (capture {} s): {}",
+        a_end.0,
+        a_end.1,
+        b_end.0,
+        b_end.1,
+        if found.endings.agree() {
+            "agree"
+        } else {
+            "differ"
+        }
+    );
+    let within = found.within_tolerance();
+    println!(
+        "{}",
+        if within {
+            "within tolerance"
+        } else {
+            "beyond tolerance"
+        }
+    );
+    Ok(ExitCode::from(if within { 0 } else { 1 }))
 }
 
 fn verify_log(path: &Path, world: Option<&Path>) -> anyhow::Result<ExitCode> {

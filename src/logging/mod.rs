@@ -5,6 +5,7 @@ mod corral_messages;
 mod frame;
 mod frame_logger;
 mod layout;
+mod log_diff;
 mod log_reader;
 mod log_verifier;
 mod positioned_writer;
@@ -17,6 +18,7 @@ pub use corral_messages::{
 };
 pub use frame::{Frame, time_ns};
 pub use layout::{ArenaExtent, foxglove_layout, plotted_paths};
+pub use log_diff::{Deviation, Endings, LargestDifference, LogDiff, RobotDifference, diff};
 pub use log_reader::{LogFile, LogOverview};
 pub use log_verifier::{Verification, verify};
 pub use run_recorder::{RunInfo, RunRecorder, build_name, run_info};
