@@ -121,6 +121,11 @@ struct CompareArgs {
     /// --fault 'kind = "stop", robot = "leader", at_s = 10' (repeatable).
     #[arg(long = "fault")]
     faults: Vec<String>,
+    /// An earlier compare output: print each algorithm's change against it
+    /// (capture rate, median capture time, energy, contacts), with paired
+    /// tests on the seeds both share.
+    #[arg(long)]
+    baseline: Option<PathBuf>,
 }
 
 #[derive(Debug, clap::Args)]
@@ -220,6 +225,11 @@ fn world_name(path: &Path) -> String {
 fn compare(args: CompareArgs) -> anyhow::Result<ExitCode> {
     let (algorithms, shard, jobs) = trial_settings(&args.trials)?;
     let spec = with_faults(WorldSpec::load(&args.world)?, &args.faults)?;
+    // Read before the run: a missing or broken baseline is bad input, found at once.
+    let baseline = match &args.baseline {
+        Some(dir) => Some(read_trials(&dir.join("trials.csv"))?),
+        None => None,
+    };
     let name = world_name(&args.world);
     let plan = plan_trials(
         &algorithms,
@@ -251,6 +261,16 @@ fn compare(args: CompareArgs) -> anyhow::Result<ExitCode> {
     )
     .write(&out)?;
     print!("{}", table(&summary));
+    if let Some(baseline) = &baseline {
+        let changes = corral::experiments::compare_to_baseline(baseline, &rows);
+        if changes.is_empty() {
+            anyhow::bail!(
+                "--baseline {}: shares no algorithm with this run",
+                args.baseline.as_ref().expect("given").display()
+            );
+        }
+        print!("{}", corral::experiments::baseline_table(&changes));
+    }
     println!(
         "{} runs on {jobs} threads in {wall:.2} s; outputs in {}",
         plan.len(),

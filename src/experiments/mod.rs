@@ -1,5 +1,6 @@
 //! Experiments: paired comparisons across seeds, sweeps, shards and the paper's figures.
 
+mod baseline;
 mod comparison;
 mod plots;
 mod shard;
@@ -8,6 +9,9 @@ mod statistics;
 mod sweep;
 mod trial_result;
 
+pub use baseline::{
+    BaselineChange, Change, SIGNIFICANCE, baseline_table, compare_to_baseline, mcnemar_exact_p,
+};
 pub use comparison::{
     AlgorithmSummary, ComparisonSummary, PairedSummary, TrialSpec, canonical, plan_trials,
     read_trials, run_trial, run_trials, summarize, table, write_outputs,

@@ -1,0 +1,223 @@
+//! A compare run against an earlier one (`compare --baseline DIR`): per algorithm the change in capture rate, median capture time, energy and contacts, each with a paired test on the seeds both runs share.
+
+use std::collections::BTreeMap;
+
+use crate::experiments::statistics::{PairedDifference, describe, paired_difference};
+use crate::experiments::trial_result::TrialResult;
+use crate::metrics::Outcome;
+
+/// Below this p-value a change is marked as beyond noise.
+pub const SIGNIFICANCE: f64 = 0.05;
+
+/// One quantity before and after: medians (or the rate) and the paired test.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Change {
+    pub before: Option<f64>,
+    pub after: Option<f64>,
+    /// Mean of the paired differences (after - before) over the seeds both
+    /// runs share, with its test; for the capture rate, the change in rate
+    /// with McNemar's exact test on the seeds that changed.
+    pub paired: PairedDifference,
+}
+
+impl Change {
+    pub fn significant(&self) -> bool {
+        self.paired.wilcoxon_p.is_some_and(|p| p < SIGNIFICANCE)
+    }
+}
+
+/// One algorithm's changes against the baseline.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BaselineChange {
+    pub algorithm: String,
+    /// Seeds present in both runs.
+    pub matched_seeds: usize,
+    pub capture_rate: Change,
+    pub capture_time_s: Change,
+    pub energy_used: Change,
+    pub contacts: Change,
+}
+
+/// McNemar's exact test: of the `discordant` seeds whose outcome changed,
+/// `gained` were captured only now. Two-sided binomial p at 1/2.
+pub fn mcnemar_exact_p(gained: usize, discordant: usize) -> Option<f64> {
+    if discordant == 0 {
+        return None;
+    }
+    let low = gained.min(discordant - gained);
+    // P(X <= low) for X ~ Binomial(discordant, 1/2), in log space.
+    let ln_choose =
+        |n: usize, k: usize| statrs::function::factorial::ln_binomial(n as u64, k as u64);
+    let ln_half_n = discordant as f64 * 0.5_f64.ln();
+    let tail: f64 = (0..=low)
+        .map(|k| (ln_choose(discordant, k) + ln_half_n).exp())
+        .sum();
+    Some((2.0 * tail).min(1.0))
+}
+
+fn captured(row: &TrialResult) -> bool {
+    row.outcome == Outcome::Captured
+}
+
+fn contacts(row: &TrialResult) -> f64 {
+    (row.collisions_robot_robot + row.collisions_robot_wall) as f64
+}
+
+fn medians(
+    before: &[&TrialResult],
+    after: &[&TrialResult],
+    value: impl Fn(&TrialResult) -> Option<f64>,
+) -> (Option<f64>, Option<f64>) {
+    let of = |rows: &[&TrialResult]| {
+        let values: Vec<f64> = rows.iter().filter_map(|r| value(r)).collect();
+        describe(&values).median
+    };
+    (of(before), of(after))
+}
+
+/// Compare `current` with `baseline`, algorithm by algorithm (those in both).
+pub fn compare_to_baseline(
+    baseline: &[TrialResult],
+    current: &[TrialResult],
+) -> Vec<BaselineChange> {
+    let group = |rows: &[TrialResult]| {
+        let mut by: BTreeMap<String, BTreeMap<u64, TrialResult>> = BTreeMap::new();
+        for row in rows {
+            by.entry(row.algorithm.clone())
+                .or_default()
+                .insert(row.seed, row.clone());
+        }
+        by
+    };
+    let (old, new) = (group(baseline), group(current));
+    let mut changes = Vec::new();
+    for (algorithm, after) in &new {
+        let Some(before) = old.get(algorithm) else {
+            continue;
+        };
+        let pairs: Vec<(&TrialResult, &TrialResult)> = after
+            .iter()
+            .filter_map(|(seed, a)| before.get(seed).map(|b| (b, a)))
+            .collect();
+        let before_rows: Vec<&TrialResult> = before.values().collect();
+        let after_rows: Vec<&TrialResult> = after.values().collect();
+        let rate = |rows: &[&TrialResult]| {
+            (!rows.is_empty())
+                .then(|| rows.iter().filter(|r| captured(r)).count() as f64 / rows.len() as f64)
+        };
+        let gained = pairs
+            .iter()
+            .filter(|(b, a)| !captured(b) && captured(a))
+            .count();
+        let lost = pairs
+            .iter()
+            .filter(|(b, a)| captured(b) && !captured(a))
+            .count();
+        let rate_change = PairedDifference {
+            pairs: pairs.len(),
+            mean_difference: (!pairs.is_empty())
+                .then(|| (gained as f64 - lost as f64) / pairs.len() as f64),
+            ci95_low: None,
+            ci95_high: None,
+            wilcoxon_p: mcnemar_exact_p(gained, gained + lost),
+        };
+        let paired = |value: &dyn Fn(&TrialResult) -> Option<f64>| {
+            let differences: Vec<f64> = pairs
+                .iter()
+                .filter_map(|(b, a)| Some(value(a)? - value(b)?))
+                .collect();
+            paired_difference(&differences)
+        };
+        let time = |r: &TrialResult| r.capture_time_s;
+        let energy = |r: &TrialResult| Some(r.energy_used);
+        let touches = |r: &TrialResult| Some(contacts(r));
+        let change = |value: &dyn Fn(&TrialResult) -> Option<f64>| {
+            let (b, a) = medians(&before_rows, &after_rows, value);
+            Change {
+                before: b,
+                after: a,
+                paired: paired(value),
+            }
+        };
+        changes.push(BaselineChange {
+            algorithm: algorithm.clone(),
+            matched_seeds: pairs.len(),
+            capture_rate: Change {
+                before: rate(&before_rows),
+                after: rate(&after_rows),
+                paired: rate_change,
+            },
+            capture_time_s: change(&time),
+            energy_used: change(&energy),
+            contacts: change(&touches),
+        });
+    }
+    changes
+}
+
+fn number(value: Option<f64>, scale: f64, decimals: usize) -> String {
+    value.map_or_else(|| "-".to_owned(), |v| format!("{:.*}", decimals, v * scale))
+}
+
+fn cell(change: &Change, scale: f64, decimals: usize, unit: &str, test: &str) -> String {
+    let p = change
+        .paired
+        .wilcoxon_p
+        .map_or_else(|| "-".to_owned(), |p| format!("{p:.2e}"));
+    format!(
+        "{} -> {}{unit} (paired {}{unit} over {}, {test} p = {p}){}",
+        number(change.before, scale, decimals),
+        number(change.after, scale, decimals),
+        change.paired.mean_difference.map_or_else(
+            || "-".to_owned(),
+            |d| format!("{:+.*}", decimals, d * scale)
+        ),
+        change.paired.pairs,
+        if change.significant() { " *" } else { "" }
+    )
+}
+
+/// The change table `compare --baseline` prints; `*` marks p < 0.05.
+pub fn baseline_table(changes: &[BaselineChange]) -> String {
+    let mut out = String::new();
+    for change in changes {
+        out.push_str(&format!(
+            "{} against the baseline ({} seeds in both):\n",
+            change.algorithm, change.matched_seeds
+        ));
+        out.push_str(&format!(
+            "  capture rate        {}\n",
+            cell(&change.capture_rate, 100.0, 1, "%", "McNemar")
+        ));
+        out.push_str(&format!(
+            "  median capture time {}\n",
+            cell(&change.capture_time_s, 1.0, 2, " s", "Wilcoxon")
+        ));
+        out.push_str(&format!(
+            "  median energy used  {}\n",
+            cell(&change.energy_used, 100.0, 2, "%", "Wilcoxon")
+        ));
+        out.push_str(&format!(
+            "  median contacts     {}\n",
+            cell(&change.contacts, 1.0, 1, "", "Wilcoxon")
+        ));
+    }
+    out.push_str(&format!("* a change beyond noise (p < {SIGNIFICANCE})\n"));
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn mcnemar_matches_the_binomial_by_hand() {
+        // 1 of 6 discordant seeds gained: 2 * (1 + 6) / 64.
+        let p = mcnemar_exact_p(1, 6).unwrap();
+        assert!((p - 14.0 / 64.0).abs() < 1e-12, "{p}");
+        assert_eq!(mcnemar_exact_p(3, 6), Some(1.0));
+        assert_eq!(mcnemar_exact_p(0, 0), None);
+        // 0 of 10: 2 / 1024.
+        assert!((mcnemar_exact_p(0, 10).unwrap() - 2.0 / 1024.0).abs() < 1e-12);
+    }
+}
