@@ -17,8 +17,10 @@ pub mod mission;
 pub mod physics;
 pub mod sensing;
 pub mod simulation;
+pub mod simulation_builder;
 pub mod world;
 
 pub use error::{CorralError, Result};
 pub use simulation::Simulation;
+pub use simulation_builder::{ControllerFactory, ControllerSetup, NamedFactory, SimulationBuilder};
 pub use world::WorldSpec;

@@ -49,7 +49,11 @@ impl RunLog for NoLog {
 pub struct Simulation {
     pub spec: WorldSpec,
     pub seed: u64,
+    /// The built-in algorithm, or the world's own when a custom controller
+    /// drives the hunters (see [`SimulationBuilder`](crate::SimulationBuilder)).
     pub algorithm: Algorithm,
+    /// What drives the hunters, as summaries and logs name it.
+    pub algorithm_name: String,
     pub scene: PhysicsScene,
     controllers: Vec<Box<dyn Controller>>,
     commands: Vec<Command>,
@@ -98,6 +102,18 @@ impl Simulation {
     /// Build a run of `spec` with `seed` (the world's own seed when `None`)
     /// and `algorithm` (the world's own when `None`).
     pub fn new(spec: &WorldSpec, seed: Option<u64>, algorithm: Option<Algorithm>) -> Result<Self> {
+        Self::build(spec, seed, algorithm, None, None)
+    }
+
+    /// [`Simulation::new`], with hunters and targets built by the given
+    /// factories where given ([`SimulationBuilder`](crate::SimulationBuilder)).
+    pub(crate) fn build(
+        spec: &WorldSpec,
+        seed: Option<u64>,
+        algorithm: Option<Algorithm>,
+        hunters: Option<&crate::simulation_builder::NamedFactory>,
+        targets: Option<&crate::simulation_builder::ControllerFactory>,
+    ) -> Result<Self> {
         let file = &spec.file;
         let seed = seed.unwrap_or(file.seed);
         let algorithm = algorithm.unwrap_or(file.algorithm);
@@ -117,12 +133,22 @@ impl Simulation {
         );
 
         let mut controllers: Vec<Box<dyn Controller>> = Vec::with_capacity(scene.robots.len());
-        for robot in &scene.robots {
-            controllers.push(match robot.kind {
-                RobotKind::Hunter => hunter_controller(spec, algorithm, &hunter_map),
-                RobotKind::Target => target_controller(spec, &target_map),
+        for (index, robot) in scene.robots.iter().enumerate() {
+            let setup = |map| crate::simulation_builder::ControllerSetup {
+                index,
+                kind: robot.kind,
+                spec,
+                map,
+            };
+            controllers.push(match (robot.kind, hunters, targets) {
+                (RobotKind::Hunter, Some(custom), _) => (custom.factory)(&setup(&hunter_map)),
+                (RobotKind::Hunter, None, _) => hunter_controller(spec, algorithm, &hunter_map),
+                (RobotKind::Target, _, Some(factory)) => factory(&setup(&target_map)),
+                (RobotKind::Target, _, None) => target_controller(spec, &target_map),
             });
         }
+        let algorithm_name =
+            hunters.map_or_else(|| algorithm.name().to_owned(), |h| h.name.clone());
         let stats = (0..scene.robots.len())
             .map(|i| {
                 let p = scene.body(i).translation();
@@ -147,6 +173,7 @@ impl Simulation {
             spec: spec.clone(),
             seed,
             algorithm,
+            algorithm_name,
             controllers,
             commands: vec![Command::STOP; count],
             mailboxes: vec![Mailbox::default(); count],
@@ -561,7 +588,7 @@ impl Simulation {
         RunSummary {
             world: self.spec.path.display().to_string(),
             seed: self.seed,
-            algorithm: self.algorithm.name().to_owned(),
+            algorithm: self.algorithm_name.clone(),
             outcome,
             capture_time_s,
             sim_time_s: self.time_s(),

@@ -209,14 +209,21 @@ fn opt(value: Option<f64>, scale: f64, digits: usize) -> String {
 /// The table `corral compare` prints.
 pub fn table(summary: &ComparisonSummary) -> String {
     let mut text = format!("{} over {} seeds\n", summary.world, summary.seeds);
-    text.push_str(
-        "algorithm  trials  captured  rate   time median  mean    std     min     max   | energy median  mean    std | contacts/run  fastest impact\n",
-    );
+    // Wide enough for the longest name (your own controller's, say).
+    let width = summary
+        .algorithms
+        .iter()
+        .map(|a| a.algorithm.len())
+        .fold(10, usize::max);
+    text.push_str(&format!(
+        "{:<width$} trials  captured  rate   time median  mean    std     min     max   | energy median  mean    std | contacts/run  fastest impact\n",
+        "algorithm"
+    ));
     for a in &summary.algorithms {
         let t = &a.capture_time_s;
         let e = &a.energy_used;
         text.push_str(&format!(
-            "{:<10} {:>6}  {:>8}  {:>4.0}%  {:>9} s {:>7} {:>7} {:>7} {:>7} | {:>11}% {:>6}% {:>6}% | {:>12.1} {:>9.1} cm/s\n",
+            "{:<width$} {:>6}  {:>8}  {:>4.0}%  {:>9} s {:>7} {:>7} {:>7} {:>7} | {:>11}% {:>6}% {:>6}% | {:>12.1} {:>9.1} cm/s\n",
             a.algorithm,
             a.trials,
             a.captured,

@@ -2,6 +2,7 @@
 
 mod baseline;
 mod comparison;
+mod contender;
 mod plots;
 mod shard;
 mod shard_manifest;
@@ -16,6 +17,7 @@ pub use comparison::{
     AlgorithmSummary, ComparisonSummary, PairedSummary, TrialSpec, canonical, plan_trials,
     read_trials, run_trial, run_trials, summarize, table, write_outputs,
 };
+pub use contender::{Contender, run_contenders};
 pub use shard::Shard;
 pub use shard_manifest::{MANIFEST_FILE, ShardManifest, world_hash};
 pub use statistics::{Describe, PairedDifference, describe, paired_difference};

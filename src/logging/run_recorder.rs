@@ -109,7 +109,7 @@ pub fn run_info(sim: &Simulation) -> RunInfo {
     let spec = &sim.spec;
     let mut metadata = BTreeMap::new();
     metadata.insert("seed".to_owned(), sim.seed.to_string());
-    metadata.insert("algorithm".to_owned(), sim.algorithm.name().to_owned());
+    metadata.insert("algorithm".to_owned(), sim.algorithm_name.clone());
     metadata.insert("world".to_owned(), spec.path.display().to_string());
     metadata.insert(
         "corral_version".to_owned(),

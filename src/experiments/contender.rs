@@ -1,0 +1,69 @@
+//! Comparisons from Rust with your own hunter controller next to the built-in algorithms: the same seeds, the same physics, the same table.
+
+use rayon::prelude::*;
+
+use crate::error::{CorralError, Result};
+use crate::experiments::trial_result::TrialResult;
+use crate::simulation::Simulation;
+use crate::simulation_builder::NamedFactory;
+use crate::world::{Algorithm, WorldSpec};
+
+/// What drives the hunters in one arm of a comparison.
+#[derive(Clone)]
+pub enum Contender {
+    BuiltIn(Algorithm),
+    /// Your own controller (see [`SimulationBuilder`](crate::SimulationBuilder)).
+    Custom(NamedFactory),
+}
+
+impl Contender {
+    /// The name rows and tables give it.
+    pub fn name(&self) -> String {
+        match self {
+            Self::BuiltIn(algorithm) => algorithm.name().to_owned(),
+            Self::Custom(custom) => custom.name.clone(),
+        }
+    }
+
+    fn simulation(&self, spec: &WorldSpec, seed: u64) -> Result<Simulation> {
+        let builder = Simulation::builder(spec).seed(seed);
+        match self {
+            Self::BuiltIn(algorithm) => builder.algorithm(*algorithm).build(),
+            Self::Custom(custom) => builder.hunter_factory(custom.clone()).build(),
+        }
+    }
+}
+
+/// Run every contender on seeds `seed_base .. seed_base + trials` (the same
+/// spawn for all in a trial) on `jobs` threads, one run per thread at a
+/// time. Rows come seed-major, contenders in the order given, whatever
+/// `jobs` is; pass them to [`summarize`](super::summarize) and
+/// [`table`](super::table) for the comparison `corral compare` prints.
+pub fn run_contenders(
+    spec: &WorldSpec,
+    world_name: &str,
+    contenders: &[Contender],
+    seed_base: u64,
+    trials: usize,
+    jobs: usize,
+) -> Result<Vec<TrialResult>> {
+    let plan: Vec<(&Contender, u64)> = (0..trials as u64)
+        .flat_map(|k| contenders.iter().map(move |c| (c, seed_base + k)))
+        .collect();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs.max(1))
+        .build()
+        .map_err(|e| CorralError::Argument {
+            what: "jobs".to_owned(),
+            problem: e.to_string(),
+        })?;
+    pool.install(|| {
+        plan.par_iter()
+            .map(|(contender, seed)| {
+                let mut sim = contender.simulation(spec, *seed)?;
+                let summary = sim.run_to_end(None);
+                Ok(TrialResult::from_summary(world_name, &summary))
+            })
+            .collect()
+    })
+}
