@@ -115,6 +115,56 @@ fn verify_fails_when_the_attached_world_was_edited() {
     );
 }
 
+/// A divergence says which build wrote the log: another build, or one
+/// without enhanced determinism, explains bits that differ.
+#[test]
+fn verify_names_the_build_that_wrote_a_diverging_log() {
+    let dir = temp_dir();
+    let log = dir.join("tiny-build.mcap");
+    assert!(
+        corral()
+            .args(["run", "worlds/tiny.toml", "--duration", "5", "--out"])
+            .arg(&log)
+            .status()
+            .unwrap()
+            .success()
+    );
+    let inspect = corral().arg("inspect").arg(&log).output().unwrap();
+    let this_build = corral::logging::build_name();
+    assert!(
+        String::from_utf8_lossy(&inspect.stdout).contains(&format!("build = {this_build}")),
+        "the log records its build"
+    );
+    let other = if this_build == "default" {
+        "enhanced-determinism"
+    } else {
+        "default"
+    };
+    let foreign = dir.join("tiny-foreign.mcap");
+    copy_log(
+        &log,
+        &foreign,
+        LogEdit {
+            metadata: &|name, entries| {
+                if name == "corral" {
+                    entries.insert("build".to_owned(), other.to_owned());
+                }
+            },
+            world: &|text| text.replace("max_speed_cm_s = 15.0", "max_speed_cm_s = 14.0"),
+            ..LogEdit::NONE
+        },
+    );
+    let verify = corral().arg("verify").arg(&foreign).output().unwrap();
+    let text = String::from_utf8_lossy(&verify.stdout);
+    assert_eq!(verify.status.code(), Some(1), "{text}");
+    assert!(
+        text.contains(&format!(
+            "written by a {other} build and this is a {this_build} build"
+        )),
+        "{text}"
+    );
+}
+
 #[test]
 fn verify_replays_under_the_runs_own_time_limit() {
     // --duration 200 outlasts tiny.toml's 60 s limit; verify must replay all 200 s.

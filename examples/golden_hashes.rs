@@ -1,0 +1,45 @@
+//! The golden scenarios' trajectory hashes, run on N threads at once (as
+//! `compare --jobs N` runs runs): `cargo run --release --example golden_hashes -- 2`
+//! (add `--features enhanced-determinism` for that build's hashes).
+use std::path::Path;
+
+use corral::metrics::TrajectoryHash;
+use corral::{Simulation, WorldSpec};
+use rayon::prelude::*;
+
+fn main() {
+    let jobs: usize = std::env::args()
+        .nth(1)
+        .and_then(|a| a.parse().ok())
+        .unwrap_or(1);
+    let mut worlds: Vec<_> = std::fs::read_dir("worlds/golden")
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    worlds.sort();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs)
+        .build()
+        .unwrap();
+    let hashes: Vec<String> = pool.install(|| {
+        worlds
+            .par_iter()
+            .map(|world| {
+                let spec = WorldSpec::load(Path::new(world)).unwrap();
+                let mut sim = Simulation::new(&spec, None, None).unwrap();
+                let mut hash = TrajectoryHash::new(60);
+                let end = (spec.file.timing.max_time_s / spec.dt_s()).round() as u64;
+                while sim.steps() < end && sim.step_with(&mut hash).unwrap().is_none() {}
+                hash.hex()
+            })
+            .collect()
+    });
+    println!("build {} on {jobs} threads", corral::logging::build_name());
+    for (world, hash) in worlds.iter().zip(hashes) {
+        println!(
+            "{:<18} {hash}",
+            world.file_stem().unwrap().to_string_lossy()
+        );
+    }
+}
