@@ -16,7 +16,7 @@ use crate::metrics::{
     CollisionSummary, Outcome, RobotStats, RobotSummary, RunSummary, TargetSummary,
 };
 use crate::mission::{
-    CaptureReferee, EventKind, FaultSchedule, Mailbox, MissionEvent, Radio, StaticMap,
+    CaptureReferee, EventKind, FaultSchedule, Mailbox, MissionEvent, Radio, SpatialGrid, StaticMap,
     describe_fault, is_enclosed,
 };
 use crate::physics::units::JOULES_PER_INTERNAL_ENERGY;
@@ -79,6 +79,8 @@ pub struct Simulation {
     collisions: CollisionSummary,
     energy_budget: f64,
     outcome: Option<(Outcome, f64)>,
+    /// Hunters bucketed by position for the referee, rebuilt each step.
+    referee_grid: SpatialGrid,
 }
 
 fn map_for(
@@ -190,6 +192,7 @@ impl Simulation {
             target_map,
             rng,
             step_index: 0,
+            referee_grid: SpatialGrid::default(),
             steps_per_control: spec.steps_per_control(),
             collisions: CollisionSummary::default(),
             energy_budget: file.energy.budget * file.energy.unit_j / JOULES_PER_INTERNAL_ENERGY,
@@ -441,19 +444,32 @@ impl Simulation {
 
     /// The referee checks, from ground truth, whether each target is enclosed.
     fn referee_targets(&mut self, time_s: f64) {
+        if self.target_indices.is_empty() {
+            return;
+        }
         let capture = &self.spec.file.capture;
-        let hunters: Vec<(Point2<f64>, f64)> = (0..self.scene.robots.len())
-            .filter(|&i| self.scene.robots[i].kind == RobotKind::Hunter)
-            .map(|i| {
-                (
-                    self.stats[i].last_position_cm,
-                    f64::from(self.scene.robots[i].drive.limits.radius_cm),
-                )
-            })
-            .collect();
+        let robots = &self.scene.robots;
+        let positions: Vec<Point2<f64>> = self.stats.iter().map(|s| s.last_position_cm).collect();
+        let radius = |i: usize| f64::from(robots[i].drive.limits.radius_cm);
+        let widest_cm = (0..robots.len()).map(radius).fold(0.0, f64::max);
+        // Only hunters whose bodies come within the capture distance of a
+        // target's body can block it: look them up, in index order.
+        let reach_cm = capture.distance_cm + 2.0 * widest_cm;
+        self.referee_grid.rebuild(&positions, reach_cm, |i| {
+            robots[i].kind == RobotKind::Hunter
+        });
+        let mut nearby = Vec::new();
         for (k, &index) in self.target_indices.iter().enumerate() {
             let position = self.stats[index].last_position_cm;
-            let radius = f64::from(self.scene.robots[index].drive.limits.radius_cm);
+            let target_radius = radius(index);
+            self.referee_grid.near(
+                position,
+                capture.distance_cm + target_radius + widest_cm,
+                &mut nearby,
+            );
+            let hunters: Vec<(Point2<f64>, f64)> =
+                nearby.iter().map(|&i| (positions[i], radius(i))).collect();
+            let radius = target_radius;
             let enclosed = is_enclosed(
                 position,
                 radius,

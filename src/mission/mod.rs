@@ -8,6 +8,7 @@ mod message;
 mod mission_event;
 mod radio;
 mod slot_assignment;
+mod spatial_grid;
 mod static_map;
 
 pub use capture::{CaptureReferee, is_enclosed};
@@ -20,4 +21,5 @@ pub use message::{Message, MessageBody};
 pub use mission_event::{EventKind, MissionEvent};
 pub use radio::Radio;
 pub use slot_assignment::{assign_slots, choose_own_slot};
+pub use spatial_grid::SpatialGrid;
 pub use static_map::StaticMap;

@@ -7,6 +7,7 @@ use crate::mission::fault_schedule::RadioConditions;
 use crate::mission::mailbox::Mailbox;
 use crate::mission::message::Message;
 use crate::mission::mission_event::{EventKind, MissionEvent};
+use crate::mission::spatial_grid::SpatialGrid;
 
 /// Messages reach hunters within `range_cm` of the sender when sent, arrive
 /// `latency_s` later, and each copy is lost with `drop_probability`.
@@ -19,6 +20,10 @@ pub struct Radio {
     pub sent: u64,
     pub delivered: u64,
     pub dropped: u64,
+    /// Who has a radio, bucketed by position once per transmission.
+    grid: SpatialGrid,
+    /// Recipients of one broadcast (reused).
+    recipients: Vec<usize>,
 }
 
 impl Radio {
@@ -31,11 +36,16 @@ impl Radio {
             sent: 0,
             delivered: 0,
             dropped: 0,
+            grid: SpatialGrid::default(),
+            recipients: Vec::new(),
         }
     }
 
     /// Take every robot's outbox (in index order) onto the air. `hunters[i]`
     /// tells who has a radio; `positions_cm[i]` is where each robot is now.
+    /// A broadcast reaches, in index order, every other hunter within range
+    /// (found through a grid of cells the size of the range, not by asking
+    /// everyone); each copy then draws its loss from `rng` in that order.
     pub fn transmit(
         &mut self,
         mailboxes: &mut [Mailbox],
@@ -49,17 +59,27 @@ impl Radio {
             .drop_probability
             .map_or(self.drop_probability, |p| p.max(self.drop_probability));
         let latency_s = self.latency_s + conditions.extra_latency_s;
+        if mailboxes.iter().any(|m| !m.outbox.is_empty()) {
+            self.grid
+                .rebuild(positions_cm, self.range_cm, |j| hunters[j]);
+        }
+        let mut recipients = std::mem::take(&mut self.recipients);
         for sender in 0..mailboxes.len() {
             let outgoing = std::mem::take(&mut mailboxes[sender].outbox);
             for mut message in outgoing {
                 message.sender_position_cm = positions_cm[sender];
-                let recipients: Vec<usize> = match message.to {
-                    Some(to) => vec![to],
-                    None => (0..positions_cm.len())
-                        .filter(|&j| j != sender && hunters[j])
-                        .collect(),
-                };
-                for to in recipients {
+                match message.to {
+                    Some(to) => {
+                        recipients.clear();
+                        recipients.push(to);
+                    }
+                    None => {
+                        self.grid
+                            .near(positions_cm[sender], self.range_cm, &mut recipients);
+                        recipients.retain(|&j| j != sender);
+                    }
+                }
+                for &to in &recipients {
                     if (positions_cm[to] - positions_cm[sender]).norm() > self.range_cm {
                         continue;
                     }
@@ -86,6 +106,7 @@ impl Radio {
                 }
             }
         }
+        self.recipients = recipients;
     }
 
     /// Put every message due by `now_s` into its recipient's inbox, in send order.
