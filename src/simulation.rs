@@ -262,21 +262,34 @@ impl Simulation {
                 mailbox.inbox.clear();
             }
             // Sense: every robot observes the same, read-only physics state.
+            // The geometry first (on several threads with feature
+            // `parallel`), then noise and misses drawn robot by robot in
+            // index order, so the RNG stream is the same either way.
             let miss = self.faults.sensor_miss(time_s);
-            let observations: Vec<Observation> = (0..self.scene.robots.len())
-                .map(|i| {
-                    let sensor = match self.scene.robots[i].kind {
-                        RobotKind::Hunter => &self.hunter_sensor,
-                        RobotKind::Target => &self.target_sensor,
-                    };
-                    let mut observation = sensor.observe(&self.scene, i, time_s, &mut self.rng);
-                    if miss > 0.0 && observation.kind == RobotKind::Hunter {
-                        let rng = &mut self.rng;
-                        observation.targets.retain(|_| !rng.random_bool(miss));
-                    }
-                    observation
-                })
-                .collect();
+            let sensor_of = |kind: RobotKind| match kind {
+                RobotKind::Hunter => &self.hunter_sensor,
+                RobotKind::Target => &self.target_sensor,
+            };
+            let scene = &self.scene;
+            let perceive = |i: usize| sensor_of(scene.robots[i].kind).perceive(scene, i, time_s);
+            #[cfg(feature = "parallel")]
+            let mut observations: Vec<Observation> = {
+                use rayon::prelude::*;
+                (0..scene.robots.len())
+                    .into_par_iter()
+                    .map(perceive)
+                    .collect()
+            };
+            #[cfg(not(feature = "parallel"))]
+            let mut observations: Vec<Observation> =
+                (0..scene.robots.len()).map(perceive).collect();
+            for observation in &mut observations {
+                sensor_of(observation.kind).add_noise(observation, &mut self.rng);
+                if miss > 0.0 && observation.kind == RobotKind::Hunter {
+                    let rng = &mut self.rng;
+                    observation.targets.retain(|_| !rng.random_bool(miss));
+                }
+            }
             // Decide: controllers map observations to commands, in index order.
             for (i, observation) in observations.iter().enumerate() {
                 self.commands[i] = if self.stats[i].exhausted_at_s.is_some() {

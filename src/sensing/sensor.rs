@@ -26,7 +26,8 @@ fn to_vector(v: Vector) -> Vector2<f64> {
 }
 
 impl Sensor {
-    /// Observe the world around robot `index`. Borrows the physics read-only;
+    /// Observe the world around robot `index`: [`perceive`](Self::perceive),
+    /// then [`add_noise`](Self::add_noise). Borrows the physics read-only;
     /// the RNG is only drawn from when noise is on.
     pub fn observe(
         &self,
@@ -35,6 +36,15 @@ impl Sensor {
         time_s: f64,
         rng: &mut impl Rng,
     ) -> Observation {
+        let mut observation = self.perceive(scene, index, time_s);
+        self.add_noise(&mut observation, rng);
+        observation
+    }
+
+    /// What robot `index` senses, exactly: the geometric queries, which
+    /// read the physics only and draw nothing, so robots may perceive on
+    /// several threads at once (feature `parallel`).
+    pub fn perceive(&self, scene: &PhysicsScene, index: usize, time_s: f64) -> Observation {
         let me = &scene.robots[index];
         let body = &scene.world.bodies[me.body];
         let position = body.translation();
@@ -106,6 +116,12 @@ impl Sensor {
             let db = (b.closest_point_cm - observation.pose_in_world.position_cm).norm_squared();
             da.total_cmp(&db)
         });
+        observation
+    }
+
+    /// Gaussian noise on the sensed positions, drawn from `rng` robot by
+    /// robot in the observation's order (nothing is drawn without noise).
+    pub fn add_noise(&self, observation: &mut Observation, rng: &mut impl Rng) {
         if self.position_noise_cm > 0.0 {
             let normal = Normal::new(0.0, self.position_noise_cm).expect("validated noise");
             for robot in observation
@@ -117,6 +133,5 @@ impl Sensor {
                 robot.position_cm.y += normal.sample(rng);
             }
         }
-        observation
     }
 }
