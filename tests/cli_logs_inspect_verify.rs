@@ -81,14 +81,7 @@ fn inspect_and_verify_a_fresh_log_then_fail_on_an_edited_world() {
 fn verify_fails_when_the_attached_world_was_edited() {
     let dir = temp_dir();
     let log = dir.join("tiny.mcap");
-    assert!(
-        corral()
-            .args(["run", "worlds/tiny.toml", "--duration", "5", "--out"])
-            .arg(&log)
-            .status()
-            .unwrap()
-            .success()
-    );
+    run_tiny(&log, "5");
     // Rewrite the log with an edited world attachment (everything else copied).
     let tampered = dir.join("tiny-tampered.mcap");
     copy_log(
@@ -115,20 +108,23 @@ fn verify_fails_when_the_attached_world_was_edited() {
     );
 }
 
+/// `corral run worlds/tiny.toml --duration SECONDS --out LOG`, which must succeed.
+fn run_tiny(log: &std::path::Path, seconds: &str) {
+    let status = corral()
+        .args(["run", "worlds/tiny.toml", "--duration", seconds, "--out"])
+        .arg(log)
+        .status()
+        .unwrap();
+    assert!(status.success());
+}
+
 /// A divergence says which build wrote the log: another build, or one
 /// without enhanced determinism, explains bits that differ.
 #[test]
 fn verify_names_the_build_that_wrote_a_diverging_log() {
     let dir = temp_dir();
     let log = dir.join("tiny-build.mcap");
-    assert!(
-        corral()
-            .args(["run", "worlds/tiny.toml", "--duration", "5", "--out"])
-            .arg(&log)
-            .status()
-            .unwrap()
-            .success()
-    );
+    run_tiny(&log, "5");
     let inspect = corral().arg("inspect").arg(&log).output().unwrap();
     let this_build = corral::logging::build_name();
     assert!(

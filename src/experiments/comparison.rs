@@ -46,6 +46,17 @@ pub fn run_trial(spec: &WorldSpec, world_name: &str, trial: TrialSpec) -> Result
     Ok(TrialResult::from_summary(world_name, &summary))
 }
 
+/// A pool of `jobs` threads (at least one) for runs side by side.
+pub(crate) fn thread_pool(jobs: usize) -> Result<rayon::ThreadPool> {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs.max(1))
+        .build()
+        .map_err(|e| CorralError::Argument {
+            what: "--jobs".to_owned(),
+            problem: e.to_string(),
+        })
+}
+
 /// Run `trials` on `jobs` threads (each run on one). The result order is the
 /// plan's order whatever `jobs` is; `tick` is called as runs finish.
 pub fn run_trials(
@@ -55,14 +66,7 @@ pub fn run_trials(
     jobs: usize,
     tick: &(dyn Fn() + Sync),
 ) -> Result<Vec<TrialResult>> {
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(jobs.max(1))
-        .build()
-        .map_err(|e| CorralError::Argument {
-            what: "--jobs".to_owned(),
-            problem: e.to_string(),
-        })?;
-    pool.install(|| {
+    thread_pool(jobs)?.install(|| {
         trials
             .par_iter()
             .map(|&trial| {

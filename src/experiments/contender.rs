@@ -2,7 +2,8 @@
 
 use rayon::prelude::*;
 
-use crate::error::{CorralError, Result};
+use crate::error::Result;
+use crate::experiments::comparison::thread_pool;
 use crate::experiments::trial_result::TrialResult;
 use crate::simulation::Simulation;
 use crate::simulation_builder::NamedFactory;
@@ -50,14 +51,7 @@ pub fn run_contenders(
     let plan: Vec<(&Contender, u64)> = (0..trials as u64)
         .flat_map(|k| contenders.iter().map(move |c| (c, seed_base + k)))
         .collect();
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(jobs.max(1))
-        .build()
-        .map_err(|e| CorralError::Argument {
-            what: "jobs".to_owned(),
-            problem: e.to_string(),
-        })?;
-    pool.install(|| {
+    thread_pool(jobs)?.install(|| {
         plan.par_iter()
             .map(|(contender, seed)| {
                 let mut sim = contender.simulation(spec, *seed)?;
