@@ -81,6 +81,11 @@ pub struct Simulation {
     outcome: Option<(Outcome, f64)>,
     /// Hunters bucketed by position for the referee, rebuilt each step.
     referee_grid: SpatialGrid,
+    /// The run's own threads (feature `parallel`): rapier's parallel solver
+    /// has its tasks wait for each other, so two runs sharing one pool (as
+    /// `compare` runs them) could each hold a thread the other waits for.
+    #[cfg(feature = "parallel")]
+    pool: Arc<rayon::ThreadPool>,
 }
 
 fn map_for(
@@ -193,6 +198,12 @@ impl Simulation {
             rng,
             step_index: 0,
             referee_grid: SpatialGrid::default(),
+            #[cfg(feature = "parallel")]
+            pool: Arc::new(
+                rayon::ThreadPoolBuilder::new()
+                    .build()
+                    .expect("a thread pool for the run"),
+            ),
             steps_per_control: spec.steps_per_control(),
             collisions: CollisionSummary::default(),
             energy_budget: file.energy.budget * file.energy.unit_j / JOULES_PER_INTERNAL_ENERGY,
@@ -273,13 +284,13 @@ impl Simulation {
             let scene = &self.scene;
             let perceive = |i: usize| sensor_of(scene.robots[i].kind).perceive(scene, i, time_s);
             #[cfg(feature = "parallel")]
-            let mut observations: Vec<Observation> = {
+            let mut observations: Vec<Observation> = self.pool.install(|| {
                 use rayon::prelude::*;
                 (0..scene.robots.len())
                     .into_par_iter()
                     .map(perceive)
                     .collect()
-            };
+            });
             #[cfg(not(feature = "parallel"))]
             let mut observations: Vec<Observation> =
                 (0..scene.robots.len()).map(perceive).collect();
@@ -354,6 +365,13 @@ impl Simulation {
         }
         // Physics.
         self.step_index += 1;
+        #[cfg(feature = "parallel")]
+        let contacts = {
+            let time_s = self.time_s();
+            let (pool, scene) = (&self.pool, &mut self.scene);
+            pool.install(|| scene.step_physics(time_s))
+        };
+        #[cfg(not(feature = "parallel"))]
         let contacts = self.scene.step_physics(self.time_s());
         self.collisions.robot_robot += contacts.robot_robot;
         self.collisions.robot_wall += contacts.robot_wall;
