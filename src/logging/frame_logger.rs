@@ -13,11 +13,11 @@
 
 use std::sync::Arc;
 
+use foxglove::Context;
 use foxglove::schemas::{FrameTransforms, Log, SceneUpdate};
-use foxglove::{Channel, Context};
 
-use crate::logging::corral_channel::CorralChannel;
 use crate::logging::corral_messages::{Contact, ContactPhase, Metrics, RobotStates, Role};
+use crate::logging::encoded_channel::EncodedChannel;
 use crate::logging::frame::{Frame, time_ns};
 use crate::logging::scene_encoder;
 use crate::mission::MissionEvent;
@@ -27,15 +27,15 @@ const REFRESH_NS: u64 = 1_000_000_000;
 
 /// The run's channels, all on its own context.
 struct Channels {
-    arena: Channel<SceneUpdate>,
-    robots: Channel<SceneUpdate>,
-    formation: Channel<SceneUpdate>,
-    contact_markers: Channel<SceneUpdate>,
-    tf: Channel<FrameTransforms>,
-    events: Channel<Log>,
-    robot_states: CorralChannel<RobotStates>,
-    metrics: CorralChannel<Metrics>,
-    contacts: CorralChannel<Contact>,
+    arena: EncodedChannel<SceneUpdate>,
+    robots: EncodedChannel<SceneUpdate>,
+    formation: EncodedChannel<SceneUpdate>,
+    contact_markers: EncodedChannel<SceneUpdate>,
+    tf: EncodedChannel<FrameTransforms>,
+    events: EncodedChannel<Log>,
+    robot_states: EncodedChannel<RobotStates>,
+    metrics: EncodedChannel<Metrics>,
+    contacts: EncodedChannel<Contact>,
 }
 
 /// What the simulation hands the logger.
@@ -66,15 +66,15 @@ impl FrameLogger {
     pub fn new(context: &Arc<Context>, arena: SceneUpdate, robot_count: usize) -> Self {
         Self {
             channels: Channels {
-                arena: context.channel_builder("/arena").build(),
-                robots: context.channel_builder("/robots").build(),
-                formation: context.channel_builder("/formation").build(),
-                contact_markers: context.channel_builder("/contact_markers").build(),
-                tf: context.channel_builder("/tf").build(),
-                events: context.channel_builder("/events").build(),
-                robot_states: CorralChannel::new(context, "/robot_states"),
-                metrics: CorralChannel::new(context, "/metrics"),
-                contacts: CorralChannel::new(context, "/contacts"),
+                arena: EncodedChannel::foxglove(context, "/arena"),
+                robots: EncodedChannel::foxglove(context, "/robots"),
+                formation: EncodedChannel::foxglove(context, "/formation"),
+                contact_markers: EncodedChannel::foxglove(context, "/contact_markers"),
+                tf: EncodedChannel::foxglove(context, "/tf"),
+                events: EncodedChannel::foxglove(context, "/events"),
+                robot_states: EncodedChannel::corral(context, "/robot_states"),
+                metrics: EncodedChannel::corral(context, "/metrics"),
+                contacts: EncodedChannel::corral(context, "/contacts"),
             },
             arena,
             next_refresh_ns: 0,
@@ -104,7 +104,7 @@ impl FrameLogger {
             for entity in &mut self.arena.entities {
                 entity.timestamp = Some(stamp);
             }
-            channels.arena.log_with_time(&self.arena, t);
+            channels.arena.log(&self.arena, t);
             self.next_refresh_ns = t.saturating_add(REFRESH_NS);
         }
         let changed: Vec<_> = frame
@@ -124,13 +124,13 @@ impl FrameLogger {
                 deletions: Vec::new(),
                 entities: changed,
             };
-            channels.robots.log_with_time(&update, t);
+            channels.robots.log(&update, t);
         }
         let transforms = scene_encoder::transforms(frame, &self.frame_ids);
-        channels.tf.log_with_time(&transforms, t);
+        channels.tf.log(&transforms, t);
         let formation = scene_encoder::formation(frame, &mut self.shown_formations);
         if !(formation.entities.is_empty() && formation.deletions.is_empty()) {
-            channels.formation.log_with_time(&formation, t);
+            channels.formation.log(&formation, t);
         }
         channels.robot_states.log(&frame.states, t);
         channels.metrics.log(&frame.metrics, t);
@@ -144,7 +144,7 @@ impl FrameLogger {
             self.channels.contacts.log(contact, t);
             if contact.phase == ContactPhase::Start {
                 let marker = scene_encoder::contact_marker(contact, t);
-                self.channels.contact_markers.log_with_time(&marker, t);
+                self.channels.contact_markers.log(&marker, t);
             }
         }
     }
@@ -152,9 +152,7 @@ impl FrameLogger {
     fn events(&mut self, events: &[MissionEvent]) {
         for event in events {
             let t = time_ns(event.time_s);
-            self.channels
-                .events
-                .log_with_time(&scene_encoder::event(event, t), t);
+            self.channels.events.log(&scene_encoder::event(event, t), t);
         }
     }
 }

@@ -1,7 +1,7 @@
 //! Logging: runs recorded through the Foxglove SDK as protobuf MCAP (scene, robots, formation, events, plots), and served live.
 
-mod corral_channel;
 mod corral_messages;
+mod encoded_channel;
 mod frame;
 mod frame_logger;
 mod layout;
@@ -12,10 +12,10 @@ mod positioned_writer;
 mod run_recorder;
 mod scene_encoder;
 
-pub use corral_channel::corral_schema;
 pub use corral_messages::{
     Contact, ContactOther, ContactPhase, Kind, Metrics, RobotState, RobotStates, Role,
 };
+pub use encoded_channel::corral_schema;
 pub use frame::{Frame, time_ns};
 pub use layout::{ArenaExtent, foxglove_layout, plotted_paths};
 pub use log_diff::{Deviation, Endings, LargestDifference, LogDiff, RobotDifference, diff};

@@ -1,4 +1,4 @@
-//! A channel for one of corral's own messages: the derived protobuf schema, renamed into the `corral` package.
+//! A channel that encodes its messages into one reused buffer: corral's own messages under their `corral.` schema names, Foxglove's with the SDK's schemas.
 
 use std::marker::PhantomData;
 use std::sync::Arc;
@@ -27,18 +27,30 @@ pub fn corral_schema<T: Encode>() -> Schema {
     Schema::new(format!("corral.{name}"), "protobuf", files.encode_to_vec())
 }
 
-/// Logs `T` with its `corral.` schema; encodes into one reused buffer.
-pub struct CorralChannel<T: Encode> {
+/// Logs `T`, encoded into one reused buffer (the SDK's own `Channel` grows
+/// a small buffer per message, which showed in profiles of the logger).
+pub struct EncodedChannel<T: Encode> {
     raw: Arc<RawChannel>,
     buffer: Vec<u8>,
     message: PhantomData<fn(&T)>,
 }
 
-impl<T: Encode> CorralChannel<T> {
-    pub fn new(context: &Arc<Context>, topic: &str) -> Self {
+impl<T: Encode> EncodedChannel<T> {
+    /// One of corral's messages, under its `corral.` schema.
+    pub fn corral(context: &Arc<Context>, topic: &str) -> Self {
+        Self::with_schema(context, topic, corral_schema::<T>())
+    }
+
+    /// A Foxglove message, with the SDK's own schema.
+    pub fn foxglove(context: &Arc<Context>, topic: &str) -> Self {
+        let schema = T::get_schema().expect("the SDK's messages have a schema");
+        Self::with_schema(context, topic, schema)
+    }
+
+    fn with_schema(context: &Arc<Context>, topic: &str, schema: Schema) -> Self {
         let raw = context
             .channel_builder(topic)
-            .schema(corral_schema::<T>())
+            .schema(schema)
             .message_encoding("protobuf")
             .build_raw()
             .expect("one channel per topic in a run's own context");
