@@ -75,11 +75,15 @@ struct LogPaths {
     partial: PathBuf,
 }
 
-/// Batches queued for the logger thread before the simulation waits for it.
-const QUEUE: usize = 8;
+/// Batches queued for the logger thread before the simulation waits for it:
+/// enough that the simulation rarely waits on a small world.
+const QUEUE: usize = 32;
 /// Items per batch: waking the logger thread for every frame costs the
 /// simulation more than the frame does. A live run sends every frame at once.
 const BATCH: usize = 16;
+/// Robot states per batch, at most: big worlds send a batch per frame, so
+/// the queue holds at most `QUEUE` frames (a few tens of MB at 10,000 robots).
+const BATCH_ROBOTS: usize = 4096;
 
 /// Writes a run. Log time is simulation time in ns from 0.
 pub struct RunRecorder {
@@ -89,8 +93,9 @@ pub struct RunRecorder {
     io_error: IoErrorSlot,
     live: Option<foxglove::WebSocketServerHandle>,
     logger: Option<(SyncSender<Vec<LogItem>>, JoinHandle<()>)>,
-    /// Items not yet handed to the logger thread.
+    /// Items not yet handed to the logger thread, and the robot states in them.
     batch: Vec<LogItem>,
+    batch_robots: usize,
     steps_per_frame: u64,
 }
 
@@ -257,6 +262,7 @@ impl RunRecorder {
             live: None,
             logger: Some((sender, thread)),
             batch: Vec::with_capacity(BATCH),
+            batch_robots: 0,
             steps_per_frame,
         };
         recorder.send(LogItem::Frame(Box::new(Frame::capture(sim))))?;
@@ -287,8 +293,11 @@ impl RunRecorder {
     /// Queue `item` for the logger thread; hand over the batch when it is
     /// full (waiting while the thread's queue is full).
     fn send(&mut self, item: LogItem) -> Result<()> {
+        if let LogItem::Frame(frame) = &item {
+            self.batch_robots += frame.states.robots.len();
+        }
         self.batch.push(item);
-        if self.batch.len() >= BATCH || self.live.is_some() {
+        if self.batch.len() >= BATCH || self.batch_robots >= BATCH_ROBOTS || self.live.is_some() {
             self.flush_batch()?;
         }
         Ok(())
@@ -299,6 +308,7 @@ impl RunRecorder {
             return Ok(());
         }
         let batch = std::mem::replace(&mut self.batch, Vec::with_capacity(BATCH));
+        self.batch_robots = 0;
         if let Some((sender, _)) = &self.logger
             && sender.send(batch).is_err()
         {
