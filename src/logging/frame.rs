@@ -92,20 +92,25 @@ impl Frame {
         let position = |i: usize| Point2::new(f64::from(robots[i].x_cm), f64::from(robots[i].y_cm));
         let (mut team_errors, mut center_errors, mut radius_errors, mut angle_errors) =
             (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+        // Each team's position sum, in one pass over the robots (index
+        // order, as a per-team loop would add them).
+        let mut teams = vec![(nalgebra::Vector2::<f64>::zeros(), 0usize); robots.len()];
+        for (i, robot) in robots.iter().enumerate() {
+            if let Some(target) = robot.target.map(|t| t as usize)
+                && target < robots.len()
+                && target != i
+            {
+                teams[target].0 += position(i).coords;
+                teams[target].1 += 1;
+            }
+        }
         for view in &formations {
             if view.target < robots.len() {
                 let target = position(view.target);
                 center_errors.push((view.center_cm - target).norm());
-                let team: Vec<Point2<f64>> = (0..robots.len())
-                    .filter(|&i| robots[i].target == Some(view.target as u32) && i != view.target)
-                    .map(position)
-                    .collect();
-                if !team.is_empty() {
-                    let mean = team
-                        .iter()
-                        .map(|p| p.coords)
-                        .sum::<nalgebra::Vector2<f64>>()
-                        / team.len() as f64;
+                let (sum, count) = teams[view.target];
+                if count > 0 {
+                    let mean = sum / count as f64;
                     team_errors.push((Point2::from(mean) - target).norm());
                 }
             }

@@ -307,9 +307,22 @@ pub fn formation_id(target: usize) -> String {
 pub fn formation(frame: &Frame, shown: &mut Vec<usize>) -> SceneUpdate {
     let time_ns = frame.time_ns;
     let robots = &frame.states.robots;
+    // Each target's leader, in one pass over the robots.
+    let mut leaders: Vec<Option<&RobotState>> = vec![None; robots.len()];
+    for robot in robots.iter().filter(|r| r.role == Role::Leader) {
+        if let Some(target) = robot
+            .target
+            .map(|t| t as usize)
+            .filter(|&t| t < robots.len())
+            && leaders[target].is_none()
+        {
+            leaders[target] = Some(robot);
+        }
+    }
     let mut entities = Vec::with_capacity(frame.formations.len());
     for view in &frame.formations {
-        entities.push(formation_entity(frame, view, time_ns, robots));
+        let leader = leaders.get(view.target).copied().flatten();
+        entities.push(formation_entity(frame, view, time_ns, robots, leader));
     }
     let deletions = shown
         .iter()
@@ -333,6 +346,7 @@ fn formation_entity(
     view: &FormationView,
     time_ns: u64,
     robots: &[RobotState],
+    leader: Option<&RobotState>,
 ) -> SceneEntity {
     let mut entity = entity(time_ns, formation_id(view.target));
     let center = (scene(view.center_cm.x * CM), scene(view.center_cm.y * CM));
@@ -367,9 +381,6 @@ fn formation_entity(
             indices: Vec::new(),
         });
     }
-    let leader = robots
-        .iter()
-        .find(|r| r.role == Role::Leader && r.target == Some(view.target as u32));
     if let Some(leader) = leader {
         let (x, y) = (
             scene(f64::from(leader.x_cm) * CM) / CM,
