@@ -48,16 +48,3 @@ pub fn hypot(x: f64, y: f64) -> f64 {
         x.hypot(y)
     }
 }
-
-/// sin and cos of `x` in single precision (the physics' own precision).
-#[inline]
-pub fn sin_cos_f32(x: f32) -> (f32, f32) {
-    #[cfg(feature = "enhanced-determinism")]
-    {
-        (libm::sinf(x), libm::cosf(x))
-    }
-    #[cfg(not(feature = "enhanced-determinism"))]
-    {
-        x.sin_cos()
-    }
-}

@@ -372,14 +372,7 @@ fn rewrite_log(log: &std::path::Path, out: &std::path::Path, keep: impl Fn(&str,
 fn verify_fails_on_a_log_with_nothing_to_check_or_cut_short() {
     let dir = temp_dir();
     let log = dir.join("tiny.mcap");
-    assert!(
-        corral()
-            .args(["run", "worlds/tiny.toml", "--duration", "3", "--out"])
-            .arg(&log)
-            .status()
-            .unwrap()
-            .success()
-    );
+    run_tiny(&log, "3");
     let is_state = |topic: &str| topic == "/robot_states";
     // Every robot state removed: nothing to verify is a failure, not "identical".
     let stateless = dir.join("stateless.mcap");
@@ -461,14 +454,7 @@ fn verify_of_a_crafted_log_ends_by_what_the_log_holds() {
     let dir = temp_dir().join("crafted");
     std::fs::create_dir_all(&dir).unwrap();
     let log = dir.join("tiny.mcap");
-    assert!(
-        corral()
-            .args(["run", "worlds/tiny.toml", "--duration", "3", "--out"])
-            .arg(&log)
-            .status()
-            .unwrap()
-            .success()
-    );
+    run_tiny(&log, "3");
     let craft =
         |name: &str, edit: &dyn Fn(&mut std::collections::BTreeMap<String, String>, &str)| {
             let out = dir.join(name);

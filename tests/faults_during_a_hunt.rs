@@ -26,23 +26,32 @@ fn hunt(spec: &corral::WorldSpec, seed: u64) -> (Simulation, Vec<corral::mission
     (sim, events)
 }
 
+/// The run's first fault event.
+fn first_fault(events: &[corral::mission::MissionEvent]) -> &corral::mission::MissionEvent {
+    events
+        .iter()
+        .find(|e| e.kind == EventKind::Fault)
+        .expect("logged")
+}
+
+fn assert_captured(sim: &Simulation, seed: u64) {
+    assert_eq!(
+        sim.outcome().map(|o| o.0),
+        Some(Outcome::Captured),
+        "seed {seed}"
+    );
+}
+
 #[test]
 fn the_adaptive_hunt_captures_with_a_failed_follower() {
     let spec = paper_with("kind = \"stop\"\nrobot = \"follower\"\nat_s = 12.0");
     for seed in [2, 3, 4] {
         let (sim, events) = hunt(&spec, seed);
-        let fault = events
-            .iter()
-            .find(|e| e.kind == EventKind::Fault)
-            .expect("logged");
+        let fault = first_fault(&events);
         let failed = fault.robot.expect("a follower was there to fail");
         assert!(sim.is_failed(failed), "{}", fault.text);
         assert_eq!(sim.summary(0.0).robots[failed].role, "failed");
-        assert_eq!(
-            sim.outcome().map(|o| o.0),
-            Some(Outcome::Captured),
-            "seed {seed}"
-        );
+        assert_captured(&sim, seed);
     }
 }
 
@@ -53,10 +62,7 @@ fn a_failed_leader_is_replaced_and_the_hunt_still_captures() {
     let spec = paper_with("kind = \"stop\"\nrobot = \"leader\"\nat_s = 10.0");
     for seed in [2, 3, 4] {
         let (sim, events) = hunt(&spec, seed);
-        let fault = events
-            .iter()
-            .find(|e| e.kind == EventKind::Fault)
-            .expect("logged");
+        let fault = first_fault(&events);
         let old_leader = fault.robot.expect("a leader was there to fail");
         assert!(fault.text.contains("leader"), "{}", fault.text);
         // Someone else takes the lead after the fault and lays out slots.
@@ -71,11 +77,7 @@ fn a_failed_leader_is_replaced_and_the_hunt_still_captures() {
                 && e.robot == new_leader.robot),
             "seed {seed}: the new leader assigned slots"
         );
-        assert_eq!(
-            sim.outcome().map(|o| o.0),
-            Some(Outcome::Captured),
-            "seed {seed}"
-        );
+        assert_captured(&sim, seed);
         assert_ne!(sim.summary(0.0).targets[0].leader, Some(old_leader));
     }
 }
@@ -87,11 +89,7 @@ fn the_adaptive_hunt_captures_under_thirty_percent_message_loss() {
         let (sim, _) = hunt(&spec, seed);
         let lost = sim.radio().dropped as f64 / sim.radio().sent as f64;
         assert!((0.25..0.35).contains(&lost), "seed {seed}: loss {lost}");
-        assert_eq!(
-            sim.outcome().map(|o| o.0),
-            Some(Outcome::Captured),
-            "seed {seed}"
-        );
+        assert_captured(&sim, seed);
     }
 }
 

@@ -6,11 +6,11 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{CorralError, Result};
+use crate::experiments::contender::Contender;
 use crate::experiments::shard::Shard;
 use crate::experiments::statistics::{Describe, PairedDifference, describe, paired_difference};
 use crate::experiments::trial_result::{CSV_HEADER, TrialResult};
 use crate::files::write_atomically;
-use crate::simulation::Simulation;
 use crate::world::{Algorithm, WorldSpec};
 
 /// One run to make.
@@ -41,9 +41,7 @@ pub fn plan_trials(
 
 /// Run one trial to its end (single-threaded and deterministic).
 pub fn run_trial(spec: &WorldSpec, world_name: &str, trial: TrialSpec) -> Result<TrialResult> {
-    let mut sim = Simulation::new(spec, Some(trial.seed), Some(trial.algorithm))?;
-    let summary = sim.run_to_end(None);
-    Ok(TrialResult::from_summary(world_name, &summary))
+    Contender::BuiltIn(trial.algorithm).run(spec, world_name, trial.seed)
 }
 
 /// A pool of `jobs` threads (at least one) for runs side by side.

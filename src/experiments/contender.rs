@@ -33,6 +33,13 @@ impl Contender {
             Self::Custom(custom) => builder.hunter_factory(custom.clone()).build(),
         }
     }
+
+    /// One trial on `seed`, run to its end (single-threaded and deterministic).
+    pub fn run(&self, spec: &WorldSpec, world_name: &str, seed: u64) -> Result<TrialResult> {
+        let mut sim = self.simulation(spec, seed)?;
+        let summary = sim.run_to_end(None);
+        Ok(TrialResult::from_summary(world_name, &summary))
+    }
 }
 
 /// Run every contender on seeds `seed_base .. seed_base + trials` (the same
@@ -53,11 +60,7 @@ pub fn run_contenders(
         .collect();
     thread_pool(jobs)?.install(|| {
         plan.par_iter()
-            .map(|(contender, seed)| {
-                let mut sim = contender.simulation(spec, *seed)?;
-                let summary = sim.run_to_end(None);
-                Ok(TrialResult::from_summary(world_name, &summary))
-            })
+            .map(|(contender, seed)| contender.run(spec, world_name, *seed))
             .collect()
     })
 }

@@ -231,6 +231,7 @@ impl LogFile {
         let enum_of = |name: &str| -> Result<i32> {
             Ok(field(name)?.and_then(|v| v.as_enum_number()).unwrap_or(0))
         };
+        let role_number = enum_of("role")?;
         let role = [
             Role::Patrolling,
             Role::Leader,
@@ -240,7 +241,7 @@ impl LogFile {
             Role::Failed,
         ]
         .into_iter()
-        .find(|r| *r as i32 == enum_of("role").unwrap_or(0))
+        .find(|r| *r as i32 == role_number)
         .unwrap_or(Role::Patrolling);
         Ok(RobotState {
             id: optional_u32("id")?.unwrap_or(0),

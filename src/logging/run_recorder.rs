@@ -75,6 +75,11 @@ struct LogPaths {
     partial: PathBuf,
 }
 
+/// How errors name a log: its final path, or `<memory>`.
+fn display_path(paths: Option<&LogPaths>) -> PathBuf {
+    paths.map_or_else(|| PathBuf::from("<memory>"), |p| p.path.clone())
+}
+
 /// Batches queued for the logger thread before the simulation waits for it:
 /// enough that the simulation rarely waits on a small world.
 const QUEUE: usize = 32;
@@ -199,9 +204,7 @@ impl RunRecorder {
         let io_error = IoErrorSlot::default();
         let (mcap, paths) = match target {
             Some((target, paths)) => {
-                let name = paths
-                    .as_ref()
-                    .map_or_else(|| PathBuf::from("<memory>"), |p| p.path.clone());
+                let name = display_path(paths.as_ref());
                 let error = |message: String| CorralError::Log {
                     path: name.clone(),
                     message,
@@ -247,9 +250,7 @@ impl RunRecorder {
                 }
             })
             .map_err(|source| CorralError::Write {
-                path: paths
-                    .as_ref()
-                    .map_or_else(|| PathBuf::from("<memory>"), |p| p.path.clone()),
+                path: display_path(paths.as_ref()),
                 source,
             })?;
         let rate = sim.spec.file.logging.rate_hz;
@@ -332,9 +333,14 @@ impl RunRecorder {
 
     /// The log file's path, if the log goes to one.
     fn name(&self) -> PathBuf {
-        self.paths
-            .as_ref()
-            .map_or_else(|| PathBuf::from("<memory>"), |p| p.path.clone())
+        display_path(self.paths.as_ref())
+    }
+
+    /// Stop the live server, if one is running, after its last messages.
+    fn stop_live(&mut self) {
+        if let Some(live) = self.live.take() {
+            live.stop().wait_blocking();
+        }
     }
 
     /// The first write error the file met, if any.
@@ -404,9 +410,7 @@ impl RunRecorder {
         closing.insert("sim_time_s".to_owned(), now_s.to_string());
         closing.insert("steps".to_owned(), sim.steps().to_string());
         closing.insert("interrupted".to_owned(), interrupted.to_string());
-        if let Some(live) = self.live.take() {
-            live.stop().wait_blocking();
-        }
+        self.stop_live();
         let Some(mcap) = self.mcap.take() else {
             return Ok(None);
         };
@@ -445,9 +449,7 @@ impl Drop for RunRecorder {
     /// still completes its file so that what was written stays readable.
     fn drop(&mut self) {
         self.stop_logger();
-        if let Some(live) = self.live.take() {
-            live.stop().wait_blocking();
-        }
+        self.stop_live();
         if let Some(mcap) = self.mcap.take()
             && let Ok(mut writer) = mcap.close()
             && writer.flush().is_ok()

@@ -73,11 +73,11 @@ pub fn role_color(role: Role) -> Option<Color> {
     }
 }
 
-/// A flat translucent disc.
+/// A flat translucent disc that moves with a robot.
 fn disc(cx_cm: f64, cy_cm: f64, radius_cm: f64, color: Option<Color>) -> CylinderPrimitive {
     let d = 2.0 * radius_cm * CM;
     CylinderPrimitive {
-        pose: planar(cx_cm * CM, cy_cm * CM, 0.0005, 0.0),
+        pose: planar(scene(cx_cm * CM), scene(cy_cm * CM), 0.0005, 0.0),
         size: vector(d, d, 0.001),
         bottom_scale: 1.0,
         top_scale: 1.0,
@@ -382,10 +382,7 @@ fn formation_entity(
         });
     }
     if let Some(leader) = leader {
-        let (x, y) = (
-            scene(f64::from(leader.x_cm) * CM) / CM,
-            scene(f64::from(leader.y_cm) * CM) / CM,
-        );
+        let (x, y) = (f64::from(leader.x_cm), f64::from(leader.y_cm));
         entity.cylinders.push(disc(
             x,
             y,

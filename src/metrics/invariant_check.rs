@@ -2,7 +2,7 @@
 
 use crate::control::Command;
 use crate::error::Result;
-use crate::physics::ContactParty;
+use crate::physics::{ContactParty, wheel_ground_speeds};
 use crate::simulation::{RunLog, Simulation};
 
 /// How deep two bodies (or a body and a wall) may overlap, cm. rapier
@@ -144,10 +144,8 @@ impl InvariantCheck {
                 && time_s - self.last_touch_s[i] > CONTACT_GRACE_S
                 && sim.stats(i).exhausted_at_s.is_none()
             {
-                let heading = body.rotation();
-                let forward = f64::from(v.x * heading.cos() + v.y * heading.sin());
-                let spin = f64::from(body.angvel()) * 0.5 * f64::from(limits.wheel_base_cm);
-                let fastest = (forward - spin).abs().max((forward + spin).abs());
+                let [left, right] = wheel_ground_speeds(body, limits.wheel_base_cm);
+                let fastest = f64::from(left.abs().max(right.abs()));
                 let max = f64::from(limits.max_wheel_speed_cm_s);
                 let limit = max * (1.0 + WHEEL_SPEED_TOLERANCE) + WHEEL_SPEED_SLACK_CM_S;
                 if fastest > limit {

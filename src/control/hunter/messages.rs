@@ -131,34 +131,36 @@ impl<F: Formation> Hunter<F> {
                 }
             }
             MessageBody::Join { target } => {
-                let leading = matches!(&self.role, Role::Leader(state) if state.target == target);
-                let Role::Leader(state) = &mut self.role else {
-                    // Not (or no longer) leading it: send the hunter back to patrol.
-                    Self::send(
-                        context,
-                        me,
-                        Some(message.from),
-                        now,
-                        MessageBody::Dismiss { target },
-                    );
-                    return;
+                let joined = match &mut self.role {
+                    Role::Leader(state) => {
+                        if let Some(member) =
+                            state.members.iter_mut().find(|m| m.id == message.from)
+                        {
+                            // A member joining again lost its table: send it anew.
+                            member.acked_seq = 0;
+                            member.last_sent_s = f64::NEG_INFINITY;
+                            true
+                        } else if state.target == target
+                            && 1 + state.members.len() < state.needed.max(1)
+                        {
+                            state.members.push(Member {
+                                id: message.from,
+                                position_cm: message.sender_position_cm,
+                                acked_seq: 0,
+                                last_sent_s: f64::NEG_INFINITY,
+                                last_heard_s: now,
+                            });
+                            true
+                        } else {
+                            false
+                        }
+                    }
+                    _ => false,
                 };
-                if let Some(member) = state.members.iter_mut().find(|m| m.id == message.from) {
-                    // A member joining again lost its table: send it anew.
-                    member.acked_seq = 0;
-                    member.last_sent_s = f64::NEG_INFINITY;
-                } else if leading && 1 + state.members.len() < state.needed.max(1) {
-                    state.members.push(Member {
-                        id: message.from,
-                        position_cm: message.sender_position_cm,
-                        acked_seq: 0,
-                        last_sent_s: f64::NEG_INFINITY,
-                        last_heard_s: now,
-                    });
-                } else {
-                    // The team is complete for the target's location (the
-                    // paper's minimum team), or this is another target: the
-                    // hunter goes on patrolling.
+                if !joined {
+                    // Not (or no longer) leading it, the team is complete for
+                    // the target's location (the paper's minimum team), or this
+                    // is another target: the hunter goes on patrolling.
                     Self::send(
                         context,
                         me,
