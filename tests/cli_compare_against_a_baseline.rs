@@ -18,7 +18,7 @@ fn temp_dir() -> PathBuf {
 fn compare(world: &str, out: &PathBuf, baseline: Option<&PathBuf>) -> String {
     let mut command = corral();
     command
-        .args(["compare", world, "--trials", "20", "--jobs", "2", "--out"])
+        .args(["compare", world, "--trials", "40", "--jobs", "2", "--out"])
         .arg(out);
     if let Some(dir) = baseline {
         command.arg("--baseline").arg(dir);
@@ -54,7 +54,7 @@ fn a_rerun_shows_no_change_and_slower_wheels_show_slower_captures() {
         assert_eq!(lines.len(), 4, "{again}");
         for line in &lines {
             assert!(!line.ends_with('*'), "an identical rerun changed: {line}");
-            assert!(line.contains("over 20"), "{line}");
+            assert!(line.contains("over 40"), "{line}");
         }
     }
 

@@ -20,6 +20,8 @@ pub use comparison::{
 pub use contender::{Contender, run_contenders};
 pub use shard::Shard;
 pub use shard_manifest::{MANIFEST_FILE, ShardManifest, world_hash};
-pub use statistics::{Describe, PairedDifference, describe, paired_difference};
+pub use statistics::{
+    Describe, PairedDifference, describe, paired_difference, wilcoxon_signed_rank_p,
+};
 pub use sweep::{SweepAxis, combinations, with_setting};
 pub use trial_result::{CSV_HEADER, TrialResult};

@@ -97,6 +97,22 @@ const DRIVE_INTEGRAL_GAIN_PER_S2: f32 = 100.0;
 /// Wheel-speed shortfall the servo's integral ignores, cm/s.
 const SERVO_DEAD_BAND_CM_S: f32 = 0.1;
 
+/// Where a robot's sideways tyre grip is solved this step.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum GripSolve {
+    /// In rapier's velocity solver, as a joint motor next to the contacts.
+    InSolver,
+    /// By the drive, on the body alone (nothing can push the robot this step).
+    OnBody,
+}
+
+/// The body's heading after turning by `angle_rad`.
+fn rotation_by(body: &RigidBody, angle_rad: f32) -> Vector {
+    let (heading, normal) = body_axes(body);
+    let (sin, cos) = angle_rad.sin_cos();
+    heading * cos + normal * sin
+}
+
 /// Heading unit vector and its left normal for a body.
 fn body_axes(body: &RigidBody) -> (Vector, Vector) {
     let rotation = body.rotation();
@@ -134,6 +150,7 @@ impl DiffDrive {
         &mut self,
         body: &mut RigidBody,
         command: Option<Twist>,
+        grip: GripSolve,
         dt_s: f32,
     ) -> DriveStep {
         let limits = self.limits;
@@ -231,11 +248,25 @@ impl DiffDrive {
             }
         };
 
-        // Sideways grip is not applied here: it is a joint motor solved
-        // together with the contacts (see `PhysicsScene::build`).
         let traction_impulse = (force[0] + force[1]) * dt_s;
-        let impulse = heading * (forward_rolling + traction_impulse);
         let torque_impulse = spin_rolling + (force[1] - force[0]) * half_base * dt_s;
+        let mut impulse = heading * (forward_rolling + traction_impulse);
+        if grip == GripSolve::OnBody {
+            // Nothing touches the robot: the tyres' sideways grip turns the
+            // velocity with the heading over the step and leaves no sideways
+            // speed, as the joint motor would, within the grip limit.
+            let forward_after = forward_after_rolling + traction_impulse / mass;
+            let angular_after = angular_after_rolling + (torque_impulse - spin_rolling) / inertia;
+            let turned = rotation_by(body, angular_after * dt_s);
+            let wanted = turned * forward_after;
+            let mut grip_impulse = mass * (wanted - velocity) - impulse;
+            let limit = limits.lateral_grip * mass * GRAVITY_CM_S2 * dt_s;
+            let size = grip_impulse.length();
+            if size > limit {
+                grip_impulse *= limit / size;
+            }
+            impulse += grip_impulse;
+        }
         // Applied as a force and torque held over the step, so rapier spreads
         // them over its substeps like the contact and grip forces they meet.
         // (One impulse at the start of the step kicked a pushing robot ahead

@@ -8,5 +8,5 @@ pub mod units;
 
 pub use contact_record::{ContactParty, ContactRecord};
 pub use contact_tracker::{CollisionCounts, ContactChanges, ContactTotals};
-pub use diff_drive::{DiffDrive, DriveLimits, DriveStep, wheel_ground_speeds};
-pub use physics_scene::{ColliderRole, PhysicsScene, RobotBody, RobotKind};
+pub use diff_drive::{DiffDrive, DriveLimits, DriveStep, GripSolve, wheel_ground_speeds};
+pub use physics_scene::{ColliderRole, GripPolicy, PhysicsScene, RobotBody, RobotKind};

@@ -6,7 +6,7 @@ use crate::physics::contact_record::ContactRecord;
 use crate::physics::contact_tracker::{
     CollisionCounts, ContactChanges, ContactTotals, ContactTracker,
 };
-use crate::physics::diff_drive::{DiffDrive, DriveLimits};
+use crate::physics::diff_drive::{DiffDrive, DriveLimits, GripSolve};
 use crate::physics::units::GRAVITY_CM_S2;
 use crate::world::{RobotModelFile, SpawnPlan, SpawnPose, WorldSpec, obstacle_shape};
 
@@ -60,6 +60,9 @@ pub struct RobotBody {
     pub collider: ColliderHandle,
     /// The tyres' sideways grip on the floor (see [`PhysicsScene::build`]).
     pub grip: ImpulseJointHandle,
+    /// Whether the grip joint is in rapier's solver (only while the robot
+    /// touches something; otherwise the drive applies the grip itself).
+    pub grip_in_solver: bool,
     pub drive: DiffDrive,
 }
 
@@ -68,10 +71,27 @@ pub struct RobotBody {
 /// about 1e-4 of a robot's inverse mass at dt 1/60) until its force bound.
 const GRIP_DAMPING: f32 = 1.0e6;
 
+/// Where the robots' sideways grip is solved.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum GripPolicy {
+    /// In rapier's solver while a robot touches something (it has a contact
+    /// pair, so a push can meet the grip inside the step); in closed form by
+    /// the drive otherwise, where nothing but the robot's own motion acts
+    /// sideways. The default, and what every run uses.
+    #[default]
+    InSolverWhenTouching,
+    /// Always in rapier's solver, as a joint motor for every robot: slower,
+    /// kept to check the closed form against
+    /// (`tests/grip_closed_form_matches_the_solver.rs`).
+    AlwaysInSolver,
+}
+
 /// The physics state of a run. Robots are indexed hunters first, then targets.
 pub struct PhysicsScene {
     pub world: PhysicsWorld,
     pub robots: Vec<RobotBody>,
+    /// Where the grip is solved; set it before the first step.
+    pub grip_policy: GripPolicy,
     /// The floor: a fixed body the tyres grip.
     floor: RigidBodyHandle,
     contacts: ContactTracker,
@@ -89,6 +109,11 @@ impl PhysicsScene {
     /// robot slides against kinetic friction. (An impulse computed from the
     /// velocity before the solve, as before, never saw the contact force and
     /// let a steady push slide a robot at a speed set by dt.)
+    ///
+    /// The joint is in the solver only while the robot has a contact pair
+    /// (see [`GripPolicy`]): a robot that nothing touches has no force on it
+    /// but its own, and the drive solves its grip in closed form. At 10,000
+    /// robots the joints of free robots were most of rapier's step.
     pub fn build(spec: &WorldSpec, spawn: &SpawnPlan) -> Self {
         let file = &spec.file;
         let mut world = PhysicsWorld {
@@ -135,6 +160,7 @@ impl PhysicsScene {
             floor,
             world,
             robots: Vec::with_capacity(spawn.hunters.len() + spawn.targets.len()),
+            grip_policy: GripPolicy::default(),
             contacts: ContactTracker::default(),
         };
         for pose in &spawn.hunters {
@@ -189,6 +215,7 @@ impl PhysicsScene {
             body,
             collider,
             grip,
+            grip_in_solver: true,
             drive: DiffDrive::new(limits),
         });
     }
@@ -201,17 +228,42 @@ impl PhysicsScene {
     pub fn actuate(&mut self, index: usize, command: Option<crate::control::Twist>) {
         let dt = self.world.integration_parameters.dt;
         let robot = &mut self.robots[index];
+        let touching = self
+            .world
+            .narrow_phase
+            .contact_pairs_with(robot.collider)
+            .next()
+            .is_some();
+        let in_solver = touching || self.grip_policy == GripPolicy::AlwaysInSolver;
+        let grip = if in_solver {
+            GripSolve::InSolver
+        } else {
+            GripSolve::OnBody
+        };
         let body = &mut self.world.bodies[robot.body];
-        robot.drive.actuate(body, command, dt);
-        // The floor's end of the grip joint sits under the robot (where it
-        // will be half-way through the step), so the grip acts at the
-        // robot's centre (rapier applies a joint's free axes at the second
-        // frame) and only on its sideways motion.
-        let under = body.translation() + body.linvel() * (0.5 * dt);
-        if let Some(grip) = self.world.impulse_joints.get_mut(robot.grip, false) {
-            grip.data
-                .set_local_frame2(Pose::translation(under.x, under.y));
+        robot.drive.actuate(body, command, grip, dt);
+        if in_solver {
+            // The floor's end of the grip joint sits under the robot (where it
+            // will be half-way through the step), so the grip acts at the
+            // robot's centre (rapier applies a joint's free axes at the second
+            // frame) and only on its sideways motion.
+            let under = body.translation() + body.linvel() * (0.5 * dt);
+            if let Some(joint) = self.world.impulse_joints.get_mut(robot.grip, false) {
+                if !robot.grip_in_solver {
+                    // Its impulse from the last time it was solved is stale.
+                    joint.impulses = Default::default();
+                    joint.data.set_enabled(true);
+                }
+                joint
+                    .data
+                    .set_local_frame2(Pose::translation(under.x, under.y));
+            }
+        } else if robot.grip_in_solver
+            && let Some(joint) = self.world.impulse_joints.get_mut(robot.grip, false)
+        {
+            joint.data.set_enabled(false);
         }
+        robot.grip_in_solver = in_solver;
     }
 
     /// Advance rapier by one step to `time_after_s`; record the contacts
