@@ -533,10 +533,10 @@ impl Simulation {
 
     /// True when robot `index` is a target that has been captured.
     pub fn is_captured(&self, index: usize) -> bool {
+        // Targets are indexed in ascending order (after the hunters).
         self.target_indices
-            .iter()
-            .position(|&t| t == index)
-            .is_some_and(|k| self.referee.captured_at_s[k].is_some())
+            .binary_search(&index)
+            .is_ok_and(|k| self.referee.captured_at_s[k].is_some())
     }
 
     /// Events of the last step (detections, elections, captures...).

@@ -89,6 +89,10 @@ const MAX_EXACT: usize = 12;
 
 /// The order-preserving matching of least total travel, by exhaustive search
 /// over cyclic shifts and increasing subsets. Returns, per slot, a hunter position in `hunter_angles`.
+///
+/// A candidate is dropped as soon as its running total reaches the best so
+/// far: travels are never negative, so its total could not beat the best,
+/// and the matching found is the one the full search finds.
 fn ordered_matching(
     slot_angles: &[f64],
     hunter_angles: &[f64],
@@ -102,38 +106,64 @@ fn ordered_matching(
     let slots = by_angle(slot_angles);
     let hunters = by_angle(hunter_angles);
     let (n, m) = (slots.len(), hunters.len());
-    let mut best: (f64, Vec<Option<usize>>) = (f64::INFINITY, vec![None; n]);
+    let mut table = vec![None; n];
     let pairs = n.min(m);
     if pairs == 0 {
-        return best.1;
+        return table;
     }
     // Choose `pairs` of the larger side in increasing order, then pair them
     // with the smaller side rotated by every shift.
     let larger = n.max(m);
+    // travels[position * pairs + k]: the travel of the k-th of the smaller
+    // side to the `position`-th of the larger, both in angular order.
+    let (slots_by_angle, hunters_by_angle) = (&slots, &hunters);
+    let travels: Vec<f64> = (0..larger)
+        .flat_map(|position| {
+            (0..pairs).map(move |k| {
+                if n >= m {
+                    (slots_by_angle[position], hunters_by_angle[k])
+                } else {
+                    (slots_by_angle[k], hunters_by_angle[position])
+                }
+            })
+        })
+        .map(|(slot, hunter)| travel(slot, hunter))
+        .collect();
+    let mut best_cost = f64::INFINITY;
+    let mut best: (Vec<usize>, usize) = (Vec::new(), 0);
     let mut subset: Vec<usize> = (0..pairs).collect();
     loop {
         for shift in 0..larger {
             let mut cost = 0.0;
-            let mut table = vec![None; n];
+            let mut complete = true;
             for (k, &chosen) in subset.iter().enumerate() {
                 let position = (chosen + shift) % larger;
-                let (slot, hunter) = if n >= m {
-                    (slots[position], hunters[k])
-                } else {
-                    (slots[k], hunters[position])
-                };
-                cost += travel(slot, hunter);
-                table[slot] = Some(hunter);
+                cost += travels[position * pairs + k];
+                if cost >= best_cost - 1e-12 {
+                    complete = false;
+                    break;
+                }
             }
-            if cost < best.0 - 1e-12 {
-                best = (cost, table);
+            if complete {
+                best_cost = cost;
+                best.0.clone_from(&subset);
+                best.1 = shift;
             }
         }
         // Next increasing subset of 0..larger.
         let mut i = pairs;
         loop {
             if i == 0 {
-                return best.1;
+                for (k, &chosen) in best.0.iter().enumerate() {
+                    let position = (chosen + best.1) % larger;
+                    let (slot, hunter) = if n >= m {
+                        (slots[position], hunters[k])
+                    } else {
+                        (slots[k], hunters[position])
+                    };
+                    table[slot] = Some(hunter);
+                }
+                return table;
             }
             i -= 1;
             if subset[i] < larger - pairs + i {
@@ -314,5 +344,81 @@ mod tests {
             choose_own_slot(me, Point2::new(0.0, 21.0), &slots, &[None; 8], Some(2)),
             Some(2)
         );
+    }
+
+    /// The full search without the early exit, as it was before.
+    fn full_search(
+        slot_angles: &[f64],
+        hunter_angles: &[f64],
+        travel: &dyn Fn(usize, usize) -> f64,
+    ) -> Vec<Option<usize>> {
+        let by_angle = |angles: &[f64]| {
+            let mut order: Vec<usize> = (0..angles.len()).collect();
+            order.sort_by(|&a, &b| angles[a].total_cmp(&angles[b]).then(a.cmp(&b)));
+            order
+        };
+        let (slots, hunters) = (by_angle(slot_angles), by_angle(hunter_angles));
+        let (n, m) = (slots.len(), hunters.len());
+        let mut best: (f64, Vec<Option<usize>>) = (f64::INFINITY, vec![None; n]);
+        let (pairs, larger) = (n.min(m), n.max(m));
+        if pairs == 0 {
+            return best.1;
+        }
+        let mut subset: Vec<usize> = (0..pairs).collect();
+        loop {
+            for shift in 0..larger {
+                let mut cost = 0.0;
+                let mut table = vec![None; n];
+                for (k, &chosen) in subset.iter().enumerate() {
+                    let position = (chosen + shift) % larger;
+                    let (slot, hunter) = if n >= m {
+                        (slots[position], hunters[k])
+                    } else {
+                        (slots[k], hunters[position])
+                    };
+                    cost += travel(slot, hunter);
+                    table[slot] = Some(hunter);
+                }
+                if cost < best.0 - 1e-12 {
+                    best = (cost, table);
+                }
+            }
+            let mut i = pairs;
+            loop {
+                if i == 0 {
+                    return best.1;
+                }
+                i -= 1;
+                if subset[i] < larger - pairs + i {
+                    subset[i] += 1;
+                    for j in i + 1..pairs {
+                        subset[j] = subset[j - 1] + 1;
+                    }
+                    break;
+                }
+            }
+        }
+    }
+
+    proptest::proptest! {
+        #[test]
+        fn the_early_exit_finds_what_the_full_search_finds(
+            slots in proptest::collection::vec(-3.2f64..3.2, 0..9),
+            hunters in proptest::collection::vec(-3.2f64..3.2, 0..9),
+            coarse in proptest::bool::ANY,
+        ) {
+            // Coarse angles (multiples of 30 degrees) make exact ties.
+            let step = std::f64::consts::FRAC_PI_6;
+            let round = |a: f64| if coarse { (a / step).round() * step } else { a };
+            let slots: Vec<f64> = slots.into_iter().map(round).collect();
+            let hunters: Vec<f64> = hunters.into_iter().map(round).collect();
+            let travel = |s: usize, k: usize| {
+                crate::control::tracking::wrap_angle(slots[s] - hunters[k]).abs()
+            };
+            proptest::prop_assert_eq!(
+                ordered_matching(&slots, &hunters, &travel),
+                full_search(&slots, &hunters, &travel)
+            );
+        }
     }
 }

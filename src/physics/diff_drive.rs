@@ -106,9 +106,12 @@ pub enum GripSolve {
     OnBody,
 }
 
-/// The body's heading after turning by `angle_rad`.
-fn rotation_by(body: &RigidBody, angle_rad: f32) -> Vector {
-    let (heading, normal) = body_axes(body);
+/// A heading (with its left normal) turned by `angle_rad`.
+fn turned_by(heading: Vector, normal: Vector, angle_rad: f32) -> Vector {
+    if angle_rad == 0.0 {
+        // What the turn below gives for no turn, without the sine and cosine.
+        return heading;
+    }
     let (sin, cos) = angle_rad.sin_cos();
     heading * cos + normal * sin
 }
@@ -157,7 +160,7 @@ impl DiffDrive {
         let mass = limits.mass_kg;
         let inertia = limits.inertia();
         let half_base = 0.5 * limits.wheel_base_cm;
-        let (heading, _) = body_axes(body);
+        let (heading, normal) = body_axes(body);
         let velocity = body.linvel();
         let angular = body.angvel();
         let forward = velocity.dot(heading);
@@ -174,9 +177,15 @@ impl DiffDrive {
         let speeds = [forward - angular * half_base, forward + angular * half_base];
         let mut rolling = [0.0_f32; 2];
         for _ in 0..ROLLING_ITERATIONS {
+            let before = rolling;
             for i in 0..2 {
                 let now = speeds[i] + own * rolling[i] + cross * rolling[1 - i];
                 rolling[i] = (rolling[i] - now / own).clamp(-rolling_cap, rolling_cap);
+            }
+            // A sweep that changed nothing is a fixed point: the remaining
+            // sweeps would repeat it (usually both wheels at the cap).
+            if rolling.map(f32::to_bits) == before.map(f32::to_bits) {
+                break;
             }
         }
         let forward_rolling = rolling[0] + rolling[1];
@@ -257,7 +266,7 @@ impl DiffDrive {
             // speed, as the joint motor would, within the grip limit.
             let forward_after = forward_after_rolling + traction_impulse / mass;
             let angular_after = angular_after_rolling + (torque_impulse - spin_rolling) / inertia;
-            let turned = rotation_by(body, angular_after * dt_s);
+            let turned = turned_by(heading, normal, angular_after * dt_s);
             let wanted = turned * forward_after;
             let mut grip_impulse = mass * (wanted - velocity) - impulse;
             let limit = limits.lateral_grip * mass * GRAVITY_CM_S2 * dt_s;
