@@ -1,7 +1,8 @@
 //! Step cost at scale: `step/<world>/<hunters>`, the hunt and a patrol of
 //! the same robots at 100, 1,000 and 10,000 hunters (the paper's density,
 //! one target per 10 hunters), each next to a bare rapier step of the same
-//! bodies, colliders and grip joints replaying the same velocities.
+//! bodies, colliders and grip joints replaying the same velocities (with the
+//! same joints in the solver step by step).
 //!
 //! Run: `cargo bench --bench step`, then `python3 scripts/bench_table.py`
 //! for the README's table. Each measured iteration is [`MEASURED_STEPS`]
@@ -23,8 +24,9 @@ const WARM_UP_S: f64 = 2.0;
 /// Steps per measured iteration.
 const MEASURED_STEPS: usize = 30;
 
-/// Per step, every robot's (linear, angular) velocity during a corral run.
-type VelocityTrack = Vec<Vec<(Vector, Real)>>;
+/// Per step, every robot's (linear, angular) velocity during a corral run,
+/// and whether its grip joint was in the solver.
+type VelocityTrack = Vec<Vec<(Vector, Real, bool)>>;
 
 /// The world at `hunters` hunters: the shipped file, or (for 100) the
 /// 1,000-hunter world shrunk to the same density.
@@ -54,17 +56,30 @@ fn record_velocities(spec: &WorldSpec, algorithm: Algorithm) -> VelocityTrack {
         .map(|_| {
             sim.step();
             (0..sim.robot_count())
-                .map(|i| (sim.scene.body(i).linvel(), sim.scene.body(i).angvel()))
+                .map(|i| {
+                    let body = sim.scene.body(i);
+                    let grip = sim.scene.robots[i].grip_in_solver;
+                    (body.linvel(), body.angvel(), grip)
+                })
                 .collect()
         })
         .collect()
 }
 
-fn replay(scene: &mut PhysicsScene, velocities: &[(Vector, Real)]) {
-    for (robot, (linvel, angvel)) in scene.robots.iter().zip(velocities) {
+/// One rapier step at the recorded velocities, with the grip joints in the
+/// solver where the run had them (switched, as the run does, only when
+/// that changes).
+fn replay(scene: &mut PhysicsScene, velocities: &[(Vector, Real, bool)]) {
+    for (robot, (linvel, angvel, grip)) in scene.robots.iter_mut().zip(velocities) {
         let body = &mut scene.world.bodies[robot.body];
         body.set_linvel(*linvel, true);
         body.set_angvel(*angvel, true);
+        if robot.grip_in_solver != *grip
+            && let Some(joint) = scene.world.impulse_joints.get_mut(robot.grip, false)
+        {
+            joint.data.set_enabled(*grip);
+            robot.grip_in_solver = *grip;
+        }
     }
     scene.world.step();
 }
