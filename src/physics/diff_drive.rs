@@ -149,13 +149,14 @@ impl DiffDrive {
     /// setpoints move towards the twist's wheel speeds by at most the
     /// acceleration limit, and each wheel pushes with the force that would
     /// make its ground speed meet its setpoint this step, capped by the force limit.
+    /// What it did is kept in `last_step`, to meter its work after the step.
     pub fn actuate(
         &mut self,
         body: &mut RigidBody,
         command: Option<Twist>,
         grip: GripSolve,
         dt_s: f32,
-    ) -> DriveStep {
+    ) {
         let limits = self.limits;
         let mass = limits.mass_kg;
         let inertia = limits.inertia();
@@ -270,9 +271,13 @@ impl DiffDrive {
             let wanted = turned * forward_after;
             let mut grip_impulse = mass * (wanted - velocity) - impulse;
             let limit = limits.lateral_grip * mass * GRAVITY_CM_S2 * dt_s;
-            let size = grip_impulse.length();
-            if size > limit {
-                grip_impulse *= limit / size;
+            // Free robots are almost never near the bound: the square root
+            // is only taken within a margin of it (the test is then exact).
+            if grip_impulse.length_squared() > 0.99 * limit * limit {
+                let size = grip_impulse.length();
+                if size > limit {
+                    grip_impulse *= limit / size;
+                }
             }
             impulse += grip_impulse;
         }
@@ -284,11 +289,8 @@ impl DiffDrive {
         body.reset_torques(false);
         body.add_force(impulse / dt_s, true);
         body.add_torque(torque_impulse / dt_s, true);
-        self.last_step = DriveStep {
-            force,
-            ground_speed_before_cm_s,
-        };
-        self.last_step
+        self.last_step.force = force;
+        self.last_step.ground_speed_before_cm_s = ground_speed_before_cm_s;
     }
 
     /// Energy drawn by the motors in the last step (internal units), from the
