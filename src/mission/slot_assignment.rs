@@ -98,13 +98,8 @@ fn ordered_matching(
     hunter_angles: &[f64],
     travel: &dyn Fn(usize, usize) -> f64,
 ) -> Vec<Option<usize>> {
-    let by_angle = |angles: &[f64]| {
-        let mut order: Vec<usize> = (0..angles.len()).collect();
-        order.sort_by(|&a, &b| angles[a].total_cmp(&angles[b]).then(a.cmp(&b)));
-        order
-    };
-    let slots = by_angle(slot_angles);
-    let hunters = by_angle(hunter_angles);
+    let slots = angular_order(slot_angles);
+    let hunters = angular_order(hunter_angles);
     let (n, m) = (slots.len(), hunters.len());
     let mut table = vec![None; n];
     let pairs = n.min(m);
@@ -150,31 +145,43 @@ fn ordered_matching(
                 best.1 = shift;
             }
         }
-        // Next increasing subset of 0..larger.
-        let mut i = pairs;
-        loop {
-            if i == 0 {
-                for (k, &chosen) in best.0.iter().enumerate() {
-                    let position = (chosen + best.1) % larger;
-                    let (slot, hunter) = if n >= m {
-                        (slots[position], hunters[k])
-                    } else {
-                        (slots[k], hunters[position])
-                    };
-                    table[slot] = Some(hunter);
-                }
-                return table;
-            }
-            i -= 1;
-            if subset[i] < larger - pairs + i {
-                subset[i] += 1;
-                for j in i + 1..pairs {
-                    subset[j] = subset[j - 1] + 1;
-                }
-                break;
-            }
+        if !next_subset(&mut subset, larger) {
+            break;
         }
     }
+    for (k, &chosen) in best.0.iter().enumerate() {
+        let position = (chosen + best.1) % larger;
+        let (slot, hunter) = if n >= m {
+            (slots[position], hunters[k])
+        } else {
+            (slots[k], hunters[position])
+        };
+        table[slot] = Some(hunter);
+    }
+    table
+}
+
+/// Indices of `angles` from the smallest angle up (ties by index).
+fn angular_order(angles: &[f64]) -> Vec<usize> {
+    let mut order: Vec<usize> = (0..angles.len()).collect();
+    order.sort_by(|&a, &b| angles[a].total_cmp(&angles[b]).then(a.cmp(&b)));
+    order
+}
+
+/// Advance `subset` (increasing indices into 0..larger) to the next one in
+/// lexicographic order; false when it was the last.
+fn next_subset(subset: &mut [usize], larger: usize) -> bool {
+    let pairs = subset.len();
+    for i in (0..pairs).rev() {
+        if subset[i] < larger - pairs + i {
+            subset[i] += 1;
+            for j in i + 1..pairs {
+                subset[j] = subset[j - 1] + 1;
+            }
+            return true;
+        }
+    }
+    false
 }
 
 /// Closest hunter-slot pair first (ties by index); for very large teams.
@@ -352,12 +359,7 @@ mod tests {
         hunter_angles: &[f64],
         travel: &dyn Fn(usize, usize) -> f64,
     ) -> Vec<Option<usize>> {
-        let by_angle = |angles: &[f64]| {
-            let mut order: Vec<usize> = (0..angles.len()).collect();
-            order.sort_by(|&a, &b| angles[a].total_cmp(&angles[b]).then(a.cmp(&b)));
-            order
-        };
-        let (slots, hunters) = (by_angle(slot_angles), by_angle(hunter_angles));
+        let (slots, hunters) = (angular_order(slot_angles), angular_order(hunter_angles));
         let (n, m) = (slots.len(), hunters.len());
         let mut best: (f64, Vec<Option<usize>>) = (f64::INFINITY, vec![None; n]);
         let (pairs, larger) = (n.min(m), n.max(m));
@@ -383,19 +385,8 @@ mod tests {
                     best = (cost, table);
                 }
             }
-            let mut i = pairs;
-            loop {
-                if i == 0 {
-                    return best.1;
-                }
-                i -= 1;
-                if subset[i] < larger - pairs + i {
-                    subset[i] += 1;
-                    for j in i + 1..pairs {
-                        subset[j] = subset[j - 1] + 1;
-                    }
-                    break;
-                }
+            if !next_subset(&mut subset, larger) {
+                return best.1;
             }
         }
     }
