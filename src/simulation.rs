@@ -621,6 +621,17 @@ impl Simulation {
             .filter(|r| r.kind == "hunter")
             .map(|r| r.energy_used)
             .collect();
+        // Each target's leader, the lowest index first, in one pass.
+        let mut leaders: Vec<Option<usize>> = vec![None; self.scene.robots.len()];
+        for (i, controller) in self.controllers.iter().enumerate().rev() {
+            if let Some(status) = controller.hunt_status()
+                && status.leader.is_none()
+                && !self.failed[i]
+                && status.target < leaders.len()
+            {
+                leaders[status.target] = Some(i);
+            }
+        }
         let targets = self
             .target_indices
             .iter()
@@ -629,7 +640,7 @@ impl Simulation {
                 id: index,
                 captured: self.referee.captured_at_s[k].is_some(),
                 capture_time_s: self.referee.captured_at_s[k],
-                leader: self.leader_of(index),
+                leader: leaders[index],
             })
             .collect();
         RunSummary {

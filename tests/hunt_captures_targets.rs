@@ -173,3 +173,27 @@ max_time_s = 10.0
     );
     assert_eq!(status(2), None, "hunter 2 is beyond R");
 }
+
+#[test]
+fn the_summary_names_each_targets_lowest_index_leader() {
+    // 100 targets hunted at once: the summary's one pass over the hunters
+    // must name the leader `leader_of` finds target by target.
+    let spec = load("worlds/swarm_hunt.toml");
+    let mut sim = Simulation::new(&spec, None, None).unwrap();
+    sim.run_for(15.0);
+    let summary = sim.summary(0.0);
+    let mut led = 0;
+    for target in &summary.targets {
+        assert_eq!(
+            target.leader,
+            sim.leader_of(target.id),
+            "target {}",
+            target.id
+        );
+        led += usize::from(target.leader.is_some());
+    }
+    assert!(
+        led >= 10,
+        "only {led} of 100 targets have a leader after 15 s"
+    );
+}
