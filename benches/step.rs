@@ -70,16 +70,11 @@ fn record_velocities(spec: &WorldSpec, algorithm: Algorithm) -> VelocityTrack {
 /// solver where the run had them (switched, as the run does, only when
 /// that changes).
 fn replay(scene: &mut PhysicsScene, velocities: &[(Vector, Real, bool)]) {
-    for (robot, (linvel, angvel, grip)) in scene.robots.iter_mut().zip(velocities) {
-        let body = &mut scene.world.bodies[robot.body];
+    for (index, (linvel, angvel, grip)) in velocities.iter().enumerate() {
+        let body = &mut scene.world.bodies[scene.robots[index].body];
         body.set_linvel(*linvel, true);
         body.set_angvel(*angvel, true);
-        if robot.grip_in_solver != *grip
-            && let Some(joint) = scene.world.impulse_joints.get_mut(robot.grip, false)
-        {
-            joint.data.set_enabled(*grip);
-            robot.grip_in_solver = *grip;
-        }
+        scene.put_grip_in_solver(index, *grip);
     }
     scene.world.step();
 }

@@ -185,22 +185,39 @@ pub fn baseline_table(changes: &[BaselineChange]) -> String {
             "{} against the baseline ({} seeds in both):\n",
             change.algorithm, change.matched_seeds
         ));
-        out.push_str(&format!(
-            "  capture rate        {}\n",
-            cell(&change.capture_rate, 100.0, 1, "%", "McNemar")
-        ));
-        out.push_str(&format!(
-            "  median capture time {}\n",
-            cell(&change.capture_time_s, 1.0, 2, " s", "Wilcoxon")
-        ));
-        out.push_str(&format!(
-            "  median energy used  {}\n",
-            cell(&change.energy_used, 100.0, 2, "%", "Wilcoxon")
-        ));
-        out.push_str(&format!(
-            "  median contacts     {}\n",
-            cell(&change.contacts, 1.0, 1, "", "Wilcoxon")
-        ));
+        let rows = [
+            (
+                "capture rate",
+                &change.capture_rate,
+                100.0,
+                1,
+                "%",
+                "McNemar",
+            ),
+            (
+                "median capture time",
+                &change.capture_time_s,
+                1.0,
+                2,
+                " s",
+                "Wilcoxon",
+            ),
+            (
+                "median energy used",
+                &change.energy_used,
+                100.0,
+                2,
+                "%",
+                "Wilcoxon",
+            ),
+            ("median contacts", &change.contacts, 1.0, 1, "", "Wilcoxon"),
+        ];
+        for (label, value, scale, digits, unit, test) in rows {
+            out.push_str(&format!(
+                "  {label:<19} {}\n",
+                cell(value, scale, digits, unit, test)
+            ));
+        }
     }
     out.push_str(&format!("* a change beyond noise (p < {SIGNIFICANCE})\n"));
     out

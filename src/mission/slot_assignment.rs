@@ -109,19 +109,11 @@ fn ordered_matching(
     // Choose `pairs` of the larger side in increasing order, then pair them
     // with the smaller side rotated by every shift.
     let larger = n.max(m);
+    let pair = pairing(&slots, &hunters);
     // travels[position * pairs + k]: the travel of the k-th of the smaller
     // side to the `position`-th of the larger, both in angular order.
-    let (slots_by_angle, hunters_by_angle) = (&slots, &hunters);
     let travels: Vec<f64> = (0..larger)
-        .flat_map(|position| {
-            (0..pairs).map(move |k| {
-                if n >= m {
-                    (slots_by_angle[position], hunters_by_angle[k])
-                } else {
-                    (slots_by_angle[k], hunters_by_angle[position])
-                }
-            })
-        })
+        .flat_map(|position| (0..pairs).map(move |k| pair(position, k)))
         .map(|(slot, hunter)| travel(slot, hunter))
         .collect();
     let mut best_cost = f64::INFINITY;
@@ -150,15 +142,25 @@ fn ordered_matching(
         }
     }
     for (k, &chosen) in best.0.iter().enumerate() {
-        let position = (chosen + best.1) % larger;
-        let (slot, hunter) = if n >= m {
-            (slots[position], hunters[k])
-        } else {
-            (slots[k], hunters[position])
-        };
+        let (slot, hunter) = pair((chosen + best.1) % larger, k);
         table[slot] = Some(hunter);
     }
     table
+}
+
+/// The (slot, hunter) that the `position`-th of the larger side and the
+/// `k`-th of the smaller side stand for, each side in angular order.
+fn pairing<'a>(
+    slots: &'a [usize],
+    hunters: &'a [usize],
+) -> impl Fn(usize, usize) -> (usize, usize) + Copy + 'a {
+    move |position, k| {
+        if slots.len() >= hunters.len() {
+            (slots[position], hunters[k])
+        } else {
+            (slots[k], hunters[position])
+        }
+    }
 }
 
 /// Indices of `angles` from the smallest angle up (ties by index).
@@ -361,6 +363,7 @@ mod tests {
     ) -> Vec<Option<usize>> {
         let (slots, hunters) = (angular_order(slot_angles), angular_order(hunter_angles));
         let (n, m) = (slots.len(), hunters.len());
+        let pair = pairing(&slots, &hunters);
         let mut best: (f64, Vec<Option<usize>>) = (f64::INFINITY, vec![None; n]);
         let (pairs, larger) = (n.min(m), n.max(m));
         if pairs == 0 {
@@ -372,12 +375,7 @@ mod tests {
                 let mut cost = 0.0;
                 let mut table = vec![None; n];
                 for (k, &chosen) in subset.iter().enumerate() {
-                    let position = (chosen + shift) % larger;
-                    let (slot, hunter) = if n >= m {
-                        (slots[position], hunters[k])
-                    } else {
-                        (slots[k], hunters[position])
-                    };
+                    let (slot, hunter) = pair((chosen + shift) % larger, k);
                     cost += travel(slot, hunter);
                     table[slot] = Some(hunter);
                 }

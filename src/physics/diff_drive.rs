@@ -44,6 +44,12 @@ impl DriveLimits {
             .min(self.lateral_grip * 0.5 * self.mass_kg * GRAVITY_CM_S2)
     }
 
+    /// Largest sideways grip force of the tyres, internal units: Coulomb
+    /// friction, the grip coefficient times the weight.
+    pub fn grip_limit(&self) -> f32 {
+        self.lateral_grip * self.mass_kg * GRAVITY_CM_S2
+    }
+
     /// Yaw inertia of a uniform disc, kg*cm^2.
     pub fn inertia(&self) -> f32 {
         0.5 * self.mass_kg * self.radius_cm * self.radius_cm
@@ -270,7 +276,7 @@ impl DiffDrive {
             let turned = turned_by(heading, normal, angular_after * dt_s);
             let wanted = turned * forward_after;
             let mut grip_impulse = mass * (wanted - velocity) - impulse;
-            let limit = limits.lateral_grip * mass * GRAVITY_CM_S2 * dt_s;
+            let limit = limits.grip_limit() * dt_s;
             // Free robots are almost never near the bound: the square root
             // is only taken within a margin of it (the test is then exact).
             if grip_impulse.length_squared() > 0.99 * limit * limit {

@@ -7,7 +7,6 @@ use crate::physics::contact_tracker::{
     CollisionCounts, ContactChanges, ContactTotals, ContactTracker,
 };
 use crate::physics::diff_drive::{DiffDrive, DriveLimits, GripSolve};
-use crate::physics::units::GRAVITY_CM_S2;
 use crate::world::{RobotModelFile, SpawnPlan, SpawnPose, WorldSpec, obstacle_shape};
 
 /// What a robot is in the hunt.
@@ -199,7 +198,7 @@ impl PhysicsScene {
             Some(body),
         );
         let limits = DriveLimits::from_model(model);
-        let grip_force = limits.lateral_grip * limits.mass_kg * GRAVITY_CM_S2;
+        let grip_force = limits.grip_limit();
         let grip = self.world.impulse_joints.insert(
             body,
             self.floor,
@@ -242,26 +241,37 @@ impl PhysicsScene {
         };
         let body = &mut self.world.bodies[robot.body];
         robot.drive.actuate(body, command, grip, dt);
-        if in_solver {
-            // The floor's end of the grip joint sits under the robot (where it
-            // will be half-way through the step), so the grip acts at the
-            // robot's centre (rapier applies a joint's free axes at the second
-            // frame) and only on its sideways motion.
-            let under = body.translation() + body.linvel() * (0.5 * dt);
-            if let Some(joint) = self.world.impulse_joints.get_mut(robot.grip, false) {
-                if !robot.grip_in_solver {
-                    // Its impulse from the last time it was solved is stale.
-                    joint.impulses = Default::default();
-                    joint.data.set_enabled(true);
-                }
-                joint
-                    .data
-                    .set_local_frame2(Pose::translation(under.x, under.y));
-            }
-        } else if robot.grip_in_solver
-            && let Some(joint) = self.world.impulse_joints.get_mut(robot.grip, false)
+        // The floor's end of the grip joint sits under the robot (where it
+        // will be half-way through the step), so the grip acts at the
+        // robot's centre (rapier applies a joint's free axes at the second
+        // frame) and only on its sideways motion.
+        let under = in_solver.then(|| body.translation() + body.linvel() * (0.5 * dt));
+        self.put_grip_in_solver(index, in_solver);
+        if let Some(under) = under
+            && let Some(joint) = self
+                .world
+                .impulse_joints
+                .get_mut(self.robots[index].grip, false)
         {
-            joint.data.set_enabled(false);
+            joint
+                .data
+                .set_local_frame2(Pose::translation(under.x, under.y));
+        }
+    }
+
+    /// Put robot `index`'s grip joint in rapier's solver or take it out
+    /// (only a change touches the joint set).
+    pub fn put_grip_in_solver(&mut self, index: usize, in_solver: bool) {
+        let robot = &mut self.robots[index];
+        if robot.grip_in_solver == in_solver {
+            return;
+        }
+        if let Some(joint) = self.world.impulse_joints.get_mut(robot.grip, false) {
+            if in_solver {
+                // Its impulse from the last time it was solved is stale.
+                joint.impulses = Default::default();
+            }
+            joint.data.set_enabled(in_solver);
         }
         robot.grip_in_solver = in_solver;
     }
