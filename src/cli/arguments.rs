@@ -1,0 +1,79 @@
+//! What the subcommands share: the algorithm and `--fault` arguments, and default output paths.
+
+use std::path::{Path, PathBuf};
+
+use corral::WorldSpec;
+use corral::world::Algorithm;
+
+/// `spec` with the `--fault` entries added (validated like the world's own).
+pub(super) fn with_faults(spec: WorldSpec, faults: &[String]) -> anyhow::Result<WorldSpec> {
+    if faults.is_empty() {
+        return Ok(spec);
+    }
+    #[derive(serde::Deserialize)]
+    struct One {
+        fault: corral::world::FaultFile,
+    }
+    let mut file = spec.file;
+    for text in faults {
+        let one: One = toml::from_str(&format!("fault = {{ {text} }}")).map_err(|e| {
+            anyhow::anyhow!(
+                "--fault `{}`: {}",
+                text.replace('\n', " "),
+                e.message().replace('\n', " ")
+            )
+        })?;
+        file.faults.push(one.fault);
+    }
+    Ok(WorldSpec::from_file(&spec.path, file)?)
+}
+
+pub(super) fn parse_algorithm(text: &str) -> Result<Algorithm, String> {
+    match text {
+        "adaptive" => Ok(Algorithm::Adaptive),
+        "rigid" => Ok(Algorithm::Rigid),
+        "patrol" => Ok(Algorithm::Patrol),
+        "scripted" => Ok(Algorithm::Scripted),
+        other => Err(format!(
+            "unknown algorithm `{other}` (adaptive, rigid, patrol, scripted)"
+        )),
+    }
+}
+
+pub(super) fn world_stem(world: &Path) -> String {
+    world
+        .file_stem()
+        .map_or_else(|| "world".into(), |s| s.to_string_lossy().into_owned())
+}
+
+/// Default output directory of `compare` and `sweep`: runs/<kind>-<world stem>.
+pub(super) fn default_output(world: &Path, kind: &str) -> PathBuf {
+    PathBuf::from("runs").join(format!("{kind}-{}", world_stem(world)))
+}
+
+/// Refuse to write `output` where `input` is (the log would replace the world file).
+pub(super) fn refuse_output_over_input(
+    output: &Path,
+    input: &Path,
+    what: &str,
+) -> anyhow::Result<()> {
+    if let (Ok(out), Ok(input)) = (output.canonicalize(), input.canonicalize())
+        && out == input
+    {
+        anyhow::bail!(
+            "{what} {}: is the input {}; refusing to overwrite it",
+            output.display(),
+            input.display()
+        );
+    }
+    Ok(())
+}
+
+/// Default log path: runs/<world stem>-<algorithm>-seed<N>.mcap.
+pub(super) fn default_log_path(world: &Path, algorithm: Algorithm, seed: u64) -> PathBuf {
+    PathBuf::from("runs").join(format!(
+        "{}-{}-seed{seed}.mcap",
+        world_stem(world),
+        algorithm.name()
+    ))
+}

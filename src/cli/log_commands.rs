@@ -1,0 +1,162 @@
+//! `inspect`, `diff` and `verify`: reading logs back.
+
+use std::path::Path;
+use std::process::ExitCode;
+
+use anyhow::Context;
+
+use corral::logging::{LogFile, Verification, verify};
+
+use super::arguments::refuse_output_over_input;
+
+pub(super) fn inspect(path: &Path) -> anyhow::Result<ExitCode> {
+    let log = LogFile::open(path)?;
+    let overview = log.overview()?;
+    println!("{}: written by {}", path.display(), overview.library);
+    let seconds = |ns: u64| ns as f64 * 1e-9;
+    println!(
+        "{} messages from {:.3} s to {:.3} s (duration {:.3} s of simulated time)",
+        overview.message_count,
+        seconds(overview.start_ns),
+        seconds(overview.end_ns),
+        seconds(overview.end_ns.saturating_sub(overview.start_ns))
+    );
+    println!("channels:");
+    for (topic, schema, count) in &overview.channels {
+        println!("  {topic:<24} {schema:<24} {count:>8}");
+    }
+    for (name, entries) in &overview.metadata {
+        println!("metadata {name}:");
+        for (key, value) in entries {
+            println!("  {key} = {value}");
+        }
+    }
+    for (name, media_type, size) in &overview.attachments {
+        println!("attachment {name} ({media_type}, {size} bytes)");
+    }
+    match overview
+        .metadata
+        .get("corral.outcome")
+        .and_then(|m| m.get("outcome"))
+    {
+        Some(outcome) => println!("outcome: {outcome}"),
+        None => println!("outcome: not recorded"),
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+pub(super) fn diff_logs(
+    a: &Path,
+    b: &Path,
+    tolerance_cm: f64,
+    csv: Option<&Path>,
+) -> anyhow::Result<ExitCode> {
+    if !(tolerance_cm.is_finite() && tolerance_cm >= 0.0) {
+        anyhow::bail!("--tolerance-cm: must be a distance of 0 cm or more, got {tolerance_cm}");
+    }
+    if let Some(out) = csv {
+        for input in [a, b] {
+            refuse_output_over_input(out, input, "--csv")?;
+        }
+    }
+    let (log_a, log_b) = (LogFile::open(a)?, LogFile::open(b)?);
+    let found = corral::logging::diff(&log_a, &log_b, tolerance_cm)?;
+    if let Some(path) = csv {
+        let mut text =
+            String::from("time_s,robot,position_diff_cm,heading_diff_rad,energy_used_diff\n");
+        for d in &found.deviations {
+            text.push_str(&format!(
+                "{},{},{},{},{}\n",
+                d.time_s, d.robot, d.position_cm, d.heading_rad, d.energy_used
+            ));
+        }
+        corral::files::write_atomically(path, text.as_bytes())
+            .with_context(|| format!("{}: cannot write the deviation CSV", path.display()))?;
+    }
+    println!(
+        "{} against {}: {} common frames, {} robots",
+        b.display(),
+        a.display(),
+        found.frames,
+        found.robots.len()
+    );
+    println!(
+        "robot  largest position difference   largest heading difference   largest energy difference"
+    );
+    for robot in &found.robots {
+        println!(
+            "{:>5}  {:>12.6} cm at {:>9.3} s   {:>10.6} rad at {:>9.3} s   {:>10.3e} at {:>9.3} s",
+            robot.robot,
+            robot.position_cm.value,
+            robot.position_cm.time_s,
+            robot.heading_rad.value,
+            robot.heading_rad.time_s,
+            robot.energy_used.value,
+            robot.energy_used.time_s
+        );
+    }
+    let what = if tolerance_cm > 0.0 {
+        format!("beyond {tolerance_cm} cm")
+    } else {
+        "bit for bit".to_owned()
+    };
+    match found.first_divergence {
+        Some((time_s, robot, cm)) => println!(
+            "first divergence ({what}): t = {time_s:.6} s, robot {robot}, {cm:.6} cm apart"
+        ),
+        None => println!("no divergence ({what})"),
+    }
+    let (a_end, b_end) = (&found.endings.a, &found.endings.b);
+    println!(
+        "endings: {} (capture {} s) and {} (capture {} s): {}",
+        a_end.0,
+        a_end.1,
+        b_end.0,
+        b_end.1,
+        if found.endings.agree() {
+            "agree"
+        } else {
+            "differ"
+        }
+    );
+    let within = found.within_tolerance();
+    println!(
+        "{}",
+        if within {
+            "within tolerance"
+        } else {
+            "beyond tolerance"
+        }
+    );
+    Ok(ExitCode::from(if within { 0 } else { 1 }))
+}
+
+pub(super) fn verify_log(path: &Path, world: Option<&Path>) -> anyhow::Result<ExitCode> {
+    let log = LogFile::open(path)?;
+    match verify(&log, world)? {
+        Verification::Identical { frames, poses } => {
+            println!(
+                "{}: identical: {poses} poses in {frames} frames reproduced bit for bit",
+                path.display()
+            );
+            Ok(ExitCode::SUCCESS)
+        }
+        Verification::Diverged {
+            time_s,
+            robot,
+            detail,
+            build_note,
+        } => {
+            let note = build_note.map_or_else(String::new, |n| format!(" ({n})"));
+            println!(
+                "{}: diverged at t = {time_s:.6} s, robot {robot}: {detail}{note}",
+                path.display()
+            );
+            Ok(ExitCode::from(1))
+        }
+        Verification::Incomplete { detail } => {
+            println!("{}: cannot be verified: {detail}", path.display());
+            Ok(ExitCode::from(1))
+        }
+    }
+}
