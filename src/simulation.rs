@@ -72,6 +72,9 @@ pub struct Simulation {
     target_indices: Vec<usize>,
     /// Events of the current step.
     events: Vec<MissionEvent>,
+    /// The last control tick's observations, one per robot, kept so the
+    /// next tick reuses their memory.
+    observations: Vec<Observation>,
     /// The run's one RNG stream: spawn, then controllers, noise and radio in a fixed order.
     rng: ChaCha8Rng,
     step_index: u64,
@@ -177,6 +180,7 @@ impl Simulation {
             failed: vec![false; count],
             target_indices,
             events: Vec::new(),
+            observations: Vec::new(),
             spec: spec.clone(),
             seed,
             algorithm,
@@ -281,19 +285,20 @@ impl Simulation {
                 RobotKind::Hunter => &self.hunter_sensor,
                 RobotKind::Target => &self.target_sensor,
             };
+            // Last tick's observations lend their lists' memory to this tick's.
+            let mut observations = std::mem::take(&mut self.observations);
             let scene = &self.scene;
-            let perceive = |i: usize| sensor_of(scene.robots[i].kind).perceive(scene, i, time_s);
+            observations.resize_with(scene.robots.len(), || Observation::empty(0));
+            let perceive = |(i, observation): (usize, &mut Observation)| {
+                sensor_of(scene.robots[i].kind).perceive_into(scene, i, time_s, observation);
+            };
             #[cfg(feature = "parallel")]
-            let mut observations: Vec<Observation> = self.pool.install(|| {
+            self.pool.install(|| {
                 use rayon::prelude::*;
-                (0..scene.robots.len())
-                    .into_par_iter()
-                    .map(perceive)
-                    .collect()
+                observations.par_iter_mut().enumerate().for_each(perceive);
             });
             #[cfg(not(feature = "parallel"))]
-            let mut observations: Vec<Observation> =
-                (0..scene.robots.len()).map(perceive).collect();
+            observations.iter_mut().enumerate().for_each(perceive);
             for observation in &mut observations {
                 sensor_of(observation.kind).add_noise(observation, &mut self.rng);
                 if miss > 0.0 && observation.kind == RobotKind::Hunter {
@@ -353,6 +358,7 @@ impl Simulation {
                 &mut self.events,
                 &self.faults.radio(time_s),
             );
+            self.observations = observations;
         }
         // Actuate: the drive turns commands into bounded wheel impulses.
         for i in 0..self.scene.robots.len() {

@@ -46,6 +46,24 @@ pub struct Observation {
 }
 
 impl Observation {
+    /// An observation of robot `index` with nothing in it yet, to be filled
+    /// by [`Sensor::perceive_into`](crate::sensing::Sensor::perceive_into).
+    pub fn empty(index: usize) -> Self {
+        Self {
+            time_s: 0.0,
+            index,
+            kind: RobotKind::Hunter,
+            pose_in_world: PoseInWorld {
+                position_cm: Point2::origin(),
+                heading_rad: 0.0,
+            },
+            velocity_in_world_cm_s: Vector2::zeros(),
+            hunters: Vec::new(),
+            targets: Vec::new(),
+            surfaces: Vec::new(),
+        }
+    }
+
     pub fn position_cm(&self) -> Point2<f64> {
         self.pose_in_world.position_cm
     }

@@ -45,22 +45,34 @@ impl Sensor {
     /// read the physics only and draw nothing, so robots may perceive on
     /// several threads at once (feature `parallel`).
     pub fn perceive(&self, scene: &PhysicsScene, index: usize, time_s: f64) -> Observation {
+        let mut observation = Observation::empty(index);
+        self.perceive_into(scene, index, time_s, &mut observation);
+        observation
+    }
+
+    /// [`perceive`](Self::perceive) into an observation kept from an earlier
+    /// tick, reusing its lists' memory (what a run does every control tick).
+    pub fn perceive_into(
+        &self,
+        scene: &PhysicsScene,
+        index: usize,
+        time_s: f64,
+        observation: &mut Observation,
+    ) {
         let me = &scene.robots[index];
         let body = &scene.world.bodies[me.body];
         let position = body.translation();
-        let mut observation = Observation {
-            time_s,
-            index,
-            kind: me.kind,
-            pose_in_world: PoseInWorld {
-                position_cm: to_point(position),
-                heading_rad: f64::from(body.rotation().angle()),
-            },
-            velocity_in_world_cm_s: to_vector(body.linvel()),
-            hunters: Vec::new(),
-            targets: Vec::new(),
-            surfaces: Vec::new(),
+        observation.time_s = time_s;
+        observation.index = index;
+        observation.kind = me.kind;
+        observation.pose_in_world = PoseInWorld {
+            position_cm: to_point(position),
+            heading_rad: f64::from(body.rotation().angle()),
         };
+        observation.velocity_in_world_cm_s = to_vector(body.linvel());
+        observation.hunters.clear();
+        observation.targets.clear();
+        observation.surfaces.clear();
         let range = Ball::new(self.radius_cm as f32);
         let query = scene
             .world
@@ -116,7 +128,6 @@ impl Sensor {
             let db = (b.closest_point_cm - observation.pose_in_world.position_cm).norm_squared();
             da.total_cmp(&db)
         });
-        observation
     }
 
     /// Gaussian noise on the sensed positions, drawn from `rng` robot by
