@@ -137,6 +137,50 @@ pub fn wheel_ground_speeds(body: &RigidBody, wheel_base_cm: f32) -> [f32; 2] {
     [forward - spin, forward + spin]
 }
 
+/// The two wheels' rolling-resistance impulses for wheel ground speeds
+/// `speeds`: projected Gauss-Seidel sweeps of `r_i <- clamp(r_i - u_i / own)`
+/// with `u_i` the wheel's speed after both impulses (`own`, `cross`: the
+/// wheel's response to its own and the other wheel's impulse), each impulse
+/// within `cap`, until a sweep changes nothing or after
+/// [`ROLLING_ITERATIONS`] sweeps.
+///
+/// A rolling wheel is almost always at its bound. Where the division cannot
+/// change the clamped result, it is skipped: a wheel at a bound whose speed
+/// pushes it further out stays there, and a first update from zero whose
+/// speed is more than `own * cap` reaches the bound. Both give the same bits
+/// as the division and clamp would (`rolling_impulses_match_the_plain_sweeps`).
+fn rolling_impulses(speeds: [f32; 2], own: f32, cross: f32, cap: f32) -> [f32; 2] {
+    // For a normal positive bound, a speed above this is above own * cap
+    // whatever the rounding of the product, so its quotient is at least cap.
+    let saturating = own * cap * (1.0 + 1.0e-4);
+    let shortcuts = cap > 0.0 && (own * cap).is_normal() && saturating.is_finite();
+    let update = |r: f32, now: f32| {
+        if shortcuts {
+            if (r == -cap && now >= 0.0) || (r == 0.0 && now > saturating) {
+                return -cap;
+            }
+            if (r == cap && now <= 0.0) || (r == 0.0 && now < -saturating) {
+                return cap;
+            }
+        }
+        (r - now / own).clamp(-cap, cap)
+    };
+    let mut rolling = [0.0_f32; 2];
+    for _ in 0..ROLLING_ITERATIONS {
+        let before = rolling;
+        for i in 0..2 {
+            let now = speeds[i] + own * rolling[i] + cross * rolling[1 - i];
+            rolling[i] = update(rolling[i], now);
+        }
+        // A sweep that changed nothing is a fixed point: the remaining
+        // sweeps would repeat it (usually both wheels at the cap).
+        if rolling.map(f32::to_bits) == before.map(f32::to_bits) {
+            break;
+        }
+    }
+    rolling
+}
+
 impl DiffDrive {
     pub fn new(limits: DriveLimits) -> Self {
         Self {
@@ -182,19 +226,7 @@ impl DiffDrive {
         let own = 1.0 / mass + half_base * half_base / inertia;
         let cross = 1.0 / mass - half_base * half_base / inertia;
         let speeds = [forward - angular * half_base, forward + angular * half_base];
-        let mut rolling = [0.0_f32; 2];
-        for _ in 0..ROLLING_ITERATIONS {
-            let before = rolling;
-            for i in 0..2 {
-                let now = speeds[i] + own * rolling[i] + cross * rolling[1 - i];
-                rolling[i] = (rolling[i] - now / own).clamp(-rolling_cap, rolling_cap);
-            }
-            // A sweep that changed nothing is a fixed point: the remaining
-            // sweeps would repeat it (usually both wheels at the cap).
-            if rolling.map(f32::to_bits) == before.map(f32::to_bits) {
-                break;
-            }
-        }
+        let rolling = rolling_impulses(speeds, own, cross, rolling_cap);
         let forward_rolling = rolling[0] + rolling[1];
         let spin_rolling = (rolling[1] - rolling[0]) * half_base;
         let forward_after_rolling = forward + forward_rolling / mass;
@@ -333,6 +365,49 @@ mod tests {
         assert!((right - limits.max_wheel_speed_cm_s).abs() < 1e-4);
         let curvature = (right - left) / limits.wheel_base_cm / (0.5 * (left + right));
         assert!((curvature - 0.02).abs() < 1e-5, "{curvature}");
+    }
+
+    /// The sweeps as they were written before the shortcuts: every update divides.
+    fn plain_sweeps(speeds: [f32; 2], own: f32, cross: f32, cap: f32) -> [f32; 2] {
+        let mut rolling = [0.0_f32; 2];
+        for _ in 0..ROLLING_ITERATIONS {
+            let before = rolling;
+            for i in 0..2 {
+                let now = speeds[i] + own * rolling[i] + cross * rolling[1 - i];
+                rolling[i] = (rolling[i] - now / own).clamp(-cap, cap);
+            }
+            if rolling.map(f32::to_bits) == before.map(f32::to_bits) {
+                break;
+            }
+        }
+        rolling
+    }
+
+    proptest::proptest! {
+        #[test]
+        fn rolling_impulses_match_the_plain_sweeps(
+            left in proptest::prop_oneof![-60.0f32..60.0, -1.0f32..1.0, proptest::num::f32::ANY],
+            right in proptest::prop_oneof![-60.0f32..60.0, -1.0f32..1.0, proptest::num::f32::ANY],
+            own in proptest::prop_oneof![1.0f32..20.0, proptest::num::f32::POSITIVE],
+            cross in -20.0f32..20.0,
+            cap in proptest::prop_oneof![0.0f32..0.2, proptest::num::f32::POSITIVE | proptest::num::f32::ZERO],
+        ) {
+            // Speeds right at the bound and a few ulps below it, where
+            // rounding decides.
+            let at_bound = own * cap;
+            let below = |ulps: u32| f32::from_bits(at_bound.to_bits().saturating_sub(ulps));
+            for speeds in [
+                [left, right],
+                [at_bound, -at_bound],
+                [below(1), -below(2)],
+                [below(3), right],
+                [left, at_bound * 1.0001],
+            ] {
+                let fast = rolling_impulses(speeds, own, cross, cap).map(f32::to_bits);
+                let plain = plain_sweeps(speeds, own, cross, cap).map(f32::to_bits);
+                proptest::prop_assert_eq!(fast, plain, "speeds {:?}", speeds);
+            }
+        }
     }
 
     #[test]
