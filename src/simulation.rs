@@ -361,14 +361,14 @@ impl Simulation {
             self.observations = observations;
         }
         // Actuate: the drive turns commands into bounded wheel impulses.
-        for i in 0..self.scene.robots.len() {
-            let command = if self.stats[i].exhausted_at_s.is_some() {
+        let (stats, commands) = (&self.stats, &self.commands);
+        self.scene.actuate_all(|i| {
+            if stats[i].exhausted_at_s.is_some() {
                 None
             } else {
-                self.commands[i].twist()
-            };
-            self.scene.actuate(i, command);
-        }
+                commands[i].twist()
+            }
+        });
         // Physics.
         self.step_index += 1;
         #[cfg(feature = "parallel")]

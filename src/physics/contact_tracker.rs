@@ -179,8 +179,24 @@ impl ContactTracker {
         self.velocities_before.clear();
         self.velocities_before
             .extend(robots.iter().map(|r| world.bodies[r.body].linvel()));
-        if self.totals.len() < robots.len() {
-            self.totals.resize(robots.len(), ContactTotals::default());
+        self.make_room(robots.len());
+    }
+
+    /// Remember robot `index`'s velocity before rapier steps, for a caller
+    /// that visits every robot anyway ([`PhysicsScene::actuate_all`](crate::physics::PhysicsScene::actuate_all)):
+    /// the same as [`before_step`](Self::before_step) without another pass
+    /// over the bodies.
+    pub fn remember_velocity(&mut self, index: usize, robot_count: usize, velocity: Vector) {
+        if self.velocities_before.len() != robot_count {
+            self.velocities_before.resize(robot_count, Vector::ZERO);
+            self.make_room(robot_count);
+        }
+        self.velocities_before[index] = velocity;
+    }
+
+    fn make_room(&mut self, robot_count: usize) {
+        if self.totals.len() < robot_count {
+            self.totals.resize(robot_count, ContactTotals::default());
         }
     }
 

@@ -94,6 +94,9 @@ pub struct PhysicsScene {
     /// The floor: a fixed body the tyres grip.
     floor: RigidBodyHandle,
     contacts: ContactTracker,
+    /// Whether [`PhysicsScene::actuate_all`] has remembered every robot's
+    /// velocity for the coming step.
+    velocities_remembered: bool,
 }
 
 impl PhysicsScene {
@@ -161,6 +164,7 @@ impl PhysicsScene {
             robots: Vec::with_capacity(spawn.hunters.len() + spawn.targets.len()),
             grip_policy: GripPolicy::default(),
             contacts: ContactTracker::default(),
+            velocities_remembered: false,
         };
         for pose in &spawn.hunters {
             scene.add_robot(RobotKind::Hunter, &file.hunters.model, pose);
@@ -223,6 +227,23 @@ impl PhysicsScene {
         &self.world.bodies[self.robots[index].body]
     }
 
+    /// Apply every robot's drive for this step, robot `i` with
+    /// `command_of(i)` (`None`: motors off), and remember each robot's
+    /// velocity before the step for the contacts, in the same pass over the
+    /// bodies. (A separate pass was 2% of a 10,000-hunter step.)
+    pub fn actuate_all(
+        &mut self,
+        mut command_of: impl FnMut(usize) -> Option<crate::control::Twist>,
+    ) {
+        let count = self.robots.len();
+        for index in 0..count {
+            let velocity = self.world.bodies[self.robots[index].body].linvel();
+            self.contacts.remember_velocity(index, count, velocity);
+            self.actuate(index, command_of(index));
+        }
+        self.velocities_remembered = true;
+    }
+
     /// Apply one robot's drive for this step (`None`: motors off).
     pub fn actuate(&mut self, index: usize, command: Option<crate::control::Twist>) {
         let dt = self.world.integration_parameters.dt;
@@ -279,7 +300,9 @@ impl PhysicsScene {
     /// Advance rapier by one step to `time_after_s`; record the contacts
     /// that start, go on and end in it, and count the starts.
     pub fn step_physics(&mut self, time_after_s: f64) -> CollisionCounts {
-        self.contacts.before_step(&self.world, &self.robots);
+        if !std::mem::take(&mut self.velocities_remembered) {
+            self.contacts.before_step(&self.world, &self.robots);
+        }
         self.world.step_with_events(&(), &self.contacts);
         self.contacts
             .after_step(&self.world, &self.robots, time_after_s)
