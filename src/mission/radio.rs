@@ -65,8 +65,8 @@ impl Radio {
         }
         let mut recipients = std::mem::take(&mut self.recipients);
         for sender in 0..mailboxes.len() {
-            let outgoing = std::mem::take(&mut mailboxes[sender].outbox);
-            for mut message in outgoing {
+            // Drained, not taken: the outbox keeps its memory for the next tick.
+            for mut message in mailboxes[sender].outbox.drain(..) {
                 message.sender_position_cm = positions_cm[sender];
                 match message.to {
                     Some(to) => {

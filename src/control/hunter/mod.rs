@@ -63,6 +63,8 @@ pub struct Hunter<F: Formation> {
     last_relay_s: f64,
     /// Dismissed from `target`'s complete team: do not offer again until then.
     dismissed: Option<(usize, f64)>,
+    /// An empty message list that lends its memory to the next tick's inbox.
+    spare_inbox: Vec<Message>,
 }
 
 /// How many times followers and free hunters pass a recruitment on.
@@ -81,6 +83,7 @@ impl<F: Formation> Hunter<F> {
             summoned: None,
             last_relay_s: f64::NEG_INFINITY,
             dismissed: None,
+            spare_inbox: Vec::new(),
         }
     }
 
@@ -155,9 +158,17 @@ impl<F: Formation> Controller for Hunter<F> {
         let position = observation.position_cm();
         let groups = group_targets(&observation.targets, self.settings.group_distance_cm);
 
-        for message in std::mem::take(&mut context.mailbox.inbox) {
+        // The mailbox gets the spare (empty) list for the next tick's
+        // messages, and this tick's list becomes the spare once read: no
+        // allocation per tick.
+        let mut inbox = std::mem::replace(
+            &mut context.mailbox.inbox,
+            std::mem::take(&mut self.spare_inbox),
+        );
+        for message in inbox.drain(..) {
             self.handle_message(message, observation, context);
         }
+        self.spare_inbox = inbox;
         self.report_to_leader(now, me, context);
 
         // Own sightings.
