@@ -88,3 +88,69 @@ fn position_noise_has_the_configured_spread() {
     assert!(mean.abs() < 0.15, "mean {mean}");
     assert!((std - 2.0).abs() < 0.15, "std {std}");
 }
+
+/// Sightlines skip the query pipeline only where no wall or obstacle could
+/// be in the way: over a crowded world of obstacles, every hunter sees
+/// exactly the targets a ray through the query pipeline finds unblocked.
+#[test]
+fn sightlines_match_a_ray_cast_for_every_target_in_range() {
+    use corral::physics::ColliderRole;
+    use rapier2d::parry::shape::Ball;
+    use rapier2d::prelude::*;
+
+    let mut obstacles = String::new();
+    for row in 0..4 {
+        for column in 0..6 {
+            let (x, y) = (60.0 + 100.0 * column as f64, 50.0 + 100.0 * row as f64);
+            let shape = if (row + column) % 2 == 0 {
+                format!("shape = \"box\"\nhalf_width_cm = {}\nhalf_height_cm = 3.0\nangle_deg = {}\n", 12 + 3 * column, 15 * row)
+            } else {
+                "shape = \"disc\"\nradius_cm = 9.0\n".to_owned()
+            };
+            obstacles.push_str(&format!("[[obstacles]]\nx_cm = {x}\ny_cm = {y}\n{shape}"));
+        }
+    }
+    let sim = common::simulation(&format!(
+        "algorithm = \"patrol\"\nseed = 5\n[arena]\nwidth_cm = 620.0\nheight_cm = 400.0\n\
+         [hunters]\ncount = 150\n[targets]\ncount = 60\npolicy = \"still\"\n{obstacles}"
+    ));
+    let sensor = Sensor {
+        radius_cm: 90.0,
+        position_noise_cm: 0.0,
+    };
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
+    let (mut seen, mut blocked) = (0, 0);
+    for hunter in 0..150 {
+        let observed: Vec<usize> = sensor
+            .observe(&sim.scene, hunter, 0.0, &mut rng)
+            .targets
+            .iter()
+            .map(|t| t.index)
+            .collect();
+        let me = sim.scene.body(hunter).translation();
+        let world = &sim.scene.world;
+        let mut expected = Vec::new();
+        let in_range = world.query_pipeline_with_filter(QueryFilter::default());
+        for (_, collider) in in_range.intersect_shape(Pose::from_translation(me), &Ball::new(90.0)) {
+            let ColliderRole::Robot(target) = ColliderRole::decode(collider.user_data) else {
+                continue;
+            };
+            if target < 150 {
+                continue;
+            }
+            let to = sim.scene.body(target).translation() - me;
+            let ray = Ray::new(me, to / to.length());
+            let fixed = world.query_pipeline_with_filter(QueryFilter::exclude_dynamic());
+            if fixed.cast_ray(&ray, to.length(), true).is_none() {
+                expected.push(target);
+            } else {
+                blocked += 1;
+            }
+        }
+        expected.sort_unstable();
+        seen += expected.len();
+        assert_eq!(observed, expected, "hunter {hunter}");
+    }
+    // The world must exercise both answers.
+    assert!(seen > 50 && blocked > 50, "seen {seen}, blocked {blocked}");
+}

@@ -97,7 +97,17 @@ pub struct PhysicsScene {
     /// Whether [`PhysicsScene::actuate_all`] has remembered every robot's
     /// velocity for the coming step.
     velocities_remembered: bool,
+    /// Bounding boxes of the walls and obstacles (they never move).
+    fixed_bounds: Vec<Aabb>,
 }
+
+/// Margin on the boxes of [`PhysicsScene::may_block_segment`], cm: far more
+/// than the rounding of a ray's end point.
+const SEGMENT_BOUNDS_MARGIN_CM: f32 = 0.01;
+
+/// Beyond this many walls and obstacles, checking their boxes one by one
+/// costs more than the query pipeline's tree.
+const MAX_FIXED_BOUNDS_CHECKED: usize = 32;
 
 impl PhysicsScene {
     /// Build walls, obstacles and robots at their spawn poses.
@@ -165,7 +175,15 @@ impl PhysicsScene {
             grip_policy: GripPolicy::default(),
             contacts: ContactTracker::default(),
             velocities_remembered: false,
+            fixed_bounds: Vec::new(),
         };
+        scene.fixed_bounds = scene
+            .world
+            .colliders
+            .iter()
+            .filter(|(_, collider)| collider.parent().is_none())
+            .map(|(_, collider)| collider.compute_aabb())
+            .collect();
         for pose in &spawn.hunters {
             scene.add_robot(RobotKind::Hunter, &file.hunters.model, pose);
         }
@@ -221,6 +239,22 @@ impl PhysicsScene {
             grip_in_solver: true,
             drive: DiffDrive::new(limits),
         });
+    }
+
+    /// False when no wall or obstacle can touch the segment from `from_cm`
+    /// to `to_cm`: none of their bounding boxes comes near the segment's
+    /// box. A ray along it then hits nothing fixed, and a line-of-sight
+    /// check need not ask the query pipeline. True otherwise (and always in
+    /// worlds with many obstacles, where the pipeline's tree is faster).
+    pub fn may_block_segment(&self, from_cm: Vector, to_cm: Vector) -> bool {
+        if self.fixed_bounds.len() > MAX_FIXED_BOUNDS_CHECKED {
+            return true;
+        }
+        let segment =
+            Aabb::new(from_cm.min(to_cm), from_cm.max(to_cm)).loosened(SEGMENT_BOUNDS_MARGIN_CM);
+        self.fixed_bounds
+            .iter()
+            .any(|bounds| bounds.intersects(&segment))
     }
 
     pub fn body(&self, index: usize) -> &RigidBody {

@@ -117,7 +117,11 @@ impl Sensor {
                 }
                 let direction = Vector::new(to_target.x as f32, to_target.y as f32) / distance;
                 let ray = Ray::new(position, direction);
-                fixed_only.cast_ray(&ray, distance, true).is_none()
+                // Most sightlines are nowhere near a wall: only those that
+                // could meet one go through the query pipeline.
+                let end = position + direction * distance;
+                !scene.may_block_segment(position, end)
+                    || fixed_only.cast_ray(&ray, distance, true).is_none()
             });
         }
         // Deterministic order whatever the BVH's traversal order.
