@@ -57,8 +57,11 @@ pub struct RobotBody {
     pub kind: RobotKind,
     pub body: RigidBodyHandle,
     pub collider: ColliderHandle,
-    /// The tyres' sideways grip on the floor (see [`PhysicsScene::build`]).
-    pub grip: ImpulseJointHandle,
+    /// The tyres' sideways grip on the floor (see [`PhysicsScene::build`]),
+    /// as a joint in rapier's set while it is in the solver.
+    pub grip: Option<ImpulseJointHandle>,
+    /// The grip joint's settings, to put it in the solver again.
+    pub grip_joint: GenericJoint,
     /// Whether the grip joint is in rapier's solver (only while the robot
     /// touches something; otherwise the drive applies the grip itself).
     pub grip_in_solver: bool,
@@ -221,22 +224,20 @@ impl PhysicsScene {
         );
         let limits = DriveLimits::from_model(model);
         let grip_force = limits.grip_limit();
-        let grip = self.world.impulse_joints.insert(
-            body,
-            self.floor,
-            GenericJointBuilder::new(JointAxesMask::empty())
-                .local_frame2(Pose::translation(pose.x_cm as f32, pose.y_cm as f32))
-                .motor_model(JointAxis::LinY, MotorModel::ForceBased)
-                .motor_velocity(JointAxis::LinY, 0.0, GRIP_DAMPING)
-                .motor_max_force(JointAxis::LinY, grip_force),
-            true,
-        );
+        // The joint goes into rapier's set at the first step that needs it.
+        let grip_joint = GenericJointBuilder::new(JointAxesMask::empty())
+            .local_frame2(Pose::translation(pose.x_cm as f32, pose.y_cm as f32))
+            .motor_model(JointAxis::LinY, MotorModel::ForceBased)
+            .motor_velocity(JointAxis::LinY, 0.0, GRIP_DAMPING)
+            .motor_max_force(JointAxis::LinY, grip_force)
+            .build();
         self.robots.push(RobotBody {
             kind,
             body,
             collider,
-            grip,
-            grip_in_solver: true,
+            grip: None,
+            grip_joint,
+            grip_in_solver: false,
             drive: DiffDrive::new(limits),
         });
     }
@@ -303,10 +304,8 @@ impl PhysicsScene {
         let under = in_solver.then(|| body.translation() + body.linvel() * (0.5 * dt));
         self.put_grip_in_solver(index, in_solver);
         if let Some(under) = under
-            && let Some(joint) = self
-                .world
-                .impulse_joints
-                .get_mut(self.robots[index].grip, false)
+            && let Some(grip) = self.robots[index].grip
+            && let Some(joint) = self.world.impulse_joints.get_mut(grip, false)
         {
             joint
                 .data
@@ -316,17 +315,29 @@ impl PhysicsScene {
 
     /// Put robot `index`'s grip joint in rapier's solver or take it out
     /// (only a change touches the joint set).
+    ///
+    /// Out of the solver the joint is removed from rapier's set, not just
+    /// disabled: rapier scans every joint in its set whenever the set
+    /// changes, which at 10,000 robots cost a tenth of the physics step
+    /// for joints that were almost all disabled. Put back, it starts from
+    /// no impulse (the last one it had is stale).
     pub fn put_grip_in_solver(&mut self, index: usize, in_solver: bool) {
         let robot = &mut self.robots[index];
         if robot.grip_in_solver == in_solver {
             return;
         }
-        if let Some(joint) = self.world.impulse_joints.get_mut(robot.grip, false) {
-            if in_solver {
-                // Its impulse from the last time it was solved is stale.
-                joint.impulses = Default::default();
-            }
-            joint.data.set_enabled(in_solver);
+        if in_solver {
+            robot.grip = Some(self.world.impulse_joints.insert(
+                robot.body,
+                self.floor,
+                robot.grip_joint,
+                false,
+            ));
+        } else if let Some(grip) = robot.grip.take()
+            && let Some(joint) = self.world.impulse_joints.remove(grip, false)
+        {
+            // Keep where its floor end was, as a disabled joint would.
+            robot.grip_joint = joint.data;
         }
         robot.grip_in_solver = in_solver;
     }
