@@ -29,11 +29,31 @@ impl SpatialGrid {
         cell_cm: f64,
         keep: impl Fn(usize) -> bool,
     ) {
-        self.cell_cm = if cell_cm.is_finite() {
+        let cell_cm = if cell_cm.is_finite() {
             cell_cm.max(1.0)
         } else {
             f64::MAX
         };
+        // Between control ticks the same points are kept and few change
+        // cell: re-cell them in the last build's order, where the list is
+        // still almost sorted, and let the run-adaptive stable sort finish
+        // it. (Entries are unique, so any sort gives the one order.)
+        let kept = (0..positions.len()).filter(|&i| keep(i)).count();
+        let same_points = cell_cm.to_bits() == self.cell_cm.to_bits()
+            && kept == self.entries.len()
+            && self
+                .entries
+                .iter()
+                .all(|&(_, i)| i < positions.len() && keep(i));
+        self.cell_cm = cell_cm;
+        if same_points {
+            for entry in 0..self.entries.len() {
+                let i = self.entries[entry].1;
+                self.entries[entry].0 = self.cell_of(positions[i]);
+            }
+            self.entries.sort();
+            return;
+        }
         self.entries.clear();
         for (i, p) in positions.iter().enumerate() {
             if keep(i) {
@@ -104,6 +124,31 @@ mod tests {
                     .collect();
                 assert_eq!(within, scan, "cell {cell}");
             }
+        }
+    }
+
+    /// Rebuilding after the points moved (the kept set the same, or not)
+    /// gives the grid a fresh build gives.
+    #[test]
+    fn rebuilding_moved_points_matches_a_fresh_build() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(8);
+        let mut points: Vec<Point2<f64>> = (0..400)
+            .map(|_| Point2::new(rng.random_range(0.0..800.0), rng.random_range(0.0..300.0)))
+            .collect();
+        let mut grid = SpatialGrid::default();
+        for round in 0..30 {
+            for p in &mut points {
+                let step = if round % 7 == 0 { 300.0 } else { 15.0 };
+                p.x += rng.random_range(-step..step);
+                p.y += rng.random_range(-step..step);
+            }
+            let cell = if round % 10 == 9 { 25.0 } else { 40.0 };
+            let modulus = if round % 5 == 4 { 3 } else { 4 };
+            let keep = |i: usize| !i.is_multiple_of(modulus);
+            grid.rebuild(&points, cell, keep);
+            let mut fresh = SpatialGrid::default();
+            fresh.rebuild(&points, cell, keep);
+            assert_eq!(grid, fresh, "round {round}");
         }
     }
 }
