@@ -29,7 +29,8 @@ const SPAWN_CLEARANCE_CM: f64 = 1.0;
 const TRIES_PER_ROBOT: usize = 2_000;
 
 /// Place all robots. Explicit poses are taken as given; random ones avoid
-/// walls, obstacles and every robot placed before them.
+/// walls, obstacles and every robot placed before them, and are numbered
+/// tile by tile (see [`SPAWN_TILE_CM`]).
 pub fn plan_spawn(spec: &WorldSpec, rng: &mut impl Rng) -> Result<SpawnPlan> {
     let file = &spec.file;
     let obstacles: Vec<(Pose, SharedShape)> = file.obstacles.iter().map(obstacle_shape).collect();
@@ -144,7 +145,32 @@ fn place_group(
         placed.push((pose.x_cm, pose.y_cm, radius_cm));
         poses.push(pose);
     }
+    // Number the robots tile by tile, so that robots near each other are
+    // near in memory too (rapier's sets and corral's lists follow the
+    // numbering). Arenas within one tile keep the order they were placed in.
+    poses.sort_by_key(|pose| tile_order(pose.x_cm, pose.y_cm));
     Ok(poses)
+}
+
+/// Side of the square tiles random spawns are numbered by, cm: about 60
+/// robots at the paper's density, and every shipped arena but the swarms
+/// fits in one.
+const SPAWN_TILE_CM: f64 = 1000.0;
+
+/// Where the tile of (x, y) comes along a Z-order curve over the tiles
+/// (tiles interleave their column and row bits, so nearby tiles get nearby
+/// numbers).
+fn tile_order(x_cm: f64, y_cm: f64) -> u64 {
+    let tile = |v: f64| (v / SPAWN_TILE_CM).floor().clamp(0.0, f64::from(u32::MAX)) as u32;
+    let spread = |v: u32| {
+        let mut v = u64::from(v);
+        v = (v | (v << 16)) & 0x0000_FFFF_0000_FFFF;
+        v = (v | (v << 8)) & 0x00FF_00FF_00FF_00FF;
+        v = (v | (v << 4)) & 0x0F0F_0F0F_0F0F_0F0F;
+        v = (v | (v << 2)) & 0x3333_3333_3333_3333;
+        (v | (v << 1)) & 0x5555_5555_5555_5555
+    };
+    spread(tile(x_cm)) | (spread(tile(y_cm)) << 1)
 }
 
 /// Placed robot indices hashed by cell, so random placement stays linear in
@@ -182,5 +208,52 @@ impl OccupancyGrid {
             .flat_map(move |row| (c - 1..=c + 1).map(move |col| (col, row)))
             .filter_map(move |cell| self.cells.get(&cell))
             .flat_map(|indices| indices.iter().copied())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tiles_are_numbered_along_a_z_order_curve() {
+        let at = |column: f64, row: f64| {
+            tile_order(
+                (column + 0.5) * SPAWN_TILE_CM,
+                (row + 0.5) * SPAWN_TILE_CM,
+            )
+        };
+        assert_eq!(
+            [at(0.0, 0.0), at(1.0, 0.0), at(0.0, 1.0), at(1.0, 1.0), at(2.0, 0.0)],
+            [0, 1, 2, 3, 4]
+        );
+        // One tile, one number: a small arena keeps its placement order.
+        assert_eq!(tile_order(1.0, 999.0), tile_order(999.0, 1.0));
+    }
+
+    /// Random spawns in a large arena come numbered tile by tile. (In the
+    /// paper's arena, one tile, the numbering is the placement order: the
+    /// golden references of the paper hunts would change otherwise.)
+    #[test]
+    fn random_spawns_are_numbered_tile_by_tile() {
+        use rand::SeedableRng;
+        let spec = |width: f64, height: f64, hunters: usize| {
+            WorldSpec::from_toml(
+                std::path::Path::new("spawn-test.toml"),
+                &format!(
+                    "[arena]\nwidth_cm = {width}\nheight_cm = {height}\n\
+                     [hunters]\ncount = {hunters}\n[targets]\ncount = {}\n",
+                    hunters / 10
+                ),
+            )
+            .unwrap()
+        };
+        let large = spec(6000.0, 2800.0, 1000);
+        let plan = plan_spawn(&large, &mut rand_chacha::ChaCha8Rng::seed_from_u64(3)).unwrap();
+        for group in [&plan.hunters, &plan.targets] {
+            let orders: Vec<u64> = group.iter().map(|p| tile_order(p.x_cm, p.y_cm)).collect();
+            assert!(orders.is_sorted(), "numbered out of tile order");
+            assert!(orders.first() < orders.last(), "all in one tile");
+        }
     }
 }
