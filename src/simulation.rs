@@ -332,15 +332,11 @@ impl Simulation {
             // Outgoing messages go on the air from where their senders are.
             let positions: Vec<Point2<f64>> =
                 observations.iter().map(Observation::position_cm).collect();
+            // A failed robot has no radio.
             let hunters: Vec<bool> = observations
                 .iter()
-                .map(|o| o.kind == RobotKind::Hunter)
-                .collect();
-            // A failed robot has no radio.
-            let hunters: Vec<bool> = hunters
-                .iter()
                 .zip(&self.failed)
-                .map(|(hunter, failed)| *hunter && !failed)
+                .map(|(o, failed)| o.kind == RobotKind::Hunter && !failed)
                 .collect();
             for (mailbox, _) in self
                 .mailboxes
@@ -384,8 +380,7 @@ impl Simulation {
         // Measure.
         let time_after_s = self.time_s();
         for i in 0..self.scene.robots.len() {
-            let energy = self.scene.drawn_energy(i);
-            let body = self.scene.body(i);
+            let (energy, body) = self.scene.drawn_energy_and_body(i);
             let p = body.translation();
             let speed = f64::from(body.linvel().length());
             let exhausted = self.stats[i].record(

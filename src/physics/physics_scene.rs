@@ -393,10 +393,17 @@ impl PhysicsScene {
 
     /// Energy the robot's motors drew in the last step (internal units).
     pub fn drawn_energy(&self, index: usize) -> f64 {
+        self.drawn_energy_and_body(index).0
+    }
+
+    /// [`drawn_energy`](Self::drawn_energy) and the robot's body, found once
+    /// (the measure stage reads both for every robot after every step).
+    pub fn drawn_energy_and_body(&self, index: usize) -> (f64, &RigidBody) {
         let robot = &self.robots[index];
-        robot.drive.drawn_energy(
-            &self.world.bodies[robot.body],
-            self.world.integration_parameters.dt,
-        )
+        let body = &self.world.bodies[robot.body];
+        let energy = robot
+            .drive
+            .drawn_energy(body, self.world.integration_parameters.dt);
+        (energy, body)
     }
 }
