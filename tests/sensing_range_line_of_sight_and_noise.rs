@@ -103,7 +103,11 @@ fn sightlines_match_a_ray_cast_for_every_target_in_range() {
         for column in 0..6 {
             let (x, y) = (60.0 + 100.0 * column as f64, 50.0 + 100.0 * row as f64);
             let shape = if (row + column) % 2 == 0 {
-                format!("shape = \"box\"\nhalf_width_cm = {}\nhalf_height_cm = 3.0\nangle_deg = {}\n", 12 + 3 * column, 15 * row)
+                format!(
+                    "shape = \"box\"\nhalf_width_cm = {}\nhalf_height_cm = 3.0\nangle_deg = {}\n",
+                    12 + 3 * column,
+                    15 * row
+                )
             } else {
                 "shape = \"disc\"\nradius_cm = 9.0\n".to_owned()
             };
@@ -131,7 +135,8 @@ fn sightlines_match_a_ray_cast_for_every_target_in_range() {
         let world = &sim.scene.world;
         let mut expected = Vec::new();
         let in_range = world.query_pipeline_with_filter(QueryFilter::default());
-        for (_, collider) in in_range.intersect_shape(Pose::from_translation(me), &Ball::new(90.0)) {
+        for (_, collider) in in_range.intersect_shape(Pose::from_translation(me), &Ball::new(90.0))
+        {
             let ColliderRole::Robot(target) = ColliderRole::decode(collider.user_data) else {
                 continue;
             };

@@ -218,13 +218,16 @@ mod tests {
     #[test]
     fn tiles_are_numbered_along_a_z_order_curve() {
         let at = |column: f64, row: f64| {
-            tile_order(
-                (column + 0.5) * SPAWN_TILE_CM,
-                (row + 0.5) * SPAWN_TILE_CM,
-            )
+            tile_order((column + 0.5) * SPAWN_TILE_CM, (row + 0.5) * SPAWN_TILE_CM)
         };
         assert_eq!(
-            [at(0.0, 0.0), at(1.0, 0.0), at(0.0, 1.0), at(1.0, 1.0), at(2.0, 0.0)],
+            [
+                at(0.0, 0.0),
+                at(1.0, 0.0),
+                at(0.0, 1.0),
+                at(1.0, 1.0),
+                at(2.0, 0.0)
+            ],
             [0, 1, 2, 3, 4]
         );
         // One tile, one number: a small arena keeps its placement order.
