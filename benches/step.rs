@@ -58,7 +58,7 @@ fn record_velocities(spec: &WorldSpec, algorithm: Algorithm) -> VelocityTrack {
             (0..sim.robot_count())
                 .map(|i| {
                     let body = sim.scene.body(i);
-                    let grip = sim.scene.robots[i].grip_in_solver;
+                    let grip = sim.scene.robots[i].grip_in_solver();
                     (body.linvel(), body.angvel(), grip)
                 })
                 .collect()

@@ -22,7 +22,12 @@ fn scripted_path(world: &str, policy: GripPolicy) -> (Vec<Vec<[f32; 3]>>, usize)
         if sim.step().is_some() {
             break;
         }
-        solver_steps += sim.scene.robots.iter().filter(|r| r.grip_in_solver).count();
+        solver_steps += sim
+            .scene
+            .robots
+            .iter()
+            .filter(|r| r.grip_in_solver())
+            .count();
         path.push(
             (0..sim.robot_count())
                 .map(|i| {

@@ -62,10 +62,15 @@ pub struct RobotBody {
     pub grip: Option<ImpulseJointHandle>,
     /// The grip joint's settings, to put it in the solver again.
     pub grip_joint: GenericJoint,
+    pub drive: DiffDrive,
+}
+
+impl RobotBody {
     /// Whether the grip joint is in rapier's solver (only while the robot
     /// touches something; otherwise the drive applies the grip itself).
-    pub grip_in_solver: bool,
-    pub drive: DiffDrive,
+    pub fn grip_in_solver(&self) -> bool {
+        self.grip.is_some()
+    }
 }
 
 /// Damping of the grip motor, internal units (kg/s): high enough that the
@@ -237,7 +242,6 @@ impl PhysicsScene {
             collider,
             grip: None,
             grip_joint,
-            grip_in_solver: false,
             drive: DiffDrive::new(limits),
         });
     }
@@ -323,7 +327,7 @@ impl PhysicsScene {
     /// no impulse (the last one it had is stale).
     pub fn put_grip_in_solver(&mut self, index: usize, in_solver: bool) {
         let robot = &mut self.robots[index];
-        if robot.grip_in_solver == in_solver {
+        if robot.grip_in_solver() == in_solver {
             return;
         }
         if in_solver {
@@ -339,7 +343,6 @@ impl PhysicsScene {
             // Keep where its floor end was, as a disabled joint would.
             robot.grip_joint = joint.data;
         }
-        robot.grip_in_solver = in_solver;
     }
 
     /// Advance rapier by one step to `time_after_s`; record the contacts
@@ -391,13 +394,9 @@ impl PhysicsScene {
         self.contacts.history()
     }
 
-    /// Energy the robot's motors drew in the last step (internal units).
-    pub fn drawn_energy(&self, index: usize) -> f64 {
-        self.drawn_energy_and_body(index).0
-    }
-
-    /// [`drawn_energy`](Self::drawn_energy) and the robot's body, found once
-    /// (the measure stage reads both for every robot after every step).
+    /// Energy the robot's motors drew in the last step (internal units),
+    /// and the robot's body, found once (the measure stage reads both for
+    /// every robot after every step).
     pub fn drawn_energy_and_body(&self, index: usize) -> (f64, &RigidBody) {
         let robot = &self.robots[index];
         let body = &self.world.bodies[robot.body];
