@@ -37,7 +37,8 @@ pub struct Observation {
     pub kind: RobotKind,
     pub pose_in_world: PoseInWorld,
     pub velocity_in_world_cm_s: Vector2<f64>,
-    /// Hunters within the sensing radius (not including itself).
+    /// Hunters within the sensing radius (not including itself), in index
+    /// order (the sensor sorts them; [`Observation::sensed_hunter`] relies on it).
     pub hunters: Vec<SensedRobot>,
     /// Targets within the sensing radius and in line of sight.
     pub targets: Vec<SensedRobot>,
@@ -66,6 +67,17 @@ impl Observation {
 
     pub fn position_cm(&self) -> Point2<f64> {
         self.pose_in_world.position_cm
+    }
+
+    /// Hunter `index`, if it is in sight: a binary search, since the sensed
+    /// hunters are in index order (a crowded hunter senses dozens, and every
+    /// team member looks up its neighbours each tick).
+    pub fn sensed_hunter(&self, index: usize) -> Option<&SensedRobot> {
+        debug_assert!(self.hunters.is_sorted_by_key(|h| h.index));
+        self.hunters
+            .binary_search_by_key(&index, |h| h.index)
+            .ok()
+            .map(|k| &self.hunters[k])
     }
 
     /// The nearest wall or obstacle point, if any is in range.

@@ -216,9 +216,7 @@ impl<F: Formation> Hunter<F> {
         let mut team: Vec<(usize, Point2<f64>)> = vec![(me, observation.position_cm())];
         for member in &state.members {
             let position = observation
-                .hunters
-                .iter()
-                .find(|h| h.index == member.id)
+                .sensed_hunter(member.id)
                 .map_or(member.position_cm, |h| h.position_cm);
             team.push((member.id, position));
         }

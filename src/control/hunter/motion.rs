@@ -41,9 +41,7 @@ impl<F: Formation> Hunter<F> {
                 // outer lane) counts as at its slot, or the two would wait
                 // for each other.
                 let theta_next = observation
-                    .hunters
-                    .iter()
-                    .find(|h| h.index == holder)
+                    .sensed_hunter(holder)
                     .filter(|h| {
                         ((h.position_cm - center).norm() - radius_cm).abs() < radius_cm * 0.25
                     })
