@@ -23,7 +23,7 @@ use crate::sensing::Observation;
 
 use follower::FollowerState;
 use leader::LeaderState;
-use target_group::group_targets;
+use target_group::TargetGroups;
 
 /// Mission parameters every hunter shares.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -65,6 +65,8 @@ pub struct Hunter<F: Formation> {
     dismissed: Option<(usize, f64)>,
     /// An empty message list that lends its memory to the next tick's inbox.
     spare_inbox: Vec<Message>,
+    /// The sensed targets grouped, regrouped every tick in the same memory.
+    target_groups: TargetGroups,
 }
 
 /// How many times followers and free hunters pass a recruitment on.
@@ -84,6 +86,7 @@ impl<F: Formation> Hunter<F> {
             last_relay_s: f64::NEG_INFINITY,
             dismissed: None,
             spare_inbox: Vec::new(),
+            target_groups: TargetGroups::default(),
         }
     }
 
@@ -156,7 +159,10 @@ impl<F: Formation> Controller for Hunter<F> {
         let me = observation.index;
         let now = observation.time_s;
         let position = observation.position_cm();
-        let groups = group_targets(&observation.targets, self.settings.group_distance_cm);
+        // Taken for the tick (the hunter's other state changes meanwhile) and
+        // put back at its end.
+        let mut groups = std::mem::take(&mut self.target_groups);
+        groups.regroup(&observation.targets, self.settings.group_distance_cm);
 
         // The mailbox gets the spare (empty) list for the next tick's
         // messages, and this tick's list becomes the spare once read: no
@@ -180,7 +186,7 @@ impl<F: Formation> Controller for Hunter<F> {
         let seen = match committed {
             Some(target) => groups
                 .iter()
-                .find(|g| g.id == target || g.members.contains(&target)),
+                .find(|g| g.id == target || groups.members(g).contains(&target)),
             None => groups.iter().min_by(|a, b| {
                 (a.centroid_cm - position)
                     .norm_squared()
@@ -302,7 +308,9 @@ impl<F: Formation> Controller for Hunter<F> {
                 self.claim_own_slot(observation, center, context);
             }
         }
-        self.motion(observation, center, context)
+        let command = self.motion(observation, center, context);
+        self.target_groups = groups;
+        command
     }
 
     fn role(&self) -> &'static str {
