@@ -3,6 +3,7 @@
 use nalgebra::{Point2, Vector2};
 use rand::Rng;
 use rand_distr::{Distribution, Normal};
+use rapier2d::parry::query::intersection_test;
 use rapier2d::parry::shape::Ball;
 use rapier2d::prelude::*;
 
@@ -23,6 +24,14 @@ fn to_point(v: Vector) -> Point2<f64> {
 
 fn to_vector(v: Vector) -> Vector2<f64> {
     Vector2::new(f64::from(v.x), f64::from(v.y))
+}
+
+/// Parry's ball-ball intersection test (what the query pipeline runs for
+/// two discs), on the offset between their centers: the same arithmetic, so
+/// the same answer to the last bit.
+fn ball_touches_disc(disc: &Ball, disc_center: Vector, ball: &Ball, ball_center: Vector) -> bool {
+    let sum_radius = disc.radius + ball.radius;
+    (ball_center - disc_center).length_squared() <= sum_radius * sum_radius
 }
 
 impl Sensor {
@@ -74,10 +83,25 @@ impl Sensor {
         observation.targets.clear();
         observation.surfaces.clear();
         let range = Ball::new(self.radius_cm as f32);
+        let range_pose = Pose::from_translation(position);
         let query = scene
             .world
             .query_pipeline_with_filter(QueryFilter::default().exclude_rigid_body(me.body));
-        for (_, collider) in query.intersect_shape(Pose::from_translation(position), &range) {
+        // The pipeline's `intersect_shape`, with the disc-against-robot test
+        // done here: it walks the same tree with the same box and keeps the
+        // same colliders, but skips a dynamic shape dispatch per neighbour.
+        let candidates = query.intersect_aabb_conservative(range.compute_aabb(&range_pose));
+        for (_, collider) in candidates {
+            let in_range = match collider.shape().as_ball() {
+                Some(ball) => ball_touches_disc(&range, position, ball, collider.translation()),
+                None => {
+                    intersection_test(&range_pose, &range, collider.position(), collider.shape())
+                        .is_ok_and(|hit| hit.intersecting)
+                }
+            };
+            if !in_range {
+                continue;
+            }
             match ColliderRole::decode(collider.user_data) {
                 ColliderRole::Robot(other) => {
                     let other_body = &scene.world.bodies[scene.robots[other].body];
