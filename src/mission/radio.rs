@@ -111,16 +111,14 @@ impl Radio {
 
     /// Put every message due by `now_s` into its recipient's inbox, in send order.
     pub fn deliver(&mut self, now_s: f64, mailboxes: &mut [Mailbox]) {
-        let mut still_flying = Vec::with_capacity(self.in_flight.len());
-        for (due_s, to, message) in self.in_flight.drain(..) {
-            if due_s <= now_s + 1e-9 {
-                mailboxes[to].inbox.push(message);
-                self.delivered += 1;
-            } else {
-                still_flying.push((due_s, to, message));
-            }
+        // Those still flying close up in place, in send order: no new list per tick.
+        let due = self
+            .in_flight
+            .extract_if(.., |(due_s, _, _)| *due_s <= now_s + 1e-9);
+        for (_, to, message) in due {
+            mailboxes[to].inbox.push(message);
+            self.delivered += 1;
         }
-        self.in_flight = still_flying;
     }
 }
 
