@@ -18,6 +18,18 @@ pub fn assign_slots(
     hunters: &[(usize, Point2<f64>)],
     previous: &[Option<usize>],
 ) -> Vec<Option<usize>> {
+    assign(center_cm, slots_cm, hunters, previous, true)
+}
+
+/// [`assign_slots`], with or without the shortcut for a settled team (the
+/// tests check that it changes no answer).
+fn assign(
+    center_cm: Point2<f64>,
+    slots_cm: &[Point2<f64>],
+    hunters: &[(usize, Point2<f64>)],
+    previous: &[Option<usize>],
+    skip_settled: bool,
+) -> Vec<Option<usize>> {
     const KEEP_MARGIN_RAD: f64 = 0.1;
     let angle = |p: &Point2<f64>| {
         let d = p - center_cm;
@@ -28,16 +40,6 @@ pub fn assign_slots(
     let travel = |slot: usize, k: usize| {
         crate::control::tracking::wrap_angle(slot_angles[slot] - hunter_angles[k]).abs()
     };
-    let best = if slots_cm.len() <= MAX_EXACT && hunters.len() <= MAX_EXACT {
-        ordered_matching(&slot_angles, &hunter_angles, &travel)
-    } else {
-        greedy_matching(slots_cm, hunters)
-    };
-    let best_cost: f64 = best
-        .iter()
-        .enumerate()
-        .filter_map(|(s, k)| k.map(|k| travel(s, k)))
-        .sum();
     let previous_table: Option<Vec<Option<usize>>> =
         (previous.len() == slots_cm.len()).then(|| {
             previous
@@ -45,19 +47,44 @@ pub fn assign_slots(
                 .map(|held| held.and_then(|id| hunters.iter().position(|(h, _)| *h == id)))
                 .collect()
         });
+    let table_cost = |table: &[Option<usize>]| -> f64 {
+        table
+            .iter()
+            .enumerate()
+            .filter_map(|(s, k)| k.map(|k| travel(s, k)))
+            .sum()
+    };
+    // A settled team: the previous table, full and in order, is within
+    // KEEP_MARGIN_RAD of its slots. With finite angles every travel is
+    // finite and not negative, so the best matching fills as many slots
+    // and costs at least 0: the test below keeps this table whatever the
+    // best is, and the search is skipped.
+    if let Some(table) = previous_table.as_ref().filter(|_| skip_settled) {
+        let finite = slot_angles
+            .iter()
+            .chain(&hunter_angles)
+            .all(|a| a.is_finite());
+        if finite
+            && table.iter().flatten().count() == slots_cm.len().min(hunters.len())
+            && table_cost(table) <= KEEP_MARGIN_RAD
+            && keeps_circular_order(table, &slot_angles, &hunter_angles)
+        {
+            return table.iter().map(|k| k.map(|k| hunters[k].0)).collect();
+        }
+    }
+    let best = if slots_cm.len() <= MAX_EXACT && hunters.len() <= MAX_EXACT {
+        ordered_matching(&slot_angles, &hunter_angles, &travel)
+    } else {
+        greedy_matching(slots_cm, hunters)
+    };
+    let best_cost = table_cost(&best);
     if let Some(table) = previous_table {
         let filled = table.iter().flatten().count();
         if filled == best.iter().flatten().count()
             && keeps_circular_order(&table, &slot_angles, &hunter_angles)
+            && table_cost(&table) <= 1.1 * best_cost + KEEP_MARGIN_RAD
         {
-            let cost: f64 = table
-                .iter()
-                .enumerate()
-                .filter_map(|(s, k)| k.map(|k| travel(s, k)))
-                .sum();
-            if cost <= 1.1 * best_cost + KEEP_MARGIN_RAD {
-                return table.iter().map(|k| k.map(|k| hunters[k].0)).collect();
-            }
+            return table.iter().map(|k| k.map(|k| hunters[k].0)).collect();
         }
     }
     best.iter().map(|k| k.map(|k| hunters[k].0)).collect()
@@ -407,6 +434,43 @@ mod tests {
             proptest::prop_assert_eq!(
                 ordered_matching(&slots, &hunters, &travel),
                 full_search(&slots, &hunters, &travel)
+            );
+        }
+
+        #[test]
+        fn a_settled_team_keeps_the_table_the_search_would_keep(
+            slot_count in 0usize..14,
+            jitter_rad in proptest::collection::vec(-0.12f64..0.12, 14),
+            extra_hunters in 0usize..5,
+            holders in proptest::collection::vec(proptest::option::weighted(0.9, 0usize..16), 14),
+            settled in proptest::bool::weighted(0.7),
+        ) {
+            // Hunters standing near slots (or anywhere), and a previous
+            // table that mostly names the hunter at each slot: the shortcut
+            // fires often, near its margin, on teams larger than the exact
+            // search takes, and where a better table exists.
+            let center = Point2::new(3.0, -2.0);
+            let on_circle = |a: f64| center + 20.0 * nalgebra::Vector2::new(a.cos(), a.sin());
+            let slot_angle = |k: usize| std::f64::consts::TAU * k as f64 / slot_count.max(1) as f64;
+            let slots: Vec<Point2<f64>> = (0..slot_count).map(|k| on_circle(slot_angle(k))).collect();
+            let hunters: Vec<(usize, Point2<f64>)> = (0..slot_count + extra_hunters)
+                .map(|k| {
+                    // The extra hunters stand closer to their slots than
+                    // the table's: the best may then differ from the table.
+                    let angle = match (settled, k.checked_sub(slot_count)) {
+                        (true, None) => slot_angle(k) + jitter_rad[k],
+                        (true, Some(extra)) => slot_angle(extra) + 0.1 * jitter_rad[extra],
+                        (false, _) => 2.0 * k as f64,
+                    };
+                    (100 + k, on_circle(angle))
+                })
+                .collect();
+            let previous: Vec<Option<usize>> = (0..slot_count)
+                .map(|s| holders[s].map(|h| if settled && h < 12 { 100 + s } else { 100 + h }))
+                .collect();
+            proptest::prop_assert_eq!(
+                assign(center, &slots, &hunters, &previous, true),
+                assign(center, &slots, &hunters, &previous, false)
             );
         }
     }
