@@ -148,14 +148,14 @@ impl<F: Formation> Hunter<F> {
         let max_speed = context.map.max_speed_cm_s;
         let (table, radius) = match &self.role {
             Role::Leader(state) => (
-                state.table.clone(),
+                &state.table,
                 self.settings.layout.radius_cm + state.extent_cm,
             ),
-            Role::Follower(state) => (state.table.clone(), state.radius_cm),
+            Role::Follower(state) => (&state.table, state.radius_cm),
             Role::Patrolling => return self.patrol.decide(observation, context),
         };
         let distance = (position - estimate).norm();
-        let slot = Self::my_slot(&table, me, center, radius, observation);
+        let slot = Self::my_slot(table, me, center, radius, observation);
         let wanted = match slot {
             Some((angle, neighbour)) if distance <= 3.0 * radius => {
                 let lane = Self::lane_radius(observation, center, radius, angle, context.map);
