@@ -250,9 +250,16 @@ pub fn choose_own_slot(
         return None;
     }
     let distance = |s: usize| (slots_cm[s] - position_cm).norm();
-    let mut by_distance: Vec<usize> = (0..slots_cm.len()).collect();
-    by_distance.sort_by(|&a, &b| distance(a).total_cmp(&distance(b)).then(a.cmp(&b)));
-    let own_best = by_distance[0];
+    // The nearest slot among those `allowed`, ties to the lower index: the
+    // first of them in the order (distance, index), found without sorting.
+    let nearest = |allowed: &dyn Fn(usize) -> bool| {
+        (0..slots_cm.len())
+            .filter(|&s| allowed(s))
+            .map(|s| (distance(s), s))
+            .min_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)))
+            .map(|(_, s)| s)
+    };
+    let own_best = nearest(&|_| true)?;
     let candidate = match assigned {
         Some(a) if a < slots_cm.len() && distance(a) <= distance(own_best) => a,
         _ => own_best,
@@ -267,7 +274,7 @@ pub fn choose_own_slot(
     if free(candidate) {
         return Some(candidate);
     }
-    by_distance.into_iter().find(|&s| free(s))
+    nearest(&free)
 }
 
 #[cfg(test)]
@@ -416,6 +423,32 @@ mod tests {
         }
     }
 
+    /// choose_own_slot as it was, by sorting every slot by distance.
+    fn choose_by_sorting(
+        me: usize,
+        position_cm: Point2<f64>,
+        slots_cm: &[Point2<f64>],
+        table: &[Option<usize>],
+        assigned: Option<usize>,
+    ) -> Option<usize> {
+        if slots_cm.is_empty() {
+            return None;
+        }
+        let distance = |s: usize| (slots_cm[s] - position_cm).norm();
+        let mut by_distance: Vec<usize> = (0..slots_cm.len()).collect();
+        by_distance.sort_by(|&a, &b| distance(a).total_cmp(&distance(b)).then(a.cmp(&b)));
+        let own_best = by_distance[0];
+        let candidate = match assigned {
+            Some(a) if a < slots_cm.len() && distance(a) <= distance(own_best) => a,
+            _ => own_best,
+        };
+        let free = |s: usize| table.get(s).copied().flatten().is_none_or(|h| h == me);
+        if free(candidate) {
+            return Some(candidate);
+        }
+        by_distance.into_iter().find(|&s| free(s))
+    }
+
     proptest::proptest! {
         #[test]
         fn the_early_exit_finds_what_the_full_search_finds(
@@ -434,6 +467,25 @@ mod tests {
             proptest::prop_assert_eq!(
                 ordered_matching(&slots, &hunters, &travel),
                 full_search(&slots, &hunters, &travel)
+            );
+        }
+
+        #[test]
+        fn the_nearest_free_slot_is_the_one_sorting_finds(
+            slots in proptest::collection::vec((-3i32..4, -3i32..4), 0..10),
+            holders in proptest::collection::vec(proptest::option::of(0usize..4), 10),
+            assigned in proptest::option::of(0usize..12),
+            (x, y) in (-4i32..5, -4i32..5),
+        ) {
+            // Slots on a coarse grid: many equal distances, so ties matter.
+            let slots: Vec<Point2<f64>> =
+                slots.iter().map(|&(a, b)| Point2::new(f64::from(a), f64::from(b))).collect();
+            let table = &holders[..slots.len()];
+            let me = 2;
+            let position = Point2::new(0.5 * f64::from(x), 0.5 * f64::from(y));
+            proptest::prop_assert_eq!(
+                choose_own_slot(me, position, &slots, table, assigned),
+                choose_by_sorting(me, position, &slots, table, assigned)
             );
         }
 
