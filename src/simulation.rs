@@ -492,6 +492,10 @@ impl Simulation {
         });
         let mut nearby = Vec::new();
         for (k, &index) in self.target_indices.iter().enumerate() {
+            // A capture stands (the target stops): nothing left to judge.
+            if self.referee.captured_at_s[k].is_some() {
+                continue;
+            }
             let position = self.stats[index].last_position_cm;
             let target_radius = radius(index);
             self.referee_grid.near(
