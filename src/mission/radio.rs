@@ -17,6 +17,8 @@ pub struct Radio {
     pub latency_s: f64,
     pub drop_probability: f64,
     in_flight: Vec<(f64, usize, Message)>,
+    /// An empty list that lends its memory to the next delivery's messages still in flight.
+    spare_in_flight: Vec<(f64, usize, Message)>,
     pub sent: u64,
     pub delivered: u64,
     pub dropped: u64,
@@ -33,6 +35,7 @@ impl Radio {
             latency_s,
             drop_probability,
             in_flight: Vec::new(),
+            spare_in_flight: Vec::new(),
             sent: 0,
             delivered: 0,
             dropped: 0,
@@ -111,14 +114,18 @@ impl Radio {
 
     /// Put every message due by `now_s` into its recipient's inbox, in send order.
     pub fn deliver(&mut self, now_s: f64, mailboxes: &mut [Mailbox]) {
-        // Those still flying close up in place, in send order: no new list per tick.
-        let due = self
-            .in_flight
-            .extract_if(.., |(due_s, _, _)| *due_s <= now_s + 1e-9);
-        for (_, to, message) in due {
-            mailboxes[to].inbox.push(message);
-            self.delivered += 1;
+        // Those still flying go to the spare list, in send order, and the
+        // emptied list becomes the spare: no new list per tick.
+        let mut still_flying = std::mem::take(&mut self.spare_in_flight);
+        for (due_s, to, message) in self.in_flight.drain(..) {
+            if due_s <= now_s + 1e-9 {
+                mailboxes[to].inbox.push(message);
+                self.delivered += 1;
+            } else {
+                still_flying.push((due_s, to, message));
+            }
         }
+        self.spare_in_flight = std::mem::replace(&mut self.in_flight, still_flying);
     }
 }
 
