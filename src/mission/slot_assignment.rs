@@ -40,13 +40,6 @@ fn assign(
     let travel = |slot: usize, k: usize| {
         crate::control::tracking::wrap_angle(slot_angles[slot] - hunter_angles[k]).abs()
     };
-    let previous_table: Option<Vec<Option<usize>>> =
-        (previous.len() == slots_cm.len()).then(|| {
-            previous
-                .iter()
-                .map(|held| held.and_then(|id| hunters.iter().position(|(h, _)| *h == id)))
-                .collect()
-        });
     let table_cost = |table: &[Option<usize>]| -> f64 {
         table
             .iter()
@@ -54,22 +47,36 @@ fn assign(
             .filter_map(|(s, k)| k.map(|k| travel(s, k)))
             .sum()
     };
+    // The previous table, when its holders still stand in circular order,
+    // with its travel: the only kind of table kept.
+    let previous_table: Option<(Vec<Option<usize>>, f64)> = (previous.len() == slots_cm.len())
+        .then(|| {
+            previous
+                .iter()
+                .map(|held| held.and_then(|id| hunters.iter().position(|(h, _)| *h == id)))
+                .collect::<Vec<_>>()
+        })
+        .filter(|table| keeps_circular_order(table, &slot_angles, &hunter_angles))
+        .map(|table| {
+            let cost = table_cost(&table);
+            (table, cost)
+        });
+    let holders = |table: &[Option<usize>]| table.iter().map(|k| k.map(|k| hunters[k].0)).collect();
     // A settled team: the previous table, full and in order, is within
     // KEEP_MARGIN_RAD of its slots. With finite angles every travel is
     // finite and not negative, so the best matching fills as many slots
     // and costs at least 0: the test below keeps this table whatever the
     // best is, and the search is skipped.
-    if let Some(table) = previous_table.as_ref().filter(|_| skip_settled) {
+    if let Some((table, cost)) = previous_table.as_ref().filter(|_| skip_settled) {
         let finite = slot_angles
             .iter()
             .chain(&hunter_angles)
             .all(|a| a.is_finite());
         if finite
             && table.iter().flatten().count() == slots_cm.len().min(hunters.len())
-            && table_cost(table) <= KEEP_MARGIN_RAD
-            && keeps_circular_order(table, &slot_angles, &hunter_angles)
+            && *cost <= KEEP_MARGIN_RAD
         {
-            return table.iter().map(|k| k.map(|k| hunters[k].0)).collect();
+            return holders(table);
         }
     }
     let best = if slots_cm.len() <= MAX_EXACT && hunters.len() <= MAX_EXACT {
@@ -77,17 +84,13 @@ fn assign(
     } else {
         greedy_matching(slots_cm, hunters)
     };
-    let best_cost = table_cost(&best);
-    if let Some(table) = previous_table {
-        let filled = table.iter().flatten().count();
-        if filled == best.iter().flatten().count()
-            && keeps_circular_order(&table, &slot_angles, &hunter_angles)
-            && table_cost(&table) <= 1.1 * best_cost + KEEP_MARGIN_RAD
-        {
-            return table.iter().map(|k| k.map(|k| hunters[k].0)).collect();
-        }
+    if let Some((table, cost)) = previous_table
+        && table.iter().flatten().count() == best.iter().flatten().count()
+        && cost <= 1.1 * table_cost(&best) + KEEP_MARGIN_RAD
+    {
+        return holders(&table);
     }
-    best.iter().map(|k| k.map(|k| hunters[k].0)).collect()
+    holders(&best)
 }
 
 /// True when the holders in `table` (per slot, an index into

@@ -32,11 +32,6 @@ impl TargetGroups {
     pub(super) fn regroup(&mut self, targets: &[SensedRobot], distance_cm: f64) {
         self.groups.clear();
         self.member_ids.clear();
-        // Most hunters that see a target see just one.
-        if targets.len() == 1 {
-            push_group(&mut self.groups, &mut self.member_ids, targets, |_| true);
-            return;
-        }
         let label = &mut self.labels;
         label.clear();
         label.extend(0..targets.len());
