@@ -107,6 +107,8 @@ pub struct PhysicsScene {
     velocities_remembered: bool,
     /// Bounding boxes of the walls and obstacles (they never move).
     fixed_bounds: Vec<Aabb>,
+    /// How many of the robots are hunters (they come first).
+    hunter_count: usize,
 }
 
 /// Margin on the boxes of [`PhysicsScene::may_block_segment`], cm: far more
@@ -184,6 +186,7 @@ impl PhysicsScene {
             contacts: ContactTracker::default(),
             velocities_remembered: false,
             fixed_bounds: Vec::new(),
+            hunter_count: spawn.hunters.len(),
         };
         scene.fixed_bounds = scene
             .world
@@ -260,6 +263,18 @@ impl PhysicsScene {
         self.fixed_bounds
             .iter()
             .any(|bounds| bounds.intersects(&segment))
+    }
+
+    /// Robot `index`'s kind, from where it sits in the list (hunters
+    /// first, then targets) without reading its entry.
+    pub fn kind(&self, index: usize) -> RobotKind {
+        let kind = if index < self.hunter_count {
+            RobotKind::Hunter
+        } else {
+            RobotKind::Target
+        };
+        debug_assert_eq!(kind, self.robots[index].kind);
+        kind
     }
 
     pub fn body(&self, index: usize) -> &RigidBody {

@@ -104,10 +104,14 @@ impl Sensor {
             }
             match ColliderRole::decode(collider.user_data) {
                 ColliderRole::Robot(other) => {
-                    let other_body = &scene.world.bodies[scene.robots[other].body];
+                    // The collider's own body and the robot's kind from its
+                    // index, without a detour through its (large) entry in
+                    // the scene's robot list: a crowded robot senses dozens.
+                    let other_body = &scene.world.bodies
+                        [collider.parent().expect("a robot's collider has its body")];
                     let sensed = SensedRobot {
                         index: other,
-                        kind: scene.robots[other].kind,
+                        kind: scene.kind(other),
                         position_cm: to_point(other_body.translation()),
                         velocity_cm_s: to_vector(other_body.linvel()),
                     };
