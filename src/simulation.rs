@@ -84,6 +84,9 @@ pub struct Simulation {
     outcome: Option<(Outcome, f64)>,
     /// Hunters bucketed by position for the referee, rebuilt each step.
     referee_grid: SpatialGrid,
+    /// The largest robot radius, cm: how far beyond the capture distance
+    /// the referee looks for hunters (radii never change in a run).
+    widest_radius_cm: f64,
     /// The run's own threads (feature `parallel`): rapier's parallel solver
     /// has its tasks wait for each other, so two runs sharing one pool (as
     /// `compare` runs them) could each hold a thread the other waits for.
@@ -169,6 +172,11 @@ impl Simulation {
         let target_indices: Vec<usize> = (0..count)
             .filter(|&i| scene.robots[i].kind == RobotKind::Target)
             .collect();
+        let widest_radius_cm = scene
+            .robots
+            .iter()
+            .map(|robot| f64::from(robot.drive.limits.radius_cm))
+            .fold(0.0, f64::max);
         Ok(Self {
             radio: Radio::new(
                 file.communication.range_cm,
@@ -202,6 +210,7 @@ impl Simulation {
             rng,
             step_index: 0,
             referee_grid: SpatialGrid::default(),
+            widest_radius_cm,
             #[cfg(feature = "parallel")]
             pool: Arc::new(
                 rayon::ThreadPoolBuilder::new()
@@ -483,13 +492,13 @@ impl Simulation {
         let robots = &self.scene.robots;
         let positions: Vec<Point2<f64>> = self.stats.iter().map(|s| s.last_position_cm).collect();
         let radius = |i: usize| f64::from(robots[i].drive.limits.radius_cm);
-        let widest_cm = (0..robots.len()).map(radius).fold(0.0, f64::max);
+        let widest_cm = self.widest_radius_cm;
         // Only hunters whose bodies come within the capture distance of a
         // target's body can block it: look them up, in index order.
         let reach_cm = capture.distance_cm + 2.0 * widest_cm;
-        self.referee_grid.rebuild(&positions, reach_cm, |i| {
-            robots[i].kind == RobotKind::Hunter
-        });
+        let scene = &self.scene;
+        self.referee_grid
+            .rebuild(&positions, reach_cm, |i| scene.kind(i) == RobotKind::Hunter);
         let mut nearby = Vec::new();
         for (k, &index) in self.target_indices.iter().enumerate() {
             // A capture stands (the target stops): nothing left to judge.
