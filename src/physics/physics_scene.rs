@@ -60,8 +60,10 @@ pub struct RobotBody {
     /// The tyres' sideways grip on the floor (see [`PhysicsScene::build`]),
     /// as a joint in rapier's set while it is in the solver.
     pub grip: Option<ImpulseJointHandle>,
-    /// The grip joint's settings, to put it in the solver again.
-    pub grip_joint: GenericJoint,
+    /// The grip joint's settings, to put it in the solver again: boxed, so
+    /// the robot's entry (read for every robot every step by the drive and
+    /// the measure stage) is 120 bytes instead of 304.
+    pub grip_joint: Box<GenericJoint>,
     pub drive: DiffDrive,
 }
 
@@ -244,7 +246,7 @@ impl PhysicsScene {
             body,
             collider,
             grip: None,
-            grip_joint,
+            grip_joint: Box::new(grip_joint),
             drive: DiffDrive::new(limits),
         });
     }
@@ -349,14 +351,14 @@ impl PhysicsScene {
             robot.grip = Some(self.world.impulse_joints.insert(
                 robot.body,
                 self.floor,
-                robot.grip_joint,
+                *robot.grip_joint,
                 false,
             ));
         } else if let Some(grip) = robot.grip.take()
             && let Some(joint) = self.world.impulse_joints.remove(grip, false)
         {
             // Keep where its floor end was, as a disabled joint would.
-            robot.grip_joint = joint.data;
+            *robot.grip_joint = joint.data;
         }
     }
 
