@@ -62,7 +62,7 @@ pub struct RobotBody {
     pub grip: Option<ImpulseJointHandle>,
     /// The grip joint's settings, to put it in the solver again: boxed, so
     /// the robot's entry (read for every robot every step by the drive and
-    /// the measure stage) is 120 bytes instead of 304.
+    /// the measure stage) is 112 bytes instead of 304.
     pub grip_joint: Box<GenericJoint>,
     pub drive: DiffDrive,
 }
