@@ -14,12 +14,31 @@ use super::{Hunter, Role};
 pub(super) struct FollowerState {
     pub(super) target: usize,
     pub(super) leader: usize,
+    /// The leader's table: slot angle and holder. Set through
+    /// [`FollowerState::set_table`], which keeps `slot_directions` in step.
     pub(super) table: Vec<(f64, Option<usize>)>,
+    /// The unit vector of each slot angle in `table`: a follower that sees
+    /// the target places every slot each tick, and the angles only change
+    /// with a new table.
+    slot_directions: Vec<Vector2<f64>>,
     pub(super) radius_cm: f64,
     pub(super) seq: u64,
     pub(super) last_heard_s: f64,
     pub(super) last_claim_s: f64,
     pub(super) last_join_s: f64,
+}
+
+impl FollowerState {
+    /// Take the leader's table: slot angles and their holders.
+    pub(super) fn set_table(&mut self, slot_angles_rad: Vec<f64>, holders: Vec<Option<usize>>) {
+        self.slot_directions.clear();
+        self.slot_directions.extend(
+            slot_angles_rad
+                .iter()
+                .map(|a| Vector2::new(crate::math::cos(*a), crate::math::sin(*a))),
+        );
+        self.table = slot_angles_rad.into_iter().zip(holders).collect();
+    }
 }
 
 impl<F: Formation> Hunter<F> {
@@ -35,6 +54,7 @@ impl<F: Formation> Hunter<F> {
             target,
             leader,
             table: Vec::new(),
+            slot_directions: Vec::new(),
             radius_cm: self.settings.layout.radius_cm,
             seq: 0,
             last_heard_s: now,
@@ -92,12 +112,11 @@ impl<F: Formation> Hunter<F> {
         if state.table.is_empty() {
             return;
         }
+        debug_assert_eq!(state.slot_directions.len(), state.table.len());
         let positions: Vec<Point2<f64>> = state
-            .table
+            .slot_directions
             .iter()
-            .map(|(a, _)| {
-                center + Vector2::new(crate::math::cos(*a), crate::math::sin(*a)) * state.radius_cm
-            })
+            .map(|direction| center + direction * state.radius_cm)
             .collect();
         let holders: Vec<Option<usize>> = state.table.iter().map(|e| e.1).collect();
         let assigned = holders.iter().position(|h| *h == Some(me));

@@ -183,7 +183,7 @@ impl<F: Formation> Hunter<F> {
                 {
                     if seq >= state.seq {
                         state.seq = seq;
-                        state.table = slot_angles_rad.into_iter().zip(table).collect();
+                        state.set_table(slot_angles_rad, table);
                         state.radius_cm = radius_cm;
                     }
                     state.last_heard_s = now;
