@@ -140,7 +140,7 @@ pub fn is_enclosed(
             });
         }
     }
-    for (pose, shape) in &map.shapes {
+    for (pose, shape) in map.shapes_near(target_cm, reach_cm) {
         let nearest = project(pose, shape, target_cm);
         let distance = (nearest - target_cm).norm();
         if distance > reach_cm {

@@ -1,18 +1,32 @@
 //! The fixed geometry every robot knows a priori: boundary walls and obstacles as parry shapes.
 
 use nalgebra::Point2;
+use rapier2d::parry::bounding_volume::{Aabb, BoundingVolume};
+use rapier2d::parry::partitioning::{Bvh, BvhBuildStrategy};
 use rapier2d::prelude::*;
 
 use crate::world::{WorldSpec, obstacle_shape};
 
 /// Walls and obstacles, for virtual-slot checks and the capture predicate.
+///
+/// The shapes sit in a bounding-volume tree, so a question about one point
+/// (is a slot blocked, which obstacles are near a target) reads the shapes
+/// near it, not every obstacle of the world: leaders lay out slots and the
+/// referee judges targets every control tick.
 #[derive(Clone)]
 pub struct StaticMap {
     pub width_cm: f64,
     pub height_cm: f64,
     /// Each fixed shape with its pose in the world; walls first.
-    pub shapes: Vec<(Pose, SharedShape)>,
+    shapes: Vec<(Pose, SharedShape)>,
+    /// Leaf `k` is the bounding box of `shapes[k]`.
+    index: Bvh,
 }
+
+/// Added to the reach of a query box: the boxes are in f32 and the points
+/// asked about in f64, and a shape at the edge of the reach must not be
+/// missed through rounding.
+const QUERY_MARGIN_CM: f64 = 1.0;
 
 impl std::fmt::Debug for StaticMap {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
@@ -54,9 +68,14 @@ impl StaticMap {
             ),
         ];
         shapes.extend(obstacles);
+        let boxes: Vec<Aabb> = shapes
+            .iter()
+            .map(|(pose, shape)| shape.compute_aabb(pose))
+            .collect();
         Self {
             width_cm,
             height_cm,
+            index: Bvh::from_leaves(BvhBuildStrategy::Binned, &boxes),
             shapes,
         }
     }
@@ -71,17 +90,155 @@ impl StaticMap {
         )
     }
 
+    /// Each fixed shape with its pose in the world; walls first.
+    pub fn shapes(&self) -> &[(Pose, SharedShape)] {
+        &self.shapes
+    }
+
+    /// The leaves of the index whose boxes come within `reach_cm` of
+    /// `point`, in no particular order: every shape nearer than `reach_cm`
+    /// is among them.
+    fn near(&self, point: Vector, reach_cm: f64) -> impl Iterator<Item = usize> {
+        let reach = (reach_cm + QUERY_MARGIN_CM) as f32;
+        let query = Aabb::new(point - Vector::splat(reach), point + Vector::splat(reach));
+        self.index
+            .leaves(move |node| node.aabb().intersects(&query))
+            .map(|leaf| leaf as usize)
+    }
+
+    /// The shapes nearer than `reach_cm` to `point_cm`, and perhaps a few
+    /// more a little farther, in the map's order (walls first).
+    pub fn shapes_near(&self, point_cm: Point2<f64>, reach_cm: f64) -> Vec<&(Pose, SharedShape)> {
+        let point = Vector::new(point_cm.x as f32, point_cm.y as f32);
+        let mut near: Vec<usize> = self.near(point, reach_cm).collect();
+        near.sort_unstable();
+        near.into_iter().map(|k| &self.shapes[k]).collect()
+    }
+
     /// Distance from a point to the nearest wall or obstacle (0 inside one).
     pub fn clearance_cm(&self, point_cm: Point2<f64>) -> f64 {
+        self.clearance_up_to_cm(point_cm, f64::INFINITY)
+    }
+
+    /// [`clearance_cm`](Self::clearance_cm) where it is below `bound_cm`,
+    /// and some distance not below `bound_cm` where it is not: only the
+    /// shapes near the point are measured.
+    pub fn clearance_up_to_cm(&self, point_cm: Point2<f64>, bound_cm: f64) -> f64 {
         let point = Vector::new(point_cm.x as f32, point_cm.y as f32);
-        self.shapes
-            .iter()
-            .map(|(pose, shape)| f64::from(shape.distance_to_point(pose, point, true)))
+        self.near(point, bound_cm)
+            .map(|k| {
+                let (pose, shape) = &self.shapes[k];
+                f64::from(shape.distance_to_point(pose, point, true))
+            })
             .fold(f64::INFINITY, f64::min)
     }
 
     /// True when a disc of `radius_cm` at `point_cm` overlaps no wall or obstacle.
     pub fn disc_fits(&self, point_cm: Point2<f64>, radius_cm: f64) -> bool {
-        self.clearance_cm(point_cm) >= radius_cm
+        self.clearance_up_to_cm(point_cm, radius_cm) >= radius_cm
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    /// A 2,000 x 1,000 cm arena strewn with `count` discs, boxes and
+    /// triangles of 2-40 cm at random poses.
+    fn strewn_map(count: usize, rng: &mut ChaCha8Rng) -> StaticMap {
+        let obstacles = (0..count)
+            .map(|k| {
+                let pose = Pose::new(
+                    Vector::new(
+                        rng.random_range(-50.0..2050.0),
+                        rng.random_range(-50.0..1050.0),
+                    ),
+                    rng.random_range(0.0..std::f32::consts::TAU),
+                );
+                let size = rng.random_range(2.0..40.0_f32);
+                let shape = match k % 3 {
+                    0 => SharedShape::ball(size),
+                    1 => SharedShape::cuboid(size, 0.3 * size),
+                    _ => SharedShape::triangle(
+                        Vector::new(-size, -size),
+                        Vector::new(size, -size),
+                        Vector::new(0.0, size),
+                    ),
+                };
+                (pose, shape)
+            })
+            .collect();
+        StaticMap::new(2000.0, 1000.0, 20.0, obstacles)
+    }
+
+    /// The distance to every shape, by a pass over all of them.
+    fn distances(map: &StaticMap, point_cm: Point2<f64>) -> Vec<f64> {
+        let point = Vector::new(point_cm.x as f32, point_cm.y as f32);
+        map.shapes()
+            .iter()
+            .map(|(pose, shape)| f64::from(shape.distance_to_point(pose, point, true)))
+            .collect()
+    }
+
+    #[test]
+    fn indexed_queries_answer_as_a_pass_over_every_shape() {
+        let mut rng = ChaCha8Rng::seed_from_u64(13);
+        for count in [0, 1, 40, 1500] {
+            let map = strewn_map(count, &mut rng);
+            for _ in 0..400 {
+                let point = Point2::new(
+                    rng.random_range(-100.0..2100.0),
+                    rng.random_range(-100.0..1100.0),
+                );
+                let all = distances(&map, point);
+                let nearest = all.iter().copied().fold(f64::INFINITY, f64::min);
+                assert_eq!(map.clearance_cm(point).to_bits(), nearest.to_bits());
+                let bound = rng.random_range(0.0..150.0);
+                let up_to = map.clearance_up_to_cm(point, bound);
+                if nearest < bound {
+                    assert_eq!(
+                        up_to.to_bits(),
+                        nearest.to_bits(),
+                        "{count} shapes at {point}"
+                    );
+                } else {
+                    assert!(
+                        up_to >= bound,
+                        "{count} shapes at {point}: {up_to} < {bound}"
+                    );
+                }
+                assert_eq!(map.disc_fits(point, bound), nearest >= bound);
+                // Every shape within reach, in the map's order.
+                let near: Vec<usize> = map
+                    .shapes_near(point, bound)
+                    .into_iter()
+                    .map(|entry| {
+                        map.shapes()
+                            .iter()
+                            .position(|other| std::ptr::eq(other, entry))
+                            .expect("a shape of the map")
+                    })
+                    .collect();
+                assert!(near.is_sorted(), "{near:?}");
+                for (k, distance) in all.iter().enumerate() {
+                    if *distance <= bound {
+                        assert!(near.contains(&k), "shape {k} at {distance} cm of {point}");
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_query_reads_the_shapes_near_it_only() {
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        let map = strewn_map(1500, &mut rng);
+        let point = Point2::new(1000.0, 500.0);
+        let near = map.shapes_near(point, 30.0).len();
+        // 1,500 obstacles on 231 m² (6.5 per m²): about a dozen have boxes
+        // that reach a 62 cm square, obstacles of up to 80 cm across.
+        assert!(near < 60, "{near} of {} shapes", map.shapes().len());
     }
 }
