@@ -1,32 +1,23 @@
 //! The fixed geometry every robot knows a priori: boundary walls and obstacles as parry shapes.
 
 use nalgebra::Point2;
-use rapier2d::parry::bounding_volume::{Aabb, BoundingVolume};
-use rapier2d::parry::partitioning::{Bvh, BvhBuildStrategy};
 use rapier2d::prelude::*;
 
-use crate::world::{WorldSpec, obstacle_shape};
+use crate::world::{ShapeIndex, WorldSpec, obstacle_shape};
 
 /// Walls and obstacles, for virtual-slot checks and the capture predicate.
 ///
-/// The shapes sit in a bounding-volume tree, so a question about one point
-/// (is a slot blocked, which obstacles are near a target) reads the shapes
-/// near it, not every obstacle of the world: leaders lay out slots and the
+/// The shapes sit in a [`ShapeIndex`], so a question about one point (is a
+/// slot blocked, which obstacles are near a target) reads the shapes near
+/// it, not every obstacle of the world: leaders lay out slots and the
 /// referee judges targets every control tick.
 #[derive(Clone)]
 pub struct StaticMap {
     pub width_cm: f64,
     pub height_cm: f64,
     /// Each fixed shape with its pose in the world; walls first.
-    shapes: Vec<(Pose, SharedShape)>,
-    /// Leaf `k` is the bounding box of `shapes[k]`.
-    index: Bvh,
+    shapes: ShapeIndex,
 }
-
-/// Added to the reach of a query box: the boxes are in f32 and the points
-/// asked about in f64, and a shape at the edge of the reach must not be
-/// missed through rounding.
-const QUERY_MARGIN_CM: f64 = 1.0;
 
 impl std::fmt::Debug for StaticMap {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
@@ -35,7 +26,7 @@ impl std::fmt::Debug for StaticMap {
             "StaticMap({} x {}, {} shapes)",
             self.width_cm,
             self.height_cm,
-            self.shapes.len()
+            self.shapes.shapes().len()
         )
     }
 }
@@ -68,15 +59,10 @@ impl StaticMap {
             ),
         ];
         shapes.extend(obstacles);
-        let boxes: Vec<Aabb> = shapes
-            .iter()
-            .map(|(pose, shape)| shape.compute_aabb(pose))
-            .collect();
         Self {
             width_cm,
             height_cm,
-            index: Bvh::from_leaves(BvhBuildStrategy::Binned, &boxes),
-            shapes,
+            shapes: ShapeIndex::new(shapes),
         }
     }
 
@@ -92,27 +78,15 @@ impl StaticMap {
 
     /// Each fixed shape with its pose in the world; walls first.
     pub fn shapes(&self) -> &[(Pose, SharedShape)] {
-        &self.shapes
-    }
-
-    /// The leaves of the index whose boxes come within `reach_cm` of
-    /// `point`, in no particular order: every shape nearer than `reach_cm`
-    /// is among them.
-    fn near(&self, point: Vector, reach_cm: f64) -> impl Iterator<Item = usize> {
-        let reach = (reach_cm + QUERY_MARGIN_CM) as f32;
-        let query = Aabb::new(point - Vector::splat(reach), point + Vector::splat(reach));
-        self.index
-            .leaves(move |node| node.aabb().intersects(&query))
-            .map(|leaf| leaf as usize)
+        self.shapes.shapes()
     }
 
     /// The shapes nearer than `reach_cm` to `point_cm`, and perhaps a few
     /// more a little farther, in the map's order (walls first).
     pub fn shapes_near(&self, point_cm: Point2<f64>, reach_cm: f64) -> Vec<&(Pose, SharedShape)> {
-        let point = Vector::new(point_cm.x as f32, point_cm.y as f32);
-        let mut near: Vec<usize> = self.near(point, reach_cm).collect();
+        let mut near: Vec<usize> = self.shapes.near(to_f32(point_cm), reach_cm).collect();
         near.sort_unstable();
-        near.into_iter().map(|k| &self.shapes[k]).collect()
+        near.into_iter().map(|k| &self.shapes()[k]).collect()
     }
 
     /// Distance from a point to the nearest wall or obstacle (0 inside one).
@@ -124,19 +98,17 @@ impl StaticMap {
     /// and some distance not below `bound_cm` where it is not: only the
     /// shapes near the point are measured.
     pub fn clearance_up_to_cm(&self, point_cm: Point2<f64>, bound_cm: f64) -> f64 {
-        let point = Vector::new(point_cm.x as f32, point_cm.y as f32);
-        self.near(point, bound_cm)
-            .map(|k| {
-                let (pose, shape) = &self.shapes[k];
-                f64::from(shape.distance_to_point(pose, point, true))
-            })
-            .fold(f64::INFINITY, f64::min)
+        self.shapes.clearance_up_to_cm(to_f32(point_cm), bound_cm)
     }
 
     /// True when a disc of `radius_cm` at `point_cm` overlaps no wall or obstacle.
     pub fn disc_fits(&self, point_cm: Point2<f64>, radius_cm: f64) -> bool {
         self.clearance_up_to_cm(point_cm, radius_cm) >= radius_cm
     }
+}
+
+fn to_f32(point_cm: Point2<f64>) -> Vector {
+    Vector::new(point_cm.x as f32, point_cm.y as f32)
 }
 
 #[cfg(test)]

@@ -5,6 +5,7 @@ use rapier2d::prelude::*;
 
 use crate::error::{CorralError, Result};
 use crate::world::obstacle_geometry::obstacle_shape;
+use crate::world::shape_index::ShapeIndex;
 use crate::world::world_file::SpawnFile;
 use crate::world::world_spec::WorldSpec;
 
@@ -33,7 +34,7 @@ const TRIES_PER_ROBOT: usize = 2_000;
 /// tile by tile (see [`SPAWN_TILE_CM`]).
 pub fn plan_spawn(spec: &WorldSpec, rng: &mut impl Rng) -> Result<SpawnPlan> {
     let file = &spec.file;
-    let obstacles: Vec<(Pose, SharedShape)> = file.obstacles.iter().map(obstacle_shape).collect();
+    let obstacles = ShapeIndex::new(file.obstacles.iter().map(obstacle_shape).collect());
     let mut placed: Vec<(f64, f64, f64)> = Vec::new();
     let mut grid = OccupancyGrid::new(
         2.0 * file
@@ -75,7 +76,7 @@ fn place_group(
     spawn: &SpawnFile,
     count: usize,
     radius_cm: f64,
-    obstacles: &[(Pose, SharedShape)],
+    obstacles: &ShapeIndex,
     placed: &mut Vec<(f64, f64, f64)>,
     grid: &mut OccupancyGrid,
     rng: &mut impl Rng,
@@ -128,9 +129,7 @@ fn place_group(
                 crate::math::hypot(px - x, py - y) >= pr + radius_cm + SPAWN_CLEARANCE_CM
             });
             let point = Vector::new(x as f32, y as f32);
-            let clear_of_obstacles = obstacles.iter().all(|(pose, shape)| {
-                f64::from(shape.distance_to_point(pose, point, true)) >= margin
-            });
+            let clear_of_obstacles = obstacles.clearance_up_to_cm(point, margin) >= margin;
             if clear_of_robots && clear_of_obstacles {
                 found = Some(SpawnPose {
                     x_cm: x,
@@ -257,6 +256,46 @@ mod tests {
             let orders: Vec<u64> = group.iter().map(|p| tile_order(p.x_cm, p.y_cm)).collect();
             assert!(orders.is_sorted(), "numbered out of tile order");
             assert!(orders.first() < orders.last(), "all in one tile");
+        }
+    }
+
+    /// Among thousands of obstacles (looked up through the index, not
+    /// all of them per try), every random spawn clears every obstacle.
+    #[test]
+    fn random_spawns_clear_every_obstacle() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+        let mut text = String::from("[arena]\nwidth_cm = 3000.0\nheight_cm = 2000.0\n");
+        for _ in 0..3000 {
+            text += &format!(
+                "[[obstacles]]\nshape = \"disc\"\nx_cm = {}\ny_cm = {}\nradius_cm = {}\n",
+                rng.random_range(0.0..3000.0),
+                rng.random_range(0.0..2000.0),
+                rng.random_range(2.0..9.0)
+            );
+        }
+        text += "[hunters]\ncount = 500\n[targets]\ncount = 50\n";
+        let spec = WorldSpec::from_toml(std::path::Path::new("rocks.toml"), &text).unwrap();
+        let plan = plan_spawn(&spec, &mut rng).unwrap();
+        let obstacles: Vec<(Pose, SharedShape)> =
+            spec.file.obstacles.iter().map(obstacle_shape).collect();
+        for (group, radius_cm) in [
+            (&plan.hunters, spec.file.hunters.model.radius_cm),
+            (&plan.targets, spec.file.targets.model.radius_cm),
+        ] {
+            assert!(!group.is_empty());
+            for pose in group {
+                let point = Vector::new(pose.x_cm as f32, pose.y_cm as f32);
+                for (shape_pose, shape) in &obstacles {
+                    let distance = f64::from(shape.distance_to_point(shape_pose, point, true));
+                    assert!(
+                        distance >= radius_cm + SPAWN_CLEARANCE_CM,
+                        "a robot at ({}, {}) is {distance} cm from an obstacle",
+                        pose.x_cm,
+                        pose.y_cm
+                    );
+                }
+            }
         }
     }
 }
