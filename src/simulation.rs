@@ -492,10 +492,9 @@ impl Simulation {
         let robots = &self.scene.robots;
         let positions: Vec<Point2<f64>> = self.stats.iter().map(|s| s.last_position_cm).collect();
         let radius = |i: usize| f64::from(robots[i].drive.limits.radius_cm);
-        let widest_cm = self.widest_radius_cm;
         // Only hunters whose bodies come within the capture distance of a
         // target's body can block it: look them up, in index order.
-        let reach_cm = capture.distance_cm + 2.0 * widest_cm;
+        let reach_cm = capture.distance_cm + 2.0 * self.widest_radius_cm;
         let scene = &self.scene;
         self.referee_grid
             .rebuild(&positions, reach_cm, |i| scene.kind(i) == RobotKind::Hunter);
@@ -509,7 +508,7 @@ impl Simulation {
             let target_radius = radius(index);
             self.referee_grid.near(
                 position,
-                capture.distance_cm + target_radius + widest_cm,
+                capture.distance_cm + target_radius + self.widest_radius_cm,
                 &mut nearby,
             );
             let hunters: Vec<(Point2<f64>, f64)> =

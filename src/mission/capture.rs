@@ -3,7 +3,7 @@
 use nalgebra::Point2;
 use rapier2d::prelude::*;
 
-use crate::mission::static_map::StaticMap;
+use crate::mission::static_map::{StaticMap, to_f32};
 
 /// How far inside a blocker's reach the target's centre is kept when bodies
 /// overlap (a hard push): an overlapping hunter counts as touching, cm.
@@ -33,10 +33,6 @@ enum Core<'a> {
     Point(Point2<f64>),
     /// A wall or obstacle.
     Shape(&'a Pose, &'a SharedShape),
-}
-
-fn to_f32(p: Point2<f64>) -> Vector {
-    Vector::new(p.x as f32, p.y as f32)
 }
 
 fn to_f64(v: Vector) -> Point2<f64> {

@@ -107,7 +107,8 @@ impl StaticMap {
     }
 }
 
-fn to_f32(point_cm: Point2<f64>) -> Vector {
+/// A point in cm as parry's (f32) vector.
+pub(super) fn to_f32(point_cm: Point2<f64>) -> Vector {
     Vector::new(point_cm.x as f32, point_cm.y as f32)
 }
 
