@@ -21,7 +21,7 @@ use crate::mission::{
 };
 use crate::physics::units::JOULES_PER_INTERNAL_ENERGY;
 use crate::physics::{PhysicsScene, RobotKind};
-use crate::sensing::{Observation, Sensor};
+use crate::sensing::{Observation, RobotStates, Sensor};
 use crate::world::{
     Algorithm, FaultKind, FaultRobot, RobotModelFile, TargetPolicy, WorldSpec, fault_name,
     plan_spawn,
@@ -75,6 +75,9 @@ pub struct Simulation {
     /// The last control tick's observations, one per robot, kept so the
     /// next tick reuses their memory.
     observations: Vec<Observation>,
+    /// Every robot's position and velocity for this tick's sensing, in the
+    /// memory of the last tick's.
+    robot_states: RobotStates,
     /// The run's one RNG stream: spawn, then controllers, noise and radio in a fixed order.
     rng: ChaCha8Rng,
     step_index: u64,
@@ -189,6 +192,7 @@ impl Simulation {
             target_indices,
             events: Vec::new(),
             observations: Vec::new(),
+            robot_states: RobotStates::default(),
             spec: spec.clone(),
             seed,
             algorithm,
@@ -298,8 +302,16 @@ impl Simulation {
             let mut observations = std::mem::take(&mut self.observations);
             let scene = &self.scene;
             observations.resize_with(scene.robots.len(), || Observation::empty(0));
+            self.robot_states.refresh(scene);
+            let states = &self.robot_states;
             let perceive = |(i, observation): (usize, &mut Observation)| {
-                sensor_of(scene.robots[i].kind).perceive_into(scene, i, time_s, observation);
+                sensor_of(scene.robots[i].kind).perceive_into(
+                    scene,
+                    states,
+                    i,
+                    time_s,
+                    observation,
+                );
             };
             #[cfg(feature = "parallel")]
             self.pool.install(|| {

@@ -9,6 +9,7 @@ use rapier2d::prelude::*;
 
 use crate::physics::{ColliderRole, PhysicsScene, RobotKind};
 use crate::sensing::observation::{Observation, PoseInWorld, SensedRobot, SensedSurface};
+use crate::sensing::robot_states::RobotStates;
 
 /// Sensor settings shared by all robots of a kind.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -29,9 +30,9 @@ fn to_vector(v: Vector) -> Vector2<f64> {
 /// Parry's ball-ball intersection test (what the query pipeline runs for
 /// two discs), on the offset between their centers: the same arithmetic, so
 /// the same answer to the last bit.
-fn ball_touches_disc(disc: &Ball, disc_center: Vector, ball: &Ball, ball_center: Vector) -> bool {
-    let sum_radius = disc.radius + ball.radius;
-    (ball_center - disc_center).length_squared() <= sum_radius * sum_radius
+fn discs_touch(disc_radius: f32, disc_center: Vector, radius: f32, center: Vector) -> bool {
+    let sum_radius = disc_radius + radius;
+    (center - disc_center).length_squared() <= sum_radius * sum_radius
 }
 
 impl Sensor {
@@ -52,22 +53,33 @@ impl Sensor {
 
     /// What robot `index` senses, exactly: the geometric queries, which
     /// read the physics only and draw nothing, so robots may perceive on
-    /// several threads at once (feature `parallel`).
+    /// several threads at once (feature `parallel`). For one observation:
+    /// it takes a [`RobotStates`] snapshot of every robot first.
     pub fn perceive(&self, scene: &PhysicsScene, index: usize, time_s: f64) -> Observation {
         let mut observation = Observation::empty(index);
-        self.perceive_into(scene, index, time_s, &mut observation);
+        self.perceive_into(
+            scene,
+            &RobotStates::of(scene),
+            index,
+            time_s,
+            &mut observation,
+        );
         observation
     }
 
     /// [`perceive`](Self::perceive) into an observation kept from an earlier
-    /// tick, reusing its lists' memory (what a run does every control tick).
+    /// tick, reusing its lists' memory, with `states` a snapshot of `scene`
+    /// as it is now (what a run does every control tick: one snapshot, then
+    /// every robot's observation).
     pub fn perceive_into(
         &self,
         scene: &PhysicsScene,
+        states: &RobotStates,
         index: usize,
         time_s: f64,
         observation: &mut Observation,
     ) {
+        debug_assert_eq!(states.len(), scene.robots.len());
         let me = &scene.robots[index];
         let body = &scene.world.bodies[me.body];
         let position = body.translation();
@@ -87,33 +99,27 @@ impl Sensor {
         let query = scene
             .world
             .query_pipeline_with_filter(QueryFilter::default().exclude_rigid_body(me.body));
-        // The pipeline's `intersect_shape`, with the disc-against-robot test
+        // The pipeline's `intersect_shape`, with the disc-against-disc test
         // done here: it walks the same tree with the same box and keeps the
         // same colliders, but skips a dynamic shape dispatch per neighbour.
         let candidates = query.intersect_aabb_conservative(range.compute_aabb(&range_pose));
         for (_, collider) in candidates {
-            let in_range = match collider.shape().as_ball() {
-                Some(ball) => ball_touches_disc(&range, position, ball, collider.translation()),
-                None => {
-                    intersection_test(&range_pose, &range, collider.position(), collider.shape())
-                        .is_ok_and(|hit| hit.intersecting)
-                }
-            };
-            if !in_range {
-                continue;
-            }
             match ColliderRole::decode(collider.user_data) {
                 ColliderRole::Robot(other) => {
-                    // The collider's own body and the robot's kind from its
-                    // index, without a detour through its (large) entry in
-                    // the scene's robot list: a crowded robot senses dozens.
-                    let other_body = &scene.world.bodies
-                        [collider.parent().expect("a robot's collider has its body")];
+                    // A robot's disc, position and velocity from the
+                    // snapshot (the same numbers as its collider's and its
+                    // body's), and its kind from its index: a crowded robot
+                    // senses dozens, and their bodies and shapes lie all
+                    // over memory.
+                    let state = states.get(other);
+                    if !discs_touch(range.radius, position, state.radius_cm, state.position_cm) {
+                        continue;
+                    }
                     let sensed = SensedRobot {
                         index: other,
                         kind: scene.kind(other),
-                        position_cm: to_point(other_body.translation()),
-                        velocity_cm_s: to_vector(other_body.linvel()),
+                        position_cm: to_point(state.position_cm),
+                        velocity_cm_s: to_vector(state.velocity_cm_s),
                     };
                     match sensed.kind {
                         RobotKind::Hunter => observation.hunters.push(sensed),
@@ -121,6 +127,21 @@ impl Sensor {
                     }
                 }
                 role => {
+                    let in_range = match collider.shape().as_ball() {
+                        Some(ball) => {
+                            discs_touch(range.radius, position, ball.radius, collider.translation())
+                        }
+                        None => intersection_test(
+                            &range_pose,
+                            &range,
+                            collider.position(),
+                            collider.shape(),
+                        )
+                        .is_ok_and(|hit| hit.intersecting),
+                    };
+                    if !in_range {
+                        continue;
+                    }
                     let projection =
                         collider
                             .shape()
