@@ -30,6 +30,15 @@ use crate::world::{
 /// Fraction of the wheel speed limit hunters patrol at.
 const PATROL_SPEED_FRACTION: f64 = 0.8;
 
+/// Room for sensed hunters, targets and surfaces each robot's observation is
+/// made with at the first control tick. A hunter in a formation of the
+/// 10,000-hunter hunt senses up to 14 hunters; lists that outgrow this still
+/// grow, only elsewhere in memory. Made this way, in robot order, sensing
+/// and the decisions took 8.3-8.5% and 10.3-10.6% of two late-hunt
+/// profiles, against 10.0% and 11.2-11.3% with lists grown as needed, for
+/// about 10 MB more at 10,000 hunters.
+const OBSERVATION_ROOM: (usize, usize, usize) = (16, 4, 4);
+
 /// What the log stage of a step writes to (see [`crate::logging::RunRecorder`]).
 pub trait RunLog {
     /// Called once after every step, with the simulation read-only.
@@ -301,7 +310,10 @@ impl Simulation {
             // Last tick's observations lend their lists' memory to this tick's.
             let mut observations = std::mem::take(&mut self.observations);
             let scene = &self.scene;
-            observations.resize_with(scene.robots.len(), || Observation::empty(0));
+            observations.resize_with(scene.robots.len(), || {
+                let (hunters, targets, surfaces) = OBSERVATION_ROOM;
+                Observation::with_room(0, hunters, targets, surfaces)
+            });
             self.robot_states.refresh(scene);
             let states = &self.robot_states;
             let perceive = |(i, observation): (usize, &mut Observation)| {

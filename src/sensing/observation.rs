@@ -4,6 +4,10 @@ use nalgebra::{Point2, Vector2};
 
 use crate::physics::RobotKind;
 
+/// Up to this many sensed hunters, [`Observation::sensed_hunter`] scans
+/// instead of searching.
+const SCANNED_HUNTERS: usize = 16;
+
 /// A pose in the world frame: position in cm, heading in radians from +x.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PoseInWorld {
@@ -47,6 +51,18 @@ pub struct Observation {
 }
 
 impl Observation {
+    /// An empty observation with room for `hunters`, `targets` and
+    /// `surfaces` sensed without growing. A run makes its robots'
+    /// observations this way once, in robot order, so a tick's lists lie in
+    /// memory in the order sensing writes them and deciding reads them.
+    pub fn with_room(index: usize, hunters: usize, targets: usize, surfaces: usize) -> Self {
+        let mut observation = Self::empty(index);
+        observation.hunters.reserve_exact(hunters);
+        observation.targets.reserve_exact(targets);
+        observation.surfaces.reserve_exact(surfaces);
+        observation
+    }
+
     /// An observation of robot `index` with nothing in it yet, to be filled
     /// by [`Sensor::perceive_into`](crate::sensing::Sensor::perceive_into).
     pub fn empty(index: usize) -> Self {
@@ -69,11 +85,17 @@ impl Observation {
         self.pose_in_world.position_cm
     }
 
-    /// Hunter `index`, if it is in sight: a binary search, since the sensed
-    /// hunters are in index order (a crowded hunter senses dozens, and every
-    /// team member looks up its neighbours each tick).
+    /// Hunter `index`, if it is in sight. Every team member looks up its
+    /// neighbours each tick, in a list that is seldom still in cache: a
+    /// short list is scanned, since its loads do not wait for each other as
+    /// a binary search's do (in the late 10,000-hunter hunt this took the
+    /// decisions from 10.2-11.1% of a profile to 9.0-10.0%); a long one is
+    /// searched, the sensed hunters being in index order.
     pub fn sensed_hunter(&self, index: usize) -> Option<&SensedRobot> {
         debug_assert!(self.hunters.is_sorted_by_key(|h| h.index));
+        if self.hunters.len() <= SCANNED_HUNTERS {
+            return self.hunters.iter().find(|h| h.index == index);
+        }
         self.hunters
             .binary_search_by_key(&index, |h| h.index)
             .ok()
