@@ -115,3 +115,57 @@ impl Observation {
             .min_by(|a, b| a.1.total_cmp(&b.1))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_sensed_hunter_is_found_by_scan_and_by_search_alike() {
+        // Lists shorter and longer than the scanned length, of every third
+        // index: each present index is found with its own entry, and the
+        // indices between are not.
+        for count in [
+            0,
+            1,
+            2,
+            SCANNED_HUNTERS - 1,
+            SCANNED_HUNTERS,
+            SCANNED_HUNTERS + 1,
+            40,
+        ] {
+            let mut observation = Observation::empty(0);
+            observation.hunters = (0..count)
+                .map(|k| SensedRobot {
+                    index: 3 * k + 1,
+                    kind: RobotKind::Hunter,
+                    position_cm: Point2::new(k as f64, 0.0),
+                    velocity_cm_s: Vector2::zeros(),
+                })
+                .collect();
+            for k in 0..count {
+                let found = observation.sensed_hunter(3 * k + 1);
+                assert_eq!(
+                    found.map(|h| h.position_cm.x),
+                    Some(k as f64),
+                    "{count} sensed"
+                );
+                assert!(observation.sensed_hunter(3 * k).is_none(), "{count} sensed");
+                assert!(
+                    observation.sensed_hunter(3 * k + 2).is_none(),
+                    "{count} sensed"
+                );
+            }
+            assert!(observation.sensed_hunter(3 * count + 1).is_none());
+        }
+    }
+
+    #[test]
+    fn an_observation_with_room_holds_that_many_without_growing() {
+        let observation = Observation::with_room(7, 16, 4, 3);
+        assert_eq!(observation.index, 7);
+        assert!(observation.hunters.is_empty() && observation.hunters.capacity() >= 16);
+        assert!(observation.targets.capacity() >= 4);
+        assert!(observation.surfaces.capacity() >= 3);
+    }
+}
