@@ -104,6 +104,16 @@ pub struct Simulation {
     /// `compare` runs them) could each hold a thread the other waits for.
     #[cfg(feature = "parallel")]
     pool: Arc<rayon::ThreadPool>,
+    /// The one thread rapier's step runs on (feature `parallel`). On a pool
+    /// of two or more, rapier 0.36 hands its deferred broad-phase tree
+    /// optimization to `rayon::spawn` and later waits for it with a blocking
+    /// `recv` on the worker running the step; 5 of 330 runs of the parallel
+    /// golden tests hung there for good, with the pool's other worker
+    /// asleep, and none of 382 with this pool. On one worker rapier runs that
+    /// pass inline at the same point and leaves the same tree, which the
+    /// golden references confirm.
+    #[cfg(feature = "parallel")]
+    physics_pool: Arc<rayon::ThreadPool>,
 }
 
 fn map_for(
@@ -229,6 +239,13 @@ impl Simulation {
                 rayon::ThreadPoolBuilder::new()
                     .build()
                     .expect("a thread pool for the run"),
+            ),
+            #[cfg(feature = "parallel")]
+            physics_pool: Arc::new(
+                rayon::ThreadPoolBuilder::new()
+                    .num_threads(1)
+                    .build()
+                    .expect("a thread for the run's physics"),
             ),
             steps_per_control: spec.steps_per_control(),
             collisions: CollisionSummary::default(),
@@ -403,7 +420,7 @@ impl Simulation {
         #[cfg(feature = "parallel")]
         let contacts = {
             let time_s = self.time_s();
-            let (pool, scene) = (&self.pool, &mut self.scene);
+            let (pool, scene) = (&self.physics_pool, &mut self.scene);
             pool.install(|| scene.step_physics(time_s))
         };
         #[cfg(not(feature = "parallel"))]
