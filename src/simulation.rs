@@ -99,9 +99,10 @@ pub struct Simulation {
     /// The largest robot radius, cm: how far beyond the capture distance
     /// the referee looks for hunters (radii never change in a run).
     widest_radius_cm: f64,
-    /// The run's own threads (feature `parallel`): rapier's parallel solver
-    /// has its tasks wait for each other, so two runs sharing one pool (as
-    /// `compare` runs them) could each hold a thread the other waits for.
+    /// The run's own threads for sensing (feature `parallel`). A run does
+    /// not share a pool with other runs: when rapier's step ran on the
+    /// same pool, two runs sharing one (as `compare` runs them) could each
+    /// hold a thread the other waited for.
     #[cfg(feature = "parallel")]
     pool: Arc<rayon::ThreadPool>,
     /// The one thread rapier's step runs on (feature `parallel`). On a pool
