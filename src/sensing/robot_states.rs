@@ -37,14 +37,12 @@ impl RobotStates {
     /// changes, so only a snapshot of another number of robots reads the
     /// colliders' shapes again.
     pub fn refresh(&mut self, scene: &PhysicsScene) {
-        let bodies = &scene.world.bodies;
         if self.states.len() != scene.robots.len() {
             self.states.clear();
             self.states.extend(scene.robots.iter().map(|robot| {
-                let body = &bodies[robot.body];
                 RobotState {
-                    position_cm: body.translation(),
-                    velocity_cm_s: body.linvel(),
+                    position_cm: Vector::ZERO,
+                    velocity_cm_s: Vector::ZERO,
                     radius_cm: scene.world.colliders[robot.collider]
                         .shape()
                         .as_ball()
@@ -52,8 +50,8 @@ impl RobotStates {
                         .radius,
                 }
             }));
-            return;
         }
+        let bodies = &scene.world.bodies;
         for (state, robot) in self.states.iter_mut().zip(&scene.robots) {
             let body = &bodies[robot.body];
             state.position_cm = body.translation();
