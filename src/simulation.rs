@@ -104,7 +104,7 @@ pub struct Simulation {
     /// same pool, two runs sharing one (as `compare` runs them) could each
     /// hold a thread the other waited for.
     #[cfg(feature = "parallel")]
-    pool: Arc<rayon::ThreadPool>,
+    pool: rayon::ThreadPool,
     /// The one thread rapier's step runs on (feature `parallel`). On a pool
     /// of two or more, rapier 0.36 hands its deferred broad-phase tree
     /// optimization to `rayon::spawn` and later waits for it with a blocking
@@ -114,7 +114,7 @@ pub struct Simulation {
     /// pass inline at the same point and leaves the same tree, which the
     /// golden references confirm.
     #[cfg(feature = "parallel")]
-    physics_pool: Arc<rayon::ThreadPool>,
+    physics_pool: rayon::ThreadPool,
 }
 
 fn map_for(
@@ -236,18 +236,14 @@ impl Simulation {
             referee_grid: SpatialGrid::default(),
             widest_radius_cm,
             #[cfg(feature = "parallel")]
-            pool: Arc::new(
-                rayon::ThreadPoolBuilder::new()
-                    .build()
-                    .expect("a thread pool for the run"),
-            ),
+            pool: rayon::ThreadPoolBuilder::new()
+                .build()
+                .expect("a thread pool for the run"),
             #[cfg(feature = "parallel")]
-            physics_pool: Arc::new(
-                rayon::ThreadPoolBuilder::new()
-                    .num_threads(1)
-                    .build()
-                    .expect("a thread for the run's physics"),
-            ),
+            physics_pool: rayon::ThreadPoolBuilder::new()
+                .num_threads(1)
+                .build()
+                .expect("a thread for the run's physics"),
             steps_per_control: spec.steps_per_control(),
             collisions: CollisionSummary::default(),
             energy_budget: file.energy.budget * file.energy.unit_j / JOULES_PER_INTERNAL_ENERGY,
