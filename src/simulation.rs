@@ -79,6 +79,9 @@ pub struct Simulation {
     failed: Vec<bool>,
     /// Robot index of each target, in target order.
     target_indices: Vec<usize>,
+    /// Robots whose controllers command by time between control ticks
+    /// ([`Controller::command_between_ticks`]), asked once when the run is built.
+    timed_controllers: Vec<usize>,
     /// Events of the current step.
     events: Vec<MissionEvent>,
     /// The last control tick's observations, one per robot, kept so the
@@ -195,6 +198,9 @@ impl Simulation {
         let target_indices: Vec<usize> = (0..count)
             .filter(|&i| scene.robots[i].kind == RobotKind::Target)
             .collect();
+        let timed_controllers = (0..count)
+            .filter(|&i| controllers[i].command_between_ticks(0.0).is_some())
+            .collect();
         let widest_radius_cm = scene
             .robots
             .iter()
@@ -210,6 +216,7 @@ impl Simulation {
             faults,
             failed: vec![false; count],
             target_indices,
+            timed_controllers,
             events: Vec::new(),
             observations: Vec::new(),
             robot_states: RobotStates::default(),
@@ -403,6 +410,7 @@ impl Simulation {
             );
             self.observations = observations;
         }
+        self.timed_commands(time_s);
         // Actuate: the drive turns commands into bounded wheel impulses.
         let (stats, commands) = (&self.stats, &self.commands);
         self.scene.actuate_all(|i| {
@@ -456,6 +464,19 @@ impl Simulation {
         // Log.
         log.record(self)?;
         Ok(self.outcome.map(|(outcome, _)| outcome))
+    }
+
+    /// Between control ticks, robots whose controllers command by time
+    /// alone (scripts) take this step's command.
+    fn timed_commands(&mut self, time_s: f64) {
+        for &i in &self.timed_controllers {
+            if self.stats[i].exhausted_at_s.is_some() || self.failed[i] || self.is_captured(i) {
+                continue;
+            }
+            if let Some(command) = self.controllers[i].command_between_ticks(time_s) {
+                self.commands[i] = command;
+            }
+        }
     }
 
     /// Start the faults due now, and log those that end.

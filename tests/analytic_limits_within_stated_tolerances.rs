@@ -131,7 +131,7 @@ fn charged_energy_matches_the_integral_of_commanded_wheel_power() {
     let mut sim = simulation(&scripted_world(
         "[[300.0, 500.0, 0.0]]",
         "[{ duration_s = 3.0, v_cm_s = 30.0 }, { duration_s = 4.0, v_cm_s = 20.0, omega_rad_s = 1.0 }, { duration_s = 3.0, v_cm_s = 0.0 }]",
-        "",
+        "[energy]\nmeter = \"mechanical\"",
     ));
     let dt = sim.spec.dt_s();
     let efficiency = sim.spec.file.hunters.model.drive_efficiency;

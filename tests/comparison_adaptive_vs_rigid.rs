@@ -87,9 +87,8 @@ fn at_a_border_with_equal_teams_adaptive_is_faster_steadier_and_cheaper() {
     // Eight hunters for both: the rigid octagon has the hunters it wants
     // (some of its vertices lie in the wall), the adaptive formation uses
     // five real slots and leaves the rest virtual.
-    let mut spec = load("worlds/border.toml");
-    spec.file.hunters.count = 8;
-    let spec = WorldSpec::from_file(Path::new("border-8.toml"), spec.file).unwrap();
+    let spec = load("worlds/border.toml");
+    assert_eq!(spec.file.hunters.count, 8);
     assert_paper_claims("border with 8", &compare(&spec, 20));
 }
 
@@ -100,7 +99,7 @@ fn at_a_border_with_five_hunters_the_rigid_pentagon_leaves_gaps() {
     // cm gap between bodies that a 10 cm target passes, wherever the
     // pentagon is turned; the adaptive formation packs its five real slots
     // 45 degrees apart on the open side and lets the wall close the rest.
-    let summary = compare(&load("worlds/border.toml"), 10);
+    let summary = compare(&load("worlds/border_team_of_five.toml"), 10);
     let [adaptive, rigid] = [&summary.algorithms[0], &summary.algorithms[1]];
     eprintln!(
         "border with 5: adaptive {}/10, rigid {}/10",

@@ -17,7 +17,7 @@ fn accelerating_to_speed_costs_kinetic_energy_plus_rolling_and_motor_losses() {
             "[[100.0, 500.0, 0.0]]",
             &format!("[{{ duration_s = 100.0, v_cm_s = {v}, omega_rad_s = 0.0 }}]"),
             &format!(
-                "[hunters.model]\nmass_kg = 0.5\nrolling_resistance = {rolling}\ndrive_efficiency = {efficiency}\nmax_wheel_speed_cm_s = 40.0"
+                "[hunters.model]\nmass_kg = 0.5\nrolling_resistance = {rolling}\ndrive_efficiency = {efficiency}\nmax_wheel_speed_cm_s = 40.0\n[energy]\nmeter = \"mechanical\""
             ),
         );
         let mut sim = simulation(&toml);
@@ -117,7 +117,7 @@ fn rolling_resistance_on_a_circle_is_charged_per_wheel_once() {
         "[[500.0, 500.0, 0.0]]",
         "[{ duration_s = 100.0, v_cm_s = 20.0, omega_rad_s = 1.0 }]",
         &format!(
-            "[hunters.model]\nmass_kg = {mass}\nrolling_resistance = {rolling}\ndrive_efficiency = {efficiency}\n[energy]\nbudget = 1.0e6"
+            "[hunters.model]\nmass_kg = {mass}\nrolling_resistance = {rolling}\ndrive_efficiency = {efficiency}\n[energy]\nbudget = 1.0e6\nmeter = \"mechanical\""
         ),
     );
     let mut sim = simulation(&toml);
@@ -130,4 +130,87 @@ fn rolling_resistance_on_a_circle_is_charged_per_wheel_once() {
         (used - expected).abs() / expected < 0.05,
         "used {used} J over 10 s, per-wheel rolling resistance predicts {expected} J"
     );
+}
+
+/// The default motor's current at a wheel force of `force_n`, A.
+fn current_a(force_n: f64) -> f64 {
+    let model = corral::world::RobotModelFile::default();
+    force_n * model.wheel_radius_cm / 100.0 / model.motor.torque_constant_n_m_per_a
+}
+
+#[test]
+fn a_stalled_motor_pays_its_copper_losses() {
+    // Pushing the right wall at full force: the wheels stand still and
+    // both motors hold their traction limit, 1 N each.
+    let toml = scripted_world(
+        "[[985.0, 500.0, 0.0]]",
+        "[{ duration_s = 9.0, v_cm_s = 30.0 }]",
+        "[energy]\nbudget = 1.0e6",
+    );
+    let mut sim = simulation(&toml);
+    sim.run_for(1.0);
+    let before = joules(&sim);
+    sim.run_for(7.0);
+    let stalled_j = joules(&sim) - before;
+    let model = corral::world::RobotModelFile::default();
+    let force_n = model.max_drive_force_n;
+    for i in 0..2 {
+        assert_eq!(
+            f64::from(sim.scene.robots[0].drive.last_step.force[i]) / 100.0,
+            force_n
+        );
+    }
+    let expected_j = 2.0 * current_a(force_n).powi(2) * model.motor.winding_resistance_ohm * 7.0;
+    assert!(expected_j > 1.0, "a stall costs: {expected_j} J");
+    assert!(
+        (stalled_j - expected_j).abs() <= 0.01 * expected_j,
+        "7 s stall charged {stalled_j} J, I^2 R t = {expected_j} J"
+    );
+    // The paper's mechanical meter charges the same stall nothing.
+    let mut sim = simulation(&toml.replace("budget = 1.0e6", "budget = 1.0e6\nmeter = \"mechanical\""));
+    sim.run_for(1.0);
+    let before = joules(&sim);
+    sim.run_for(7.0);
+    assert!(joules(&sim) - before < 1e-6 * expected_j);
+}
+
+/// A robot cruising at `v_cm_s` against rolling resistance: energy over
+/// 5 s of the cruise, with `meter`, at step `dt_s`.
+fn cruise_joules(meter: &str, v_cm_s: f64, dt_s: f64) -> f64 {
+    let toml = scripted_world(
+        "[[100.0, 500.0, 0.0]]",
+        &format!("[{{ duration_s = 20.0, v_cm_s = {v_cm_s} }}]"),
+        &format!(
+            "[hunters.model]\nrolling_resistance = 0.02\ndrive_efficiency = 1.0\n[energy]\nbudget = 1.0e6\nmeter = \"{meter}\""
+        ),
+    )
+    .replace("max_time_s = 1000.0", &format!("max_time_s = 1000.0\nphysics_dt_s = {dt_s}"));
+    let mut sim = simulation(&toml);
+    sim.run_for(2.0);
+    let before = joules(&sim);
+    sim.run_for(5.0);
+    joules(&sim) - before
+}
+
+#[test]
+fn the_meters_are_exact_against_an_analytic_steady_push() {
+    let model = corral::world::RobotModelFile::default();
+    let (v_m_s, seconds) = (0.2, 5.0);
+    let load_n = model.rolling_resistance * model.mass_kg * 9.81;
+    let mechanical_j = load_n * v_m_s * seconds;
+    // Each wheel carries half the load.
+    let copper_j = 2.0 * current_a(0.5 * load_n).powi(2) * model.motor.winding_resistance_ohm * seconds;
+    for dt in [1.0 / 60.0, 1.0 / 240.0] {
+        let charged = cruise_joules("mechanical", 20.0, dt);
+        assert!(
+            (charged - mechanical_j).abs() <= 1e-3 * mechanical_j,
+            "dt {dt}: mechanical meter {charged} J against F v t = {mechanical_j} J"
+        );
+        let charged = cruise_joules("electrical", 20.0, dt);
+        let expected = mechanical_j + copper_j;
+        assert!(
+            (charged - expected).abs() <= 1e-3 * expected,
+            "dt {dt}: electrical meter {charged} J against F v t + I^2 R t = {expected} J"
+        );
+    }
 }

@@ -64,7 +64,7 @@ max_time_s = 200.0
 
 #[test]
 fn adaptive_captures_at_a_border_with_five_hunters() {
-    let spec = load("worlds/border.toml");
+    let spec = load("worlds/border_team_of_five.toml");
     assert_eq!(spec.file.hunters.count, 5);
     let sim = hunt(&spec, 1);
     let summary = sim.summary(0.0);
@@ -75,7 +75,7 @@ fn adaptive_captures_at_a_border_with_five_hunters() {
 
 #[test]
 fn adaptive_captures_in_a_corner_with_three_hunters() {
-    let spec = load("worlds/corner.toml");
+    let spec = load("worlds/corner_team_of_three.toml");
     assert_eq!(spec.file.hunters.count, 3);
     let sim = hunt(&spec, 4);
     let summary = sim.summary(0.0);

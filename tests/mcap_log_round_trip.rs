@@ -246,7 +246,18 @@ fn every_contact_is_logged_at_its_start_and_end_with_a_marker() {
         match message["phase"].as_u64().unwrap() {
             0 => assert!((logged_at_s - record.start_s).abs() < 1e-6),
             1 => {
-                assert!((logged_at_s - record.end_s.unwrap()).abs() < 1e-6);
+                // Logged when it closes: once it has not touched again for
+                // the rejoin time; its duration says when it ended.
+                let end_s = record.end_s.unwrap();
+                let rejoin_s = corral::physics::CONTACT_REJOIN_S;
+                assert!(
+                    logged_at_s >= end_s - 1e-6 && logged_at_s <= end_s + rejoin_s + 0.02,
+                    "contact {id} ended at {end_s} s, logged at {logged_at_s} s"
+                );
+                assert!(
+                    (record.start_s + message["duration_s"].as_f64().unwrap() - end_s).abs()
+                        < 1e-9
+                );
                 assert_eq!(
                     message["total_impulse_n_s"].as_f64().unwrap(),
                     record.total_impulse_n_s

@@ -33,8 +33,8 @@ fn a_border_target_among_ten_hunters_gets_the_minimum_team_and_the_rest_patrol()
     for seed in 1..=4 {
         let mut sim = Simulation::new(&spec, Some(seed), Some(Algorithm::Adaptive)).unwrap();
         // A hunter that sees the target offers itself and is sent back at
-        // once when the team is complete: the team may exceed 5 for a tick
-        // or two, never for long.
+        // once when the team is complete: the team may exceed 5 for a few
+        // ticks (the time for the leader's release to reach it), never for long.
         let (mut streak, mut longest_streak_s) = (0, 0.0_f64);
         while sim.step().is_none() {
             let team = (0..10)
@@ -59,7 +59,7 @@ fn a_border_target_among_ten_hunters_gets_the_minimum_team_and_the_rest_patrol()
         // The border needs 5 (the adaptive formation's real slots there).
         assert!(team.len() >= 5, "seed {seed}: team {team:?}");
         assert!(
-            longest_streak_s < 0.5,
+            longest_streak_s < 1.0,
             "seed {seed}: more than 5 in the team for {longest_streak_s} s"
         );
         // The other five are not in the hunt: they patrol.

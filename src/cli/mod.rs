@@ -71,6 +71,22 @@ enum CommandLine {
         /// The world whose arena the 3D view shows whole.
         world: Option<PathBuf>,
     },
+    /// Run a world at its physics step and at successive halvings of it and
+    /// report how far each summary quantity moves (exit 0 when the world's
+    /// step is converged, 1 when it is not).
+    Converge {
+        /// The world file (TOML).
+        world: PathBuf,
+        /// The seed (default: the world's).
+        #[arg(long)]
+        seed: Option<u64>,
+        /// The hunters' algorithm (default: the world's).
+        #[arg(long)]
+        algorithm: Option<String>,
+        /// How many steps to try: dt, dt/2, ... dt/2^(levels-1).
+        #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u32).range(2..=6))]
+        levels: u32,
+    },
     /// Run algorithms on the same seeds in parallel and compare them (the paper's Figs. 9 and 10).
     Compare(CompareArgs),
     /// Sweep world parameters (`--set key=v1,v2`), one CSV row per run.
@@ -125,6 +141,29 @@ pub fn run() -> anyhow::Result<ExitCode> {
             tolerance_cm,
             csv,
         } => diff_logs(&a, &b, tolerance_cm, csv.as_deref()),
+        CommandLine::Converge {
+            world,
+            seed,
+            algorithm,
+            levels,
+        } => {
+            let algorithm = algorithm
+                .map(|name| arguments::parse_algorithm(&name))
+                .transpose()
+                .map_err(|problem| anyhow::anyhow!("--algorithm: {problem}"))?;
+            let report = corral::experiments::step_convergence_of(
+                &world,
+                seed,
+                algorithm,
+                levels as usize,
+            )?;
+            print!("{}", report.to_text());
+            Ok(if report.converged() {
+                ExitCode::SUCCESS
+            } else {
+                ExitCode::from(1)
+            })
+        }
         CommandLine::Compare(args) => compare(args),
         CommandLine::Sweep(args) => sweep(args),
         CommandLine::Merge {

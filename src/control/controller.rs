@@ -56,4 +56,11 @@ pub trait Controller: Send {
     fn formation_view(&self) -> Option<FormationView> {
         None
     }
+    /// A command that depends on time alone, asked for at every physics
+    /// step between control ticks (a script's segment ends when it says,
+    /// not at the next tick). `None`, the default: the command decided at
+    /// the last control tick holds until the next.
+    fn command_between_ticks(&self, _time_s: f64) -> Option<Command> {
+        None
+    }
 }

@@ -43,6 +43,10 @@ impl Controller for Scripted {
     fn decide(&mut self, observation: &Observation, _context: &mut DecisionContext<'_>) -> Command {
         self.command_at(observation.time_s)
     }
+
+    fn command_between_ticks(&self, time_s: f64) -> Option<Command> {
+        Some(self.command_at(time_s))
+    }
 }
 
 #[cfg(test)]

@@ -3,6 +3,7 @@
 mod baseline;
 mod comparison;
 mod contender;
+mod convergence;
 mod plots;
 mod shard;
 mod shard_manifest;
@@ -18,6 +19,10 @@ pub use comparison::{
     read_trials, run_trial, run_trials, summarize, table, write_outputs,
 };
 pub use contender::{Contender, run_contenders};
+pub use convergence::{
+    CONVERGED_RELATIVE, ConvergedQuantity, ConvergenceReport, step_convergence,
+    step_convergence_of,
+};
 pub use shard::Shard;
 pub use shard_manifest::{MANIFEST_FILE, ShardManifest, world_hash};
 pub use statistics::{

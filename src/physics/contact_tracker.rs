@@ -32,6 +32,14 @@ pub struct ContactTotals {
     pub impulse_n_s: f64,
 }
 
+/// One physical contact is one record: a pair that stops touching and
+/// touches again within this long, s, goes on with the same contact (a
+/// bounce of a few steps, or rapier dropping and remaking a contact
+/// between two steps), and its end is when it last stopped. Without it the
+/// number of contacts in a rigid border hunt went from a median of 6 at dt
+/// 1/60 to 4 at 1/240.
+pub const CONTACT_REJOIN_S: f64 = 0.05;
+
 /// Impulses are kg cm/s inside; N s is kg m/s.
 const NEWTON_SECONDS_PER_IMPULSE: f64 = 0.01;
 
@@ -49,6 +57,9 @@ pub struct ContactTracker {
     events: Mutex<Vec<(bool, ColliderHandle, ColliderHandle)>>,
     /// Open contacts by collider pair: the pair and the contact's number.
     open: BTreeMap<(u64, u64), (ColliderHandle, ColliderHandle, usize)>,
+    /// Open contacts whose pair has stopped touching, with when: each
+    /// closes once it has not touched again for [`CONTACT_REJOIN_S`].
+    ending: BTreeMap<(u64, u64), f64>,
     open_records: BTreeMap<usize, ContactRecord>,
     next_id: usize,
     totals: Vec<ContactTotals>,
@@ -223,6 +234,10 @@ impl ContactTracker {
         for (started, a, b) in events {
             let key = pair_key(a, b);
             if started {
+                if self.ending.remove(&key).is_some() {
+                    // Touching again soon after it stopped: the same contact.
+                    continue;
+                }
                 let Some(mut record) = self.measure(world, robots, a, b, time_after_s) else {
                     continue;
                 };
@@ -249,8 +264,22 @@ impl ContactTracker {
                 if let Some((_, _, old)) = self.open.insert(key, (a, b, id)) {
                     self.close(old, time_after_s);
                 }
-            } else if let Some((_, _, id)) = self.open.remove(&key) {
-                self.close(id, time_after_s);
+            } else if self.open.contains_key(&key) {
+                self.ending.entry(key).or_insert(time_after_s);
+            }
+        }
+        // Contacts that have not touched again for the rejoin time end, at
+        // the time they stopped.
+        let expired: Vec<((u64, u64), f64)> = self
+            .ending
+            .iter()
+            .filter(|(_, stopped_s)| time_after_s - **stopped_s >= CONTACT_REJOIN_S - 1e-9)
+            .map(|(key, stopped_s)| (*key, *stopped_s))
+            .collect();
+        for (key, stopped_s) in expired {
+            self.ending.remove(&key);
+            if let Some((_, _, id)) = self.open.remove(&key) {
+                self.close(id, stopped_s);
             }
         }
         counts

@@ -3,8 +3,8 @@
 use rapier2d::prelude::*;
 
 use crate::control::Twist;
-use crate::physics::units::{FORCE_PER_NEWTON, GRAVITY_CM_S2};
-use crate::world::RobotModelFile;
+use crate::physics::units::{FORCE_PER_NEWTON, GRAVITY_CM_S2, JOULES_PER_INTERNAL_ENERGY};
+use crate::world::{EnergyMeter, RobotModelFile};
 
 /// The physical limits of one robot's drive, in internal units.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -19,10 +19,23 @@ pub struct DriveLimits {
     pub lateral_grip: f32,
     pub rolling_resistance: f32,
     pub drive_efficiency: f32,
+    /// How the motors' drawn energy is metered, and the motor model's
+    /// constants for the electrical meter.
+    pub meter: EnergyMeter,
+    /// Amperes per unit of internal wheel force: wheel radius / k_t.
+    pub amps_per_force: f64,
+    pub winding_resistance_ohm: f64,
+    pub electronics_power_w: f64,
+    pub regenerative_braking: bool,
 }
 
 impl DriveLimits {
+    /// Limits of a robot with the paper's mechanical meter; see [`DriveLimits::with_meter`].
     pub fn from_model(model: &RobotModelFile) -> Self {
+        Self::with_meter(model, EnergyMeter::Mechanical)
+    }
+
+    pub fn with_meter(model: &RobotModelFile, meter: EnergyMeter) -> Self {
         Self {
             radius_cm: model.radius_cm as f32,
             mass_kg: model.mass_kg as f32,
@@ -33,6 +46,13 @@ impl DriveLimits {
             lateral_grip: model.lateral_grip as f32,
             rolling_resistance: model.rolling_resistance as f32,
             drive_efficiency: model.drive_efficiency as f32,
+            meter,
+            // Internal force is 0.01 N, the wheel radius cm / 100 m.
+            amps_per_force: (0.01 * model.wheel_radius_cm * 0.01)
+                / model.motor.torque_constant_n_m_per_a,
+            winding_resistance_ohm: model.motor.winding_resistance_ohm,
+            electronics_power_w: model.motor.electronics_power_w,
+            regenerative_braking: model.motor.regenerative_braking,
         }
     }
 
@@ -77,8 +97,10 @@ impl DriveLimits {
 pub struct DriveStep {
     /// Traction force of each wheel along the heading (internal units).
     pub force: [f32; 2],
-    /// Each wheel's ground speed just before the traction impulse.
+    /// Each wheel's ground speed at the start of the step.
     pub ground_speed_before_cm_s: [f32; 2],
+    /// Whether the motors were on (off, they draw nothing at all).
+    pub driven: bool,
 }
 
 /// The drive state of one robot: wheel-speed setpoints ramped by the acceleration limit.
@@ -90,6 +112,9 @@ pub struct DiffDrive {
     pub last_step: DriveStep,
     /// The speed servo's integral term per wheel (internal force units).
     pub integral_force: [f32; 2],
+    /// The proportional part's gain per step, `1 - exp(-dt / tau)`, with
+    /// the step it is for (the exponential is taken once per run).
+    servo_gain_for: (f32, f32),
 }
 
 /// Gauss-Seidel sweeps over the two wheels' rolling resistance.
@@ -99,6 +124,14 @@ const ROLLING_ITERATIONS: usize = 4;
 /// stalled wheel 30 cm/s below its setpoint winds up to a 1 N limit in
 /// about 0.2 s on a 0.3 kg robot.
 const DRIVE_INTEGRAL_GAIN_PER_S2: f32 = 100.0;
+
+/// Time constant of the wheel-speed servo's proportional part, s: what a
+/// wheel falls short of its setpoint decays as `exp(-t / SERVO_TIME_CONSTANT_S)`
+/// on a free robot, at any step. Chosen by measurement
+/// (`examples/step_convergence.rs`): at 0.02 s a struck target's slide at
+/// dt 1/60 is within 10% of its value at 1/960, and a pushing pair runs at
+/// the same speed within 1% at dt 1/60 and 1/240.
+pub const SERVO_TIME_CONSTANT_S: f64 = 0.02;
 
 /// Wheel-speed shortfall the servo's integral ignores, cm/s.
 const SERVO_DEAD_BAND_CM_S: f32 = 0.1;
@@ -188,7 +221,18 @@ impl DiffDrive {
             wheel_speed_cm_s: [0.0; 2],
             integral_force: [0.0; 2],
             last_step: DriveStep::default(),
+            servo_gain_for: (0.0, 0.0),
         }
+    }
+
+    /// The share of a shortfall the proportional part removes in one step
+    /// of `dt_s`: `1 - exp(-dt / SERVO_TIME_CONSTANT_S)`.
+    fn servo_gain(&mut self, dt_s: f32) -> f32 {
+        if self.servo_gain_for.0 != dt_s {
+            let gain = 1.0 - crate::math::exp(-f64::from(dt_s) / SERVO_TIME_CONSTANT_S);
+            self.servo_gain_for = (dt_s, gain as f32);
+        }
+        self.servo_gain_for.1
     }
 
     /// Apply one step of rolling resistance and traction to `body` as a force
@@ -247,19 +291,38 @@ impl DiffDrive {
                 let wanted = limits.wheel_speeds_for(twist);
                 // What the wheels fell short of last step's setpoints.
                 // (Below a small dead band a free robot's rounding is not a load.)
-                let shortfall = [0, 1].map(|i| {
-                    let short = self.wheel_speed_cm_s[i] - speeds[i];
+                let raw_shortfall = [0, 1].map(|i| self.wheel_speed_cm_s[i] - speeds[i]);
+                let shortfall = raw_shortfall.map(|short| {
                     short - short.clamp(-SERVO_DEAD_BAND_CM_S, SERVO_DEAD_BAND_CM_S)
                 });
                 let max_change = limits.max_wheel_accel_cm_s2 * dt_s;
+                let setpoint_before = self.wheel_speed_cm_s;
                 for (setpoint, wanted) in self.wheel_speed_cm_s.iter_mut().zip(wanted) {
                     *setpoint += (wanted - *setpoint).clamp(-max_change, max_change);
                 }
                 let [left_set, right_set] = self.wheel_speed_cm_s;
                 let forward_set = 0.5 * (left_set + right_set);
                 let angular_set = (right_set - left_set) / limits.wheel_base_cm;
-                let force_sum = mass * (forward_set - forward_after_rolling) / dt_s;
-                let torque = inertia * (angular_set - angular_after_rolling) / dt_s;
+                // The speed servo's proportional part: the setpoint's change
+                // and the rolling resistance are fed forward, so a free
+                // robot meets its setpoint every step, and what the wheels
+                // fall short of the last setpoint decays as
+                // exp(-t / SERVO_TIME_CONSTANT_S) whatever the step. A gain
+                // of m / dt instead, one step to the setpoint at every dt,
+                // left a pushing robot short of its setpoint by F dt / m:
+                // a pair pushing at 30 cm/s ran at 27.2 cm/s at dt 1/60
+                // and 29.1 at 1/240, and a struck target braked harder at
+                // larger steps.
+                let gain = self.servo_gain(dt_s);
+                let [left_before, right_before] = setpoint_before;
+                let forward_before = 0.5 * (left_before + right_before);
+                let angular_before = (right_before - left_before) / limits.wheel_base_cm;
+                let forward_goal =
+                    forward + (forward_set - forward_before) + gain * (forward_before - forward);
+                let angular_goal =
+                    angular + (angular_set - angular_before) + gain * (angular_before - angular);
+                let force_sum = mass * (forward_goal - forward_after_rolling) / dt_s;
+                let torque = inertia * (angular_goal - angular_after_rolling) / dt_s;
                 let force_difference = torque / half_base;
                 let max_force = limits.traction_limit();
                 let proportional = [
@@ -282,8 +345,11 @@ impl DiffDrive {
                     let wound = self.integral_force[i];
                     let mut integral =
                         wound + DRIVE_INTEGRAL_GAIN_PER_S2 * 0.5 * mass * shortfall[i] * dt_s;
-                    if shortfall[i] * wound < 0.0 {
-                        integral = wound + 0.5 * mass * shortfall[i] / dt_s;
+                    // (Unwinding ignores the dead band: a wound term held
+                    // a robot that a push had left at up to the band's
+                    // speed, 0.1 cm/s, creeping for good.)
+                    if raw_shortfall[i] * wound < 0.0 {
+                        integral = wound + 0.5 * mass * gain * raw_shortfall[i] / dt_s;
                         if integral * wound < 0.0 {
                             integral = 0.0;
                         }
@@ -328,21 +394,59 @@ impl DiffDrive {
         body.add_force(impulse / dt_s, true);
         body.add_torque(torque_impulse / dt_s, true);
         self.last_step.force = force;
-        self.last_step.ground_speed_before_cm_s = ground_speed_before_cm_s;
+        // Traction and rolling resistance are held over the whole step, so
+        // a wheel's speed changes evenly from its speed at the start (not
+        // after the rolling resistance, which undercounted a steady push by
+        // c g dt / 2v) to its speed at the end.
+        self.last_step.ground_speed_before_cm_s = speeds;
+        self.last_step.driven = command.is_some();
     }
 
-    /// Energy drawn by the motors in the last step (internal units), from the
-    /// wheel forces and the wheels' mean ground speed over the step:
-    /// `sum |F_i * (u_i,before + u_i,after) / 2| * dt / efficiency`.
+    /// Energy drawn by the motors in the last step (internal units), from
+    /// the wheel forces and the wheels' mean ground speed over the step,
+    /// `W_i = F_i * (u_i,before + u_i,after) / 2 * dt`, metered as
+    /// [`DriveLimits::meter`] says:
+    /// - mechanical: `sum |W_i| / efficiency`;
+    /// - electrical: `sum (max(W_i, 0) + I_i^2 R dt) + P_electronics dt`
+    ///   with `I_i = F_i r / k_t` (with regenerative braking, a negative
+    ///   `W_i` is returned instead of dropped; a step never draws less
+    ///   than zero in all). The forces are held over the step, so the
+    ///   copper losses are exact.
     pub fn drawn_energy(&self, body_after: &RigidBody, dt_s: f32) -> f64 {
         let after = wheel_ground_speeds(body_after, self.limits.wheel_base_cm);
         let step = &self.last_step;
-        let work: f32 = (0..2)
-            .map(|i| {
-                (step.force[i] * 0.5 * (step.ground_speed_before_cm_s[i] + after[i])).abs() * dt_s
-            })
-            .sum();
-        f64::from(work / self.limits.drive_efficiency)
+        let work = |i: usize| {
+            f64::from(step.force[i])
+                * 0.5
+                * f64::from(step.ground_speed_before_cm_s[i] + after[i])
+                * f64::from(dt_s)
+        };
+        let limits = &self.limits;
+        match limits.meter {
+            EnergyMeter::Mechanical => {
+                (work(0).abs() + work(1).abs()) / f64::from(limits.drive_efficiency)
+            }
+            EnergyMeter::Electrical => {
+                let dt = f64::from(dt_s);
+                let electronics_j = limits.electronics_power_w * dt;
+                if !step.driven {
+                    return electronics_j / JOULES_PER_INTERNAL_ENERGY;
+                }
+                let mut drawn_j = electronics_j;
+                for i in 0..2 {
+                    let current_a = f64::from(step.force[i]) * limits.amps_per_force;
+                    let copper_j = current_a * current_a * limits.winding_resistance_ohm * dt;
+                    let mechanical_j = work(i) * JOULES_PER_INTERNAL_ENERGY;
+                    drawn_j += copper_j
+                        + if limits.regenerative_braking {
+                            mechanical_j
+                        } else {
+                            mechanical_j.max(0.0)
+                        };
+                }
+                drawn_j.max(0.0) / JOULES_PER_INTERNAL_ENERGY
+            }
+        }
     }
 }
 

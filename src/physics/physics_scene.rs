@@ -7,7 +7,7 @@ use crate::physics::contact_tracker::{
     CollisionCounts, ContactChanges, ContactTotals, ContactTracker,
 };
 use crate::physics::diff_drive::{DiffDrive, DriveLimits, GripSolve};
-use crate::world::{RobotModelFile, SpawnPlan, SpawnPose, WorldSpec, obstacle_shape};
+use crate::world::{EnergyMeter, RobotModelFile, SpawnPlan, SpawnPose, WorldSpec, obstacle_shape};
 
 /// What a robot is in the hunt.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -150,6 +150,15 @@ impl PhysicsScene {
         // solver iteration.
         world.integration_parameters.warmstart_joints = true;
         world.integration_parameters.length_unit = (2.0 * file.hunters.model.radius_cm) as f32;
+        world.integration_parameters.num_solver_iterations = file.physics.substeps;
+        world.integration_parameters.num_internal_pgs_iterations = file.physics.solver_iterations;
+        let (frequency, damping) = (
+            file.physics.contact_frequency_hz as f32,
+            file.physics.contact_damping_ratio as f32,
+        );
+        world.integration_parameters.contact_softness = SpringCoefficients::new(frequency, damping);
+        world.integration_parameters.static_contact_softness =
+            SpringCoefficients::new(2.0 * frequency, damping);
 
         let (w, h) = (file.arena.width_cm as f32, file.arena.height_cm as f32);
         let t = file.arena.wall_thickness_cm as f32;
@@ -163,7 +172,8 @@ impl PhysicsScene {
             world.insert_collider(
                 ColliderBuilder::cuboid(hx, hy)
                     .translation(center)
-                    .friction(0.3)
+                    .restitution(file.arena.restitution as f32)
+                    .friction(file.arena.friction as f32)
                     .user_data(ColliderRole::Wall.encode()),
                 None,
             );
@@ -173,7 +183,8 @@ impl PhysicsScene {
             world.insert_collider(
                 ColliderBuilder::new(shape)
                     .position(pose)
-                    .friction(0.3)
+                    .restitution(obstacle.restitution.unwrap_or(file.arena.restitution) as f32)
+                    .friction(obstacle.friction.unwrap_or(file.arena.friction) as f32)
                     .user_data(ColliderRole::Obstacle.encode()),
                 None,
             );
@@ -197,11 +208,12 @@ impl PhysicsScene {
             .filter(|(_, collider)| collider.parent().is_none())
             .map(|(_, collider)| collider.compute_aabb())
             .collect();
+        let meter = file.energy.meter;
         for pose in &spawn.hunters {
-            scene.add_robot(RobotKind::Hunter, &file.hunters.model, pose);
+            scene.add_robot(RobotKind::Hunter, &file.hunters.model, meter, pose);
         }
         for pose in &spawn.targets {
-            scene.add_robot(RobotKind::Target, &file.targets.model, pose);
+            scene.add_robot(RobotKind::Target, &file.targets.model, meter, pose);
         }
         // Fill the broad phase now, so the first control tick (before any
         // physics step) already senses the world.
@@ -209,7 +221,13 @@ impl PhysicsScene {
         scene
     }
 
-    fn add_robot(&mut self, kind: RobotKind, model: &RobotModelFile, pose: &SpawnPose) {
+    fn add_robot(
+        &mut self,
+        kind: RobotKind,
+        model: &RobotModelFile,
+        meter: EnergyMeter,
+        pose: &SpawnPose,
+    ) {
         let index = self.robots.len();
         // Speculative contacts reach as far as the robot can travel in one
         // step (with margin), so even a fast impact meets the wall's surface
@@ -232,7 +250,7 @@ impl PhysicsScene {
                 .user_data(ColliderRole::Robot(index).encode()),
             Some(body),
         );
-        let limits = DriveLimits::from_model(model);
+        let limits = DriveLimits::with_meter(model, meter);
         let grip_force = limits.grip_limit();
         // The joint goes into rapier's set at the first step that needs it.
         let grip_joint = GenericJointBuilder::new(JointAxesMask::empty())

@@ -38,6 +38,8 @@ pub struct WorldFile {
     #[serde(default)]
     pub timing: TimingFile,
     #[serde(default)]
+    pub physics: PhysicsFile,
+    #[serde(default)]
     pub logging: LoggingFile,
     /// Only read when `algorithm = "scripted"`.
     #[serde(default)]
@@ -127,6 +129,13 @@ pub struct ArenaFile {
     pub height_cm: f64,
     /// Thickness of the four boundary walls, outside the arena.
     pub wall_thickness_cm: f64,
+    /// The walls' bounciness (0 = plastic, 1 = elastic). A contact bounces
+    /// with the mean of its two surfaces' restitutions and rubs with the
+    /// mean of their frictions (rapier's `Average` combine rule): a robot
+    /// of restitution 0.3 against a wall of 0.3 bounces with 0.3.
+    pub restitution: f64,
+    /// The walls' Coulomb friction coefficient against a robot's body.
+    pub friction: f64,
 }
 
 impl Default for ArenaFile {
@@ -135,9 +144,17 @@ impl Default for ArenaFile {
             width_cm: 600.0,
             height_cm: 280.0,
             wall_thickness_cm: 20.0,
+            restitution: WALL_RESTITUTION,
+            friction: WALL_FRICTION,
         }
     }
 }
+
+/// Default restitution of walls and obstacles: that of a robot, so a robot
+/// bounces off a wall as it is configured to.
+pub const WALL_RESTITUTION: f64 = 0.3;
+/// Default friction of walls and obstacles against a robot's body.
+pub const WALL_FRICTION: f64 = 0.3;
 
 /// A fixed obstacle. `shape` selects which of the size keys apply.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -157,6 +174,10 @@ pub struct ObstacleFile {
     /// polygon: vertices in the obstacle's frame, convex, counter-clockwise or not.
     #[serde(default, deserialize_with = "crate::world::exact_array::points")]
     pub points_cm: Option<Vec<[f64; 2]>>,
+    /// Bounciness (default: the arena's walls', `arena.restitution`).
+    pub restitution: Option<f64>,
+    /// Friction against a robot's body (default: `arena.friction`).
+    pub friction: Option<f64>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -187,8 +208,49 @@ pub struct RobotModelFile {
     /// Rolling-resistance coefficient: a force of `rolling_resistance * m * g`
     /// opposes forward motion.
     pub rolling_resistance: f64,
-    /// Fraction of drawn energy that becomes wheel work (motor and gearbox losses).
+    /// Fraction of drawn energy that becomes wheel work, for the mechanical
+    /// meter only (`energy.meter = "mechanical"`; the electrical meter
+    /// models the motor's losses itself).
     pub drive_efficiency: f64,
+    /// Radius of the driven wheels: the lever between a wheel's traction
+    /// force and its motor's torque.
+    pub wheel_radius_cm: f64,
+    /// Each wheel's DC gearmotor, for the electrical energy meter.
+    pub motor: MotorFile,
+}
+
+/// A brushed DC gearmotor, seen at its gearbox's output shaft. Electrical
+/// power is `torque * speed + I^2 R` with `I = torque / k_t`, per wheel,
+/// plus the robot's constant electronics draw.
+///
+/// Defaults: Pololu's 75:1 Micro Metal Gearmotor HPCB 12V (datasheet: 12 V,
+/// no load 450 RPM at 80 mA; stall, extrapolated, 1.0 kg cm at 0.75 A), so
+/// `R = 12 V / 0.75 A = 16 ohm` and `k_t = 0.0981 N m / 0.75 A = 0.131 N m/A`
+/// (the gearbox's losses at stall are in this `k_t`). With a 1.6 cm wheel
+/// the default robot's 1 N traction limit is 0.16 kg cm, a sixth of stall.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct MotorFile {
+    /// Torque per ampere at the output shaft, N m / A.
+    pub torque_constant_n_m_per_a: f64,
+    /// Winding resistance, ohm.
+    pub winding_resistance_ohm: f64,
+    /// The robot's electronics (sensors, radio, controller): a constant draw, W.
+    pub electronics_power_w: f64,
+    /// A braking motor returns its mechanical power to the battery (less
+    /// its copper losses). Off: braking costs its copper losses only.
+    pub regenerative_braking: bool,
+}
+
+impl Default for MotorFile {
+    fn default() -> Self {
+        Self {
+            torque_constant_n_m_per_a: 0.0981 / 0.75,
+            winding_resistance_ohm: 16.0,
+            electronics_power_w: 0.0,
+            regenerative_braking: false,
+        }
+    }
 }
 
 impl Default for RobotModelFile {
@@ -204,6 +266,8 @@ impl Default for RobotModelFile {
             restitution: 0.3,
             rolling_resistance: 0.02,
             drive_efficiency: 0.8,
+            wheel_radius_cm: 1.6,
+            motor: MotorFile::default(),
         }
     }
 }
@@ -381,6 +445,8 @@ pub struct EnergyFile {
     pub budget: f64,
     /// How many joules one energy unit is.
     pub unit_j: f64,
+    /// What a robot's motors are charged.
+    pub meter: EnergyMeter,
 }
 
 impl Default for EnergyFile {
@@ -388,8 +454,23 @@ impl Default for EnergyFile {
         Self {
             budget: 100.0,
             unit_j: 0.1,
+            meter: EnergyMeter::Electrical,
         }
     }
+}
+
+/// How drawn energy is metered.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum EnergyMeter {
+    /// The DC motor model ([`MotorFile`]): mechanical power where positive
+    /// (or returned with regenerative braking), plus copper losses `I^2 R`
+    /// and the electronics draw. A stalled motor pays its copper losses.
+    #[default]
+    Electrical,
+    /// Wheel work alone, `|F u| / drive_efficiency` (a stalled wheel costs
+    /// nothing): what the paper's energy figures were reproduced with.
+    Mechanical,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -407,6 +488,39 @@ impl Default for TimingFile {
             physics_dt_s: 1.0 / 60.0,
             control_period_s: 0.1,
             max_time_s: 300.0,
+        }
+    }
+}
+
+/// rapier's solver, as the step resolves contacts, grip and drive forces.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PhysicsFile {
+    /// Solver substeps per physics step (rapier's `num_solver_iterations`:
+    /// each one integrates a fraction of the step and solves every
+    /// constraint again).
+    pub substeps: usize,
+    /// Projected Gauss-Seidel sweeps over the constraints in each substep
+    /// (rapier's `num_internal_pgs_iterations`).
+    pub solver_iterations: usize,
+    /// Stiffness of contacts between robots, as the natural frequency of
+    /// the spring rapier's soft contacts behave like, Hz (rapier's
+    /// `contact_softness`). Contacts with walls and obstacles are twice as
+    /// stiff. rapier's 30 Hz let a 5 kg hunter with a 50 N motor press a
+    /// target 0.69 cm into itself against a wall; at 60 Hz the overlap
+    /// stays within the invariants' 0.5 cm.
+    pub contact_frequency_hz: f64,
+    /// Damping ratio of that spring (rapier: 10).
+    pub contact_damping_ratio: f64,
+}
+
+impl Default for PhysicsFile {
+    fn default() -> Self {
+        Self {
+            substeps: 4,
+            solver_iterations: 1,
+            contact_frequency_hz: 60.0,
+            contact_damping_ratio: 10.0,
         }
     }
 }

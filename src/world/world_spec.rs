@@ -119,6 +119,8 @@ impl WorldSpec {
             0.1,
             MAX_LENGTH_CM,
         )?;
+        self.in_range("arena.restitution", w.arena.restitution, 0.0, 1.0)?;
+        self.in_range("arena.friction", w.arena.friction, 0.0, 10.0)?;
         self.count_at_most("obstacles", w.obstacles.len(), MAX_OBSTACLES)?;
         self.count_at_most("hunters.count", w.hunters.count, MAX_ROBOTS)?;
         self.count_at_most("targets.count", w.targets.count, MAX_ROBOTS)?;
@@ -128,6 +130,12 @@ impl WorldSpec {
             self.in_range(&key("x_cm"), obstacle.x_cm, -MAX_LENGTH_CM, MAX_LENGTH_CM)?;
             self.in_range(&key("y_cm"), obstacle.y_cm, -MAX_LENGTH_CM, MAX_LENGTH_CM)?;
             self.in_range(&key("angle_deg"), obstacle.angle_deg, -1e6, 1e6)?;
+            if let Some(restitution) = obstacle.restitution {
+                self.in_range(&key("restitution"), restitution, 0.0, 1.0)?;
+            }
+            if let Some(friction) = obstacle.friction {
+                self.in_range(&key("friction"), friction, 0.0, 10.0)?;
+            }
             match obstacle.shape {
                 ObstacleShape::Box => {
                     for (name, value) in [
@@ -273,6 +281,27 @@ impl WorldSpec {
             ));
         }
         self.positive("timing.max_time_s", w.timing.max_time_s)?;
+        for (key, value) in [
+            ("physics.substeps", w.physics.substeps),
+            ("physics.solver_iterations", w.physics.solver_iterations),
+        ] {
+            if value == 0 {
+                return Err(self.invalid(key, "must be at least 1"));
+            }
+            self.count_at_most(key, value, MAX_SOLVER_ITERATIONS)?;
+        }
+        self.in_range(
+            "physics.contact_frequency_hz",
+            w.physics.contact_frequency_hz,
+            0.1,
+            1e5,
+        )?;
+        self.in_range(
+            "physics.contact_damping_ratio",
+            w.physics.contact_damping_ratio,
+            0.0,
+            1e3,
+        )?;
         self.positive("logging.rate_hz", w.logging.rate_hz)?;
         let scripted_used = w.algorithm == Algorithm::Scripted
             || (w.targets.policy == TargetPolicy::Scripted && w.targets.count > 0);
@@ -439,6 +468,32 @@ impl WorldSpec {
                 format!("must lie in (0, 1], got {}", model.drive_efficiency),
             ));
         }
+        self.positive(&key("wheel_radius_cm"), model.wheel_radius_cm)?;
+        if model.wheel_radius_cm > model.radius_cm {
+            return Err(self.invalid(
+                key("wheel_radius_cm"),
+                format!(
+                    "wheels must fit under the body: wheel radius {} > body radius {}",
+                    model.wheel_radius_cm, model.radius_cm
+                ),
+            ));
+        }
+        self.positive(
+            &key("motor.torque_constant_n_m_per_a"),
+            model.motor.torque_constant_n_m_per_a,
+        )?;
+        self.in_range(
+            &key("motor.winding_resistance_ohm"),
+            model.motor.winding_resistance_ohm,
+            0.0,
+            1e6,
+        )?;
+        self.in_range(
+            &key("motor.electronics_power_w"),
+            model.motor.electronics_power_w,
+            0.0,
+            1e6,
+        )?;
         Ok(())
     }
 
@@ -516,6 +571,10 @@ impl WorldSpec {
 }
 
 /// Parse TOML strictly, naming the key path and the line of any problem.
+/// Most solver substeps or sweeps a world may ask for (each multiplies the
+/// cost of a step).
+const MAX_SOLVER_ITERATIONS: usize = 64;
+
 fn parse(path: &Path, source: &str) -> Result<WorldFile> {
     let to_error = |message: String, span: Option<std::ops::Range<usize>>| {
         let location = span
