@@ -38,10 +38,15 @@ fn median(mut values: Vec<f64>) -> f64 {
 }
 
 fn main() {
-    let args: Vec<usize> = std::env::args().skip(1).map(|a| a.parse().unwrap()).collect();
+    let args: Vec<usize> = std::env::args()
+        .skip(1)
+        .map(|a| a.parse().unwrap())
+        .collect();
     let (substeps, iterations) = (args.first().copied(), args.get(1).copied());
     println!("substeps {substeps:?} solver_iterations {iterations:?}");
-    println!("dt      slide_cm  pair_cm_s  paper_contacts(a,r)  capture_s(a,r)   paper_ms_per_step");
+    println!(
+        "dt      slide_cm  pair_cm_s  paper_contacts(a,r)  capture_s(a,r)   paper_ms_per_step"
+    );
     for divisor in [60.0, 120.0, 240.0, 480.0, 960.0] {
         let dt = 1.0 / divisor;
         let spec = with_step("worlds/golden/impact_slide.toml", dt, substeps, iterations);
@@ -50,7 +55,12 @@ fn main() {
         sim.run_to_end(None);
         let slide = f64::from(sim.scene.body(1).translation().x - start);
 
-        let spec = with_step("worlds/golden/push_above_grip.toml", dt, substeps, iterations);
+        let spec = with_step(
+            "worlds/golden/push_above_grip.toml",
+            dt,
+            substeps,
+            iterations,
+        );
         let mut sim = Simulation::new(&spec, None, None).unwrap();
         let mut speeds = Vec::new();
         while sim.time_s() < 0.8 - 1e-9 {
@@ -75,7 +85,11 @@ fn main() {
         }
         println!(
             "1/{divisor:<4} {slide:8.3}  {pair:9.2}  {:>8} {:>8}     {:7.2} {:7.2}  {:.4}",
-            contacts[0], contacts[1], captures[0], captures[1], median(cost)
+            contacts[0],
+            contacts[1],
+            captures[0],
+            captures[1],
+            median(cost)
         );
     }
 }

@@ -167,7 +167,8 @@ fn a_stalled_motor_pays_its_copper_losses() {
         "7 s stall charged {stalled_j} J, I^2 R t = {expected_j} J"
     );
     // The paper's mechanical meter charges the same stall nothing.
-    let mut sim = simulation(&toml.replace("budget = 1.0e6", "budget = 1.0e6\nmeter = \"mechanical\""));
+    let mut sim =
+        simulation(&toml.replace("budget = 1.0e6", "budget = 1.0e6\nmeter = \"mechanical\""));
     sim.run_for(1.0);
     let before = joules(&sim);
     sim.run_for(7.0);
@@ -199,7 +200,8 @@ fn the_meters_are_exact_against_an_analytic_steady_push() {
     let load_n = model.rolling_resistance * model.mass_kg * 9.81;
     let mechanical_j = load_n * v_m_s * seconds;
     // Each wheel carries half the load.
-    let copper_j = 2.0 * current_a(0.5 * load_n).powi(2) * model.motor.winding_resistance_ohm * seconds;
+    let copper_j =
+        2.0 * current_a(0.5 * load_n).powi(2) * model.motor.winding_resistance_ohm * seconds;
     for dt in [1.0 / 60.0, 1.0 / 240.0] {
         let charged = cruise_joules("mechanical", 20.0, dt);
         assert!(

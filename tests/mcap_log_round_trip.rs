@@ -255,8 +255,7 @@ fn every_contact_is_logged_at_its_start_and_end_with_a_marker() {
                     "contact {id} ended at {end_s} s, logged at {logged_at_s} s"
                 );
                 assert!(
-                    (record.start_s + message["duration_s"].as_f64().unwrap() - end_s).abs()
-                        < 1e-9
+                    (record.start_s + message["duration_s"].as_f64().unwrap() - end_s).abs() < 1e-9
                 );
                 assert_eq!(
                     message["total_impulse_n_s"].as_f64().unwrap(),

@@ -165,7 +165,11 @@ fn a_scripted_segment_lasts_its_duration_within_one_step() {
         while sim.time_s() < 2.0 && braking_from.is_none() {
             let t = sim.time_s();
             sim.step();
-            if sim.command(0).twist().is_some_and(|twist| twist.v_cm_s == 0.0) {
+            if sim
+                .command(0)
+                .twist()
+                .is_some_and(|twist| twist.v_cm_s == 0.0)
+            {
                 braking_from = Some(t);
             }
         }

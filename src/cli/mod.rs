@@ -151,12 +151,8 @@ pub fn run() -> anyhow::Result<ExitCode> {
                 .map(|name| arguments::parse_algorithm(&name))
                 .transpose()
                 .map_err(|problem| anyhow::anyhow!("--algorithm: {problem}"))?;
-            let report = corral::experiments::step_convergence_of(
-                &world,
-                seed,
-                algorithm,
-                levels as usize,
-            )?;
+            let report =
+                corral::experiments::step_convergence_of(&world, seed, algorithm, levels as usize)?;
             print!("{}", report.to_text());
             Ok(if report.converged() {
                 ExitCode::SUCCESS

@@ -144,7 +144,13 @@ pub fn step_convergence(
             Some(summary.max_impact_speed_cm_s),
             Some(summary.hunter_energy_used_mean),
             Some(summary.robots.iter().map(|r| r.distance).sum::<f64>()),
-            Some(summary.robots.iter().map(|r| r.contact_impulse_n_s).sum::<f64>()),
+            Some(
+                summary
+                    .robots
+                    .iter()
+                    .map(|r| r.contact_impulse_n_s)
+                    .sum::<f64>(),
+            ),
         ]);
     }
     const NAMES: [(&str, f64); 7] = [

@@ -20,8 +20,7 @@ pub use comparison::{
 };
 pub use contender::{Contender, run_contenders};
 pub use convergence::{
-    CONVERGED_RELATIVE, ConvergedQuantity, ConvergenceReport, step_convergence,
-    step_convergence_of,
+    CONVERGED_RELATIVE, ConvergedQuantity, ConvergenceReport, step_convergence, step_convergence_of,
 };
 pub use shard::Shard;
 pub use shard_manifest::{MANIFEST_FILE, ShardManifest, world_hash};
