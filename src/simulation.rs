@@ -3,28 +3,28 @@
 use std::sync::Arc;
 use std::time::Instant;
 
-use nalgebra::Point2;
+use nalgebra::{Point2, Vector2};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use crate::control::{
     AdaptiveFormation, Command, Controller, DecisionContext, Escape, FormationLayout, HuntSettings,
-    Hunter, MapKnowledge, Patrol, RigidFormation, Scripted,
+    Hunter, MapKnowledge, Patrol, RigidFormation, Scripted, WallAwareEscape,
 };
 use crate::error::Result;
 use crate::metrics::{
     CollisionSummary, Outcome, RobotStats, RobotSummary, RunSummary, TargetSummary,
 };
 use crate::mission::{
-    CaptureReferee, EventKind, FaultSchedule, Mailbox, MissionEvent, Radio, SpatialGrid, StaticMap,
-    describe_fault, is_enclosed,
+    CaptureReferee, EventKind, FaultSchedule, GapSide, Mailbox, MissionEvent, Radio, SpatialGrid,
+    StaticMap, describe_fault, escape_gap, is_enclosed,
 };
 use crate::physics::units::JOULES_PER_INTERNAL_ENERGY;
 use crate::physics::{PhysicsScene, RobotKind};
 use crate::sensing::{Observation, RobotStates, Sensor};
 use crate::world::{
-    Algorithm, FaultKind, FaultRobot, RobotModelFile, TargetPolicy, WorldSpec, fault_name,
-    plan_spawn,
+    Algorithm, CapturedTarget, FaultKind, FaultRobot, RobotModelFile, TargetPolicy, WorldSpec,
+    fault_name, plan_spawn,
 };
 
 /// Fraction of the wheel speed limit hunters patrol at.
@@ -74,6 +74,12 @@ pub struct Simulation {
     target_map: MapKnowledge,
     radio: Radio,
     referee: CaptureReferee,
+    /// Each target's distance from its centre to the nearest wall or
+    /// obstacle when it was captured, cm.
+    capture_clearance_cm: Vec<Option<f64>>,
+    /// Mean hunter energy (fraction of the budget) when the last target was
+    /// captured.
+    energy_at_capture: Option<f64>,
     faults: FaultSchedule,
     /// Robots stopped dead by a fault: no decisions, no radio, brakes on.
     failed: Vec<bool>,
@@ -213,6 +219,8 @@ impl Simulation {
                 file.communication.drop_probability,
             ),
             referee: CaptureReferee::new(target_indices.len(), file.capture.hold_s),
+            capture_clearance_cm: vec![None; target_indices.len()],
+            energy_at_capture: None,
             faults,
             failed: vec![false; count],
             target_indices,
@@ -284,6 +292,19 @@ impl Simulation {
     }
 
     /// Energy used by robot `index` as a fraction of the budget.
+    /// Mean energy used by the hunters, as a fraction of the budget.
+    fn hunter_energy_mean(&self) -> f64 {
+        let hunters: Vec<f64> = (0..self.scene.robots.len())
+            .filter(|&i| self.scene.robots[i].kind == RobotKind::Hunter)
+            .map(|i| self.energy_used(i))
+            .collect();
+        if hunters.is_empty() {
+            0.0
+        } else {
+            hunters.iter().sum::<f64>() / hunters.len() as f64
+        }
+    }
+
     pub fn energy_used(&self, index: usize) -> f64 {
         self.stats[index].energy_drawn / self.energy_budget
     }
@@ -360,13 +381,19 @@ impl Simulation {
                     observation.targets.retain(|_| !rng.random_bool(miss));
                 }
             }
+            // A captured target shows it to the hunters that see it.
+            for observation in &mut observations {
+                for target in &mut observation.targets {
+                    target.declared_captured = self.is_captured(target.index);
+                }
+            }
             // Decide: controllers map observations to commands, in index order.
             for (i, observation) in observations.iter().enumerate() {
                 self.commands[i] = if self.stats[i].exhausted_at_s.is_some() {
                     Command::Coast
                 } else if self.failed[i] {
                     Command::STOP
-                } else if self.is_captured(i) {
+                } else if self.is_stopped_by_capture(i) {
                     // The paper's Step 9: a captured target stops moving.
                     Command::STOP
                 } else {
@@ -470,7 +497,10 @@ impl Simulation {
     /// alone (scripts) take this step's command.
     fn timed_commands(&mut self, time_s: f64) {
         for &i in &self.timed_controllers {
-            if self.stats[i].exhausted_at_s.is_some() || self.failed[i] || self.is_captured(i) {
+            if self.stats[i].exhausted_at_s.is_some()
+                || self.failed[i]
+                || self.is_stopped_by_capture(i)
+            {
                 continue;
             }
             if let Some(command) = self.controllers[i].command_between_ticks(time_s) {
@@ -542,12 +572,15 @@ impl Simulation {
         self.failed[index]
     }
 
-    /// The referee checks, from ground truth, whether each target is enclosed.
+    /// The referee checks, from ground truth, whether each target is
+    /// enclosed, and whether a captured target that keeps escaping has
+    /// broken out.
     fn referee_targets(&mut self, time_s: f64) {
         if self.target_indices.is_empty() {
             return;
         }
         let capture = &self.spec.file.capture;
+        let watch_captured = capture.captured_target == CapturedTarget::KeepsEscaping;
         let robots = &self.scene.robots;
         let positions: Vec<Point2<f64>> = self.stats.iter().map(|s| s.last_position_cm).collect();
         let radius = |i: usize| f64::from(robots[i].drive.limits.radius_cm);
@@ -559,8 +592,10 @@ impl Simulation {
             .rebuild(&positions, reach_cm, |i| scene.kind(i) == RobotKind::Hunter);
         let mut nearby = Vec::new();
         for (k, &index) in self.target_indices.iter().enumerate() {
-            // A capture stands (the target stops): nothing left to judge.
-            if self.referee.captured_at_s[k].is_some() {
+            let captured = self.referee.captured_at_s[k].is_some();
+            // A capture of a target that stops stands: nothing left to judge;
+            // nor is there once a target has broken out.
+            if captured && (!watch_captured || self.referee.broke_out[k].is_some()) {
                 continue;
             }
             let position = self.stats[index].last_position_cm;
@@ -572,15 +607,42 @@ impl Simulation {
             );
             let hunters: Vec<(Point2<f64>, f64)> =
                 nearby.iter().map(|&i| (positions[i], radius(i))).collect();
-            let radius = target_radius;
-            let enclosed = is_enclosed(
-                position,
-                radius,
-                &hunters,
-                &self.hunter_map.static_map,
-                capture.distance_cm,
-            );
-            if self.referee.update(k, enclosed, time_s) {
+            let map = &self.hunter_map.static_map;
+            let enclosed = is_enclosed(position, target_radius, &hunters, map, capture.distance_cm);
+            if captured {
+                let velocity = self.scene.body(index).linvel();
+                let heading = Vector2::new(f64::from(velocity.x), f64::from(velocity.y));
+                let gap = || {
+                    let sides: Vec<(usize, Point2<f64>, f64)> = nearby
+                        .iter()
+                        .map(|&i| (i, positions[i], radius(i)))
+                        .collect();
+                    let reach = capture.distance_cm + 2.0 * target_radius;
+                    escape_gap(position, heading, &sides, map, reach)
+                };
+                if let Some(out) = self.referee.watch(k, enclosed, time_s, gap) {
+                    let side = |s: GapSide| match s {
+                        GapSide::Hunter(i) => format!("hunter {i}"),
+                        GapSide::Surface => "a wall".to_owned(),
+                    };
+                    self.events.push(MissionEvent {
+                        time_s,
+                        robot: Some(index),
+                        kind: EventKind::BreakOut,
+                        text: format!(
+                            "target {index} broke out at {:.2} s between {} and {} ({:.1} cm gap)",
+                            out.time_s,
+                            side(out.between[0]),
+                            side(out.between[1]),
+                            out.gap_cm
+                        ),
+                    });
+                }
+            } else if self.referee.update(k, enclosed, time_s) {
+                self.capture_clearance_cm[k] = Some(map.clearance_cm(position));
+                if self.referee.all_captured() {
+                    self.energy_at_capture = Some(self.hunter_energy_mean());
+                }
                 self.events.push(MissionEvent {
                     time_s,
                     robot: Some(index),
@@ -601,6 +663,12 @@ impl Simulation {
             RobotKind::Hunter if self.failed[index] => "failed",
             RobotKind::Hunter => self.controllers[index].role(),
         }
+    }
+
+    /// True when robot `index` is a captured target that the world makes
+    /// stop (`capture.captured_target = "stops"`).
+    fn is_stopped_by_capture(&self, index: usize) -> bool {
+        self.spec.file.capture.captured_target == CapturedTarget::Stops && self.is_captured(index)
     }
 
     /// True when robot `index` is a target that has been captured.
@@ -632,7 +700,17 @@ impl Simulation {
                 .iter()
                 .flatten()
                 .fold(0.0, |a: f64, &b| a.max(b));
-            return Some((Outcome::Captured, last));
+            let capture = &self.spec.file.capture;
+            // A target that keeps escaping is watched until its containment
+            // is known (or the time limit).
+            let watched = capture.captured_target == CapturedTarget::KeepsEscaping
+                && time_s < self.spec.file.timing.max_time_s - 1e-9
+                && (0..self.target_indices.len()).any(|k| {
+                    self.referee
+                        .contained(k, capture.contained_for_s, time_s)
+                        .is_none()
+                });
+            return (!watched).then_some((Outcome::Captured, last));
         }
         let mut hunters = self
             .scene
@@ -713,6 +791,18 @@ impl Simulation {
                 captured: self.referee.captured_at_s[k].is_some(),
                 capture_time_s: self.referee.captured_at_s[k],
                 leader: leaders[index],
+                capture_clearance_cm: self.capture_clearance_cm[k],
+                contained: (self.spec.file.capture.captured_target
+                    == CapturedTarget::KeepsEscaping)
+                    .then(|| {
+                        self.referee.contained(
+                            k,
+                            self.spec.file.capture.contained_for_s,
+                            self.time_s(),
+                        )
+                    })
+                    .flatten(),
+                break_out: self.referee.broke_out[k],
             })
             .collect();
         RunSummary {
@@ -734,6 +824,9 @@ impl Simulation {
             } else {
                 hunter_energy.iter().sum::<f64>() / hunter_energy.len() as f64
             },
+            hunter_energy_used_at_capture_mean: self.energy_at_capture.filter(|_| {
+                self.spec.file.capture.captured_target == CapturedTarget::KeepsEscaping
+            }),
             targets,
             robots,
         }
@@ -769,6 +862,7 @@ fn hunt_settings(spec: &WorldSpec, map: &MapKnowledge) -> HuntSettings {
         lost_after_s: LOST_AFTER_S,
         patrol_speed_cm_s: PATROL_SPEED_FRACTION * map.max_speed_cm_s,
         center_time_constant_s: formation.center_time_constant_s,
+        capture_distance_cm: file.capture.distance_cm,
     }
 }
 
@@ -799,6 +893,9 @@ fn target_controller(spec: &WorldSpec, map: &MapKnowledge) -> Box<dyn Controller
         TargetPolicy::Still => Box::new(Scripted::new(Vec::new())),
         TargetPolicy::Scripted => Box::new(Scripted::new(spec.file.scripted.segments.clone())),
         TargetPolicy::Wander => Box::new(Patrol::new(map.max_speed_cm_s, false)),
-        TargetPolicy::Escape => Box::new(Escape::new(map.max_speed_cm_s, targets.alliance)),
+        TargetPolicy::Escape => {
+            Box::new(WallAwareEscape::new(map.max_speed_cm_s, targets.alliance))
+        }
+        TargetPolicy::PaperEscape => Box::new(Escape::new(map.max_speed_cm_s, targets.alliance)),
     }
 }

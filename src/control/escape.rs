@@ -1,4 +1,4 @@
-//! The target's escape policy: flee sensed hunters, keep off walls, head for the widest gap.
+//! The paper's escape policy (`paper_escape`): flee sensed hunters, keep off walls, head for the widest angular gap between hunters.
 
 use nalgebra::Vector2;
 
@@ -65,7 +65,7 @@ impl Escape {
 
 impl Controller for Escape {
     fn name(&self) -> &'static str {
-        "escape"
+        "paper_escape"
     }
 
     fn decide(&mut self, observation: &Observation, context: &mut DecisionContext<'_>) -> Command {

@@ -1,4 +1,4 @@
-//! Control: the controller trait, tracking laws, patrol, the hunt over two formation strategies, and the target's escape.
+//! Control: the controller trait, tracking laws, patrol, the hunt over two formation strategies, and the target's escapes (wall-aware, and the paper's).
 
 mod adaptive_formation;
 mod controller;
@@ -13,6 +13,7 @@ mod rigid_formation;
 mod scripted;
 pub mod tracking;
 mod twist;
+mod wall_aware_escape;
 
 pub use adaptive_formation::AdaptiveFormation;
 pub use controller::{Controller, DecisionContext, HuntStatus, MapKnowledge};
@@ -24,3 +25,4 @@ pub use patrol::Patrol;
 pub use rigid_formation::RigidFormation;
 pub use scripted::Scripted;
 pub use twist::{Command, Twist};
+pub use wall_aware_escape::WallAwareEscape;

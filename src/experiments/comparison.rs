@@ -94,22 +94,40 @@ pub struct AlgorithmSummary {
     pub capture_rate: f64,
     /// Over captured trials only.
     pub capture_time_s: Describe,
-    /// Mean hunter energy per trial, fraction of the budget, over all trials.
+    /// Mean hunter energy per trial up to its capture, fraction of the
+    /// budget, over captured trials only (a timeout's energy is its time
+    /// limit's, not a capture's).
     pub energy_used: Describe,
     pub collisions_robot_robot_mean: f64,
     /// Contact starts (robot-robot and robot-wall) per run.
     pub contacts_mean: f64,
     /// The fastest impact over all runs, cm/s.
     pub max_impact_speed_cm_s: f64,
+    /// Hunters per run (the team the algorithm had; the largest if runs differ).
+    pub hunters: usize,
+    /// Captures that held for `capture.contained_for_s` against a target
+    /// that kept escaping, and how many captures were watched that long
+    /// (both 0 when targets stop at capture).
+    pub contained: usize,
+    pub containment_watched: usize,
+    /// Captures with the target's centre within [`NEAR_WALL_CM`] of a wall
+    /// or obstacle.
+    pub captured_near_wall: usize,
 }
+
+/// A capture this close to a wall or obstacle (target centre to surface)
+/// counts as one at a wall, cm.
+pub const NEAR_WALL_CM: f64 = 40.0;
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct PairedSummary {
     /// `first - second`, per seed.
     pub first: String,
     pub second: String,
-    /// Seeds where both captured.
+    /// Over the seeds where both captured only, so a timeout is never set
+    /// against a capture; `pairs` says how many.
     pub capture_time_s: PairedDifference,
+    /// Energy used up to the capture, over the same seeds.
     pub energy_used: PairedDifference,
 }
 
@@ -121,10 +139,16 @@ pub struct ComparisonSummary {
     pub paired: Option<PairedSummary>,
 }
 
-/// Algorithms in the order the paper compares them (adaptive, rigid, then the rest).
+/// Algorithms in the order the paper compares them: adaptive, rigid, then
+/// the rest by name. The first two are the paired ones.
 fn algorithm_order(rows: &[TrialResult]) -> Vec<String> {
     let mut names: Vec<String> = rows.iter().map(|r| r.algorithm.clone()).collect();
-    names.sort();
+    let rank = |name: &str| match name {
+        "adaptive" => 0,
+        "rigid" => 1,
+        _ => 2,
+    };
+    names.sort_by(|a, b| rank(a).cmp(&rank(b)).then_with(|| a.cmp(b)));
     names.dedup();
     names
 }
@@ -136,7 +160,11 @@ pub fn summarize(rows: &[TrialResult]) -> ComparisonSummary {
         .map(|name| {
             let mine: Vec<&TrialResult> = rows.iter().filter(|r| &r.algorithm == name).collect();
             let captured: Vec<f64> = mine.iter().filter_map(|r| r.capture_time_s).collect();
-            let energy: Vec<f64> = mine.iter().map(|r| r.energy_used).collect();
+            let energy: Vec<f64> = mine
+                .iter()
+                .filter(|r| r.capture_time_s.is_some())
+                .map(|r| r.energy_used)
+                .collect();
             AlgorithmSummary {
                 algorithm: name.clone(),
                 trials: mine.len(),
@@ -168,6 +196,13 @@ pub fn summarize(rows: &[TrialResult]) -> ComparisonSummary {
                     .iter()
                     .map(|r| r.max_impact_speed_cm_s)
                     .fold(0.0, f64::max),
+                hunters: mine.iter().map(|r| r.hunters).max().unwrap_or(0),
+                contained: mine.iter().filter(|r| r.contained == Some(true)).count(),
+                containment_watched: mine.iter().filter(|r| r.contained.is_some()).count(),
+                captured_near_wall: mine
+                    .iter()
+                    .filter(|r| r.capture_clearance_cm.is_some_and(|c| c <= NEAR_WALL_CM))
+                    .count(),
             }
         })
         .collect();
@@ -179,11 +214,10 @@ pub fn summarize(rows: &[TrialResult]) -> ComparisonSummary {
             if let Some(b) = rows
                 .iter()
                 .find(|r| &r.algorithm == second && r.seed == a.seed)
+                && let (Some(ta), Some(tb)) = (a.capture_time_s, b.capture_time_s)
             {
+                time_differences.push(ta - tb);
                 energy_differences.push(a.energy_used - b.energy_used);
-                if let (Some(ta), Some(tb)) = (a.capture_time_s, b.capture_time_s) {
-                    time_differences.push(ta - tb);
-                }
             }
         }
         PairedSummary {
@@ -218,15 +252,16 @@ pub fn table(summary: &ComparisonSummary) -> String {
         .map(|a| a.algorithm.len())
         .fold(10, usize::max);
     text.push_str(&format!(
-        "{:<width$} trials  captured  rate   time median  mean    std     min     max   | energy median  mean    std | contacts/run  fastest impact\n",
+        "{:<width$} team  trials  captured  rate   time median  mean    std     min     max   | energy median  mean    std | contacts/run  fastest impact | at wall  contained\n",
         "algorithm"
     ));
     for a in &summary.algorithms {
         let t = &a.capture_time_s;
         let e = &a.energy_used;
         text.push_str(&format!(
-            "{:<width$} {:>6}  {:>8}  {:>4.0}%  {:>9} s {:>7} {:>7} {:>7} {:>7} | {:>11}% {:>6}% {:>6}% | {:>12.1} {:>9.1} cm/s\n",
+            "{:<width$} {:>4}  {:>6}  {:>8}  {:>4.0}%  {:>9} s {:>7} {:>7} {:>7} {:>7} | {:>11}% {:>6}% {:>6}% | {:>12.1} {:>9.1} cm/s | {:>7}  {:>9}\n",
             a.algorithm,
+            a.hunters,
             a.trials,
             a.captured,
             100.0 * a.capture_rate,
@@ -240,12 +275,18 @@ pub fn table(summary: &ComparisonSummary) -> String {
             opt(e.std, 100.0, 1),
             a.contacts_mean,
             a.max_impact_speed_cm_s,
+            format!("{}/{}", a.captured_near_wall, a.captured),
+            if a.containment_watched == 0 {
+                "-".to_owned()
+            } else {
+                format!("{}/{}", a.contained, a.containment_watched)
+            },
         ));
     }
     if let Some(p) = &summary.paired {
         let line = |name: &str, d: &PairedDifference, scale: f64, unit: &str| {
             format!(
-                "paired {} - {} {name}: {} {unit} (95% CI {} .. {}; Wilcoxon p = {}) over {} seeds\n",
+                "paired {} - {} {name}: {} {unit} (95% CI {} .. {}; Wilcoxon p = {}) over the {} seeds both captured\n",
                 p.first,
                 p.second,
                 opt(d.mean_difference, scale, 2),
@@ -303,4 +344,87 @@ pub fn read_trials(path: &Path) -> Result<Vec<TrialResult>> {
         .filter(|(_, line)| !line.is_empty())
         .map(|(k, line)| TrialResult::from_csv(line, &path.display().to_string(), k + 2))
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::metrics::Outcome;
+
+    fn row(
+        algorithm: &str,
+        seed: u64,
+        capture_time_s: Option<f64>,
+        energy_used: f64,
+    ) -> TrialResult {
+        TrialResult {
+            world: "w.toml".into(),
+            algorithm: algorithm.into(),
+            seed,
+            outcome: if capture_time_s.is_some() {
+                Outcome::Captured
+            } else {
+                Outcome::Timeout
+            },
+            capture_time_s,
+            sim_time_s: capture_time_s.unwrap_or(300.0),
+            energy_used,
+            collisions_robot_robot: 0,
+            collisions_robot_wall: 0,
+            hunter_distance_cm: 0.0,
+            max_impact_speed_cm_s: 0.0,
+            hunters: 8,
+            contained: capture_time_s.map(|_| seed != 2),
+            capture_clearance_cm: capture_time_s.map(|_| 10.0 * seed as f64),
+        }
+    }
+
+    #[test]
+    fn pairs_are_only_the_seeds_both_captured_and_a_timeout_costs_no_energy() {
+        let rows = vec![
+            row("adaptive", 1, Some(10.0), 0.10),
+            row("rigid", 1, Some(12.0), 0.20),
+            row("adaptive", 2, Some(11.0), 0.10),
+            // A timeout burns its whole time limit's energy: it must not pair.
+            row("rigid", 2, None, 0.90),
+            row("adaptive", 3, Some(9.0), 0.10),
+            row("rigid", 3, Some(13.0), 0.30),
+        ];
+        let summary = summarize(&rows);
+        let paired = summary.paired.expect("two algorithms");
+        assert_eq!(paired.capture_time_s.pairs, 2);
+        assert_eq!(paired.energy_used.pairs, 2);
+        assert!((paired.energy_used.mean_difference.unwrap() + 0.15).abs() < 1e-12);
+        let rigid = &summary.algorithms[1];
+        assert_eq!(rigid.captured, 2);
+        // The energy column is over captures only.
+        assert!((rigid.energy_used.median.unwrap() - 0.25).abs() < 1e-12);
+        let adaptive = &summary.algorithms[0];
+        assert_eq!((adaptive.contained, adaptive.containment_watched), (2, 3));
+        // Seeds 1, 2 and 3 were captured 10, 20 and 30 cm from a wall.
+        assert_eq!(adaptive.captured_near_wall, 3);
+        assert_eq!(adaptive.hunters, 8);
+        assert!(table(&summarize(&rows)).contains("over the 2 seeds both captured"));
+    }
+
+    #[test]
+    fn adaptive_and_rigid_are_paired_whatever_the_other_contenders_are_named() {
+        let rows = vec![
+            row("nearest-chase", 1, Some(5.0), 0.1),
+            row("rigid", 1, Some(12.0), 0.2),
+            row("adaptive", 1, Some(10.0), 0.1),
+        ];
+        let summary = summarize(&rows);
+        let names: Vec<&str> = summary
+            .algorithms
+            .iter()
+            .map(|a| a.algorithm.as_str())
+            .collect();
+        assert_eq!(names, ["adaptive", "rigid", "nearest-chase"]);
+        let paired = summary.paired.unwrap();
+        assert_eq!(
+            (paired.first.as_str(), paired.second.as_str()),
+            ("adaptive", "rigid")
+        );
+    }
 }

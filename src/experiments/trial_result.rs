@@ -12,7 +12,8 @@ pub struct TrialResult {
     pub outcome: Outcome,
     pub capture_time_s: Option<f64>,
     pub sim_time_s: f64,
-    /// Mean hunter energy used, as a fraction of the budget.
+    /// Mean hunter energy used, as a fraction of the budget: up to the
+    /// capture when the run went on after it.
     pub energy_used: f64,
     pub collisions_robot_robot: u64,
     pub collisions_robot_wall: u64,
@@ -20,9 +21,20 @@ pub struct TrialResult {
     pub hunter_distance_cm: f64,
     /// The run's fastest impact, cm/s.
     pub max_impact_speed_cm_s: f64,
+    /// Hunters in the run: the team the algorithm had.
+    pub hunters: usize,
+    /// With targets that keep escaping: every capture held for
+    /// `capture.contained_for_s` (`None`: not measured, or no capture).
+    pub contained: Option<bool>,
+    /// The captured targets' mean distance to the nearest wall or obstacle
+    /// at capture, cm (`None` without a capture).
+    pub capture_clearance_cm: Option<f64>,
 }
 
-pub const CSV_HEADER: &str = "world,algorithm,seed,outcome,capture_time_s,sim_time_s,energy_used,collisions_robot_robot,collisions_robot_wall,hunter_distance_cm,max_impact_speed_cm_s";
+pub const CSV_HEADER: &str = "world,algorithm,seed,outcome,capture_time_s,sim_time_s,energy_used,collisions_robot_robot,collisions_robot_wall,hunter_distance_cm,max_impact_speed_cm_s,hunters,contained,capture_clearance_cm";
+
+/// Fields in a row of [`CSV_HEADER`].
+const CSV_FIELDS: usize = 14;
 
 impl TrialResult {
     pub fn from_summary(world: &str, summary: &RunSummary) -> Self {
@@ -39,7 +51,9 @@ impl TrialResult {
             outcome: summary.outcome,
             capture_time_s: summary.capture_time_s,
             sim_time_s: summary.sim_time_s,
-            energy_used: summary.hunter_energy_used_mean,
+            energy_used: summary
+                .hunter_energy_used_at_capture_mean
+                .unwrap_or(summary.hunter_energy_used_mean),
             collisions_robot_robot: summary.collisions.robot_robot,
             collisions_robot_wall: summary.collisions.robot_wall,
             hunter_distance_cm: if hunters.is_empty() {
@@ -48,6 +62,23 @@ impl TrialResult {
                 hunters.iter().sum::<f64>() / hunters.len() as f64
             },
             max_impact_speed_cm_s: summary.max_impact_speed_cm_s,
+            hunters: summary.robots.iter().filter(|r| r.kind == "hunter").count(),
+            contained: {
+                let captured = summary.targets.iter().filter(|t| t.captured);
+                let known: Option<Vec<bool>> = captured.map(|t| t.contained).collect();
+                known
+                    .filter(|k| !k.is_empty())
+                    .map(|k| k.iter().all(|&c| c))
+            },
+            capture_clearance_cm: {
+                let clearances: Vec<f64> = summary
+                    .targets
+                    .iter()
+                    .filter_map(|t| t.capture_clearance_cm)
+                    .collect();
+                (!clearances.is_empty())
+                    .then(|| clearances.iter().sum::<f64>() / clearances.len() as f64)
+            },
         }
     }
 
@@ -55,7 +86,7 @@ impl TrialResult {
     /// and re-writing a row gives the same bytes (what `merge` relies on).
     pub fn to_csv(&self) -> String {
         format!(
-            "{},{},{},{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
             self.world,
             self.algorithm,
             self.seed,
@@ -67,7 +98,11 @@ impl TrialResult {
             self.collisions_robot_robot,
             self.collisions_robot_wall,
             self.hunter_distance_cm,
-            self.max_impact_speed_cm_s
+            self.max_impact_speed_cm_s,
+            self.hunters,
+            self.contained.map_or_else(String::new, |c| c.to_string()),
+            self.capture_clearance_cm
+                .map_or_else(String::new, |c| c.to_string()),
         )
     }
 
@@ -77,7 +112,7 @@ impl TrialResult {
             problem: format!("bad {what} in trials row `{line}`"),
         };
         let fields: Vec<&str> = line.split(',').collect();
-        if fields.len() != 11 {
+        if fields.len() != CSV_FIELDS {
             return Err(bad("field count"));
         }
         let outcome = match fields[3] {
@@ -104,6 +139,18 @@ impl TrialResult {
             collisions_robot_wall: int(8, "collisions_robot_wall")?,
             hunter_distance_cm: float(9, "hunter_distance_cm")?,
             max_impact_speed_cm_s: float(10, "max_impact_speed_cm_s")?,
+            hunters: usize::try_from(int(11, "hunters")?).map_err(|_| bad("hunters"))?,
+            contained: match fields[12] {
+                "" => None,
+                "true" => Some(true),
+                "false" => Some(false),
+                _ => return Err(bad("contained")),
+            },
+            capture_clearance_cm: if fields[13].is_empty() {
+                None
+            } else {
+                Some(float(13, "capture_clearance_cm")?)
+            },
         })
     }
 }
@@ -126,6 +173,9 @@ mod tests {
             collisions_robot_wall: 1,
             hunter_distance_cm: 301.1,
             max_impact_speed_cm_s: 41.25,
+            hunters: 10,
+            contained: Some(false),
+            capture_clearance_cm: Some(37.5),
         };
         let row = trial.to_csv();
         let back = TrialResult::from_csv(&row, "t.csv", 2).unwrap();

@@ -3,6 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::metrics::outcome::Outcome;
+use crate::mission::BreakOut;
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RunSummary {
@@ -19,6 +20,10 @@ pub struct RunSummary {
     pub max_impact_speed_cm_s: f64,
     /// Mean energy used by hunters, as a fraction of the budget.
     pub hunter_energy_used_mean: f64,
+    /// The same at the last capture, when the run went on after it (targets
+    /// that keep escaping): what the capture itself cost.
+    #[serde(default)]
+    pub hunter_energy_used_at_capture_mean: Option<f64>,
     pub targets: Vec<TargetSummary>,
     pub robots: Vec<RobotSummary>,
 }
@@ -35,6 +40,17 @@ pub struct TargetSummary {
     pub captured: bool,
     pub capture_time_s: Option<f64>,
     pub leader: Option<usize>,
+    /// From the target's centre to the nearest wall or obstacle at its
+    /// capture, cm.
+    #[serde(default)]
+    pub capture_clearance_cm: Option<f64>,
+    /// With `capture.captured_target = "keeps_escaping"`: whether it stayed
+    /// in for `capture.contained_for_s` (unknown when the run ended first).
+    #[serde(default)]
+    pub contained: Option<bool>,
+    /// How it got out, if it did.
+    #[serde(default)]
+    pub break_out: Option<BreakOut>,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -90,6 +106,14 @@ impl RunSummary {
                     .map(|t| format!(" at {t:.2} s"))
                     .unwrap_or_default()
             ));
+            match (target.contained, target.break_out) {
+                (_, Some(out)) => text.push_str(&format!(
+                    "  broke out at {:.2} s through a {:.1} cm gap\n",
+                    out.time_s, out.gap_cm
+                )),
+                (Some(true), None) => text.push_str("  contained to the end of the window\n"),
+                _ => {}
+            }
         }
         let exhausted = self
             .robots

@@ -207,45 +207,6 @@ pub fn is_enclosed(
     false
 }
 
-/// Keeps the referee's view of each target: enclosed since when, captured when.
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct CaptureReferee {
-    pub hold_s: f64,
-    enclosed_since_s: Vec<Option<f64>>,
-    pub captured_at_s: Vec<Option<f64>>,
-}
-
-impl CaptureReferee {
-    pub fn new(target_count: usize, hold_s: f64) -> Self {
-        Self {
-            hold_s,
-            enclosed_since_s: vec![None; target_count],
-            captured_at_s: vec![None; target_count],
-        }
-    }
-
-    /// Update target `k` with this tick's enclosure; returns true on the tick it becomes captured.
-    pub fn update(&mut self, k: usize, enclosed: bool, time_s: f64) -> bool {
-        if self.captured_at_s[k].is_some() {
-            return false;
-        }
-        if !enclosed {
-            self.enclosed_since_s[k] = None;
-            return false;
-        }
-        let since = *self.enclosed_since_s[k].get_or_insert(time_s);
-        if time_s - since >= self.hold_s - 1e-9 {
-            self.captured_at_s[k] = Some(time_s);
-            return true;
-        }
-        false
-    }
-
-    pub fn all_captured(&self) -> bool {
-        !self.captured_at_s.is_empty() && self.captured_at_s.iter().all(Option::is_some)
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -582,16 +543,5 @@ mod tests {
             enclosed > 15 && enclosed < 135,
             "both cases exercised: {enclosed}"
         );
-    }
-
-    #[test]
-    fn referee_needs_the_hold_time() {
-        let mut referee = CaptureReferee::new(1, 1.0);
-        assert!(!referee.update(0, true, 0.0));
-        assert!(!referee.update(0, true, 0.5));
-        assert!(!referee.update(0, false, 0.6));
-        assert!(!referee.update(0, true, 0.7));
-        assert!(referee.update(0, true, 1.7));
-        assert!(referee.all_captured());
     }
 }

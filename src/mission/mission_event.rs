@@ -9,6 +9,8 @@ pub enum EventKind {
     SlotAssignment,
     MessageDropped,
     Capture,
+    /// A captured target that keeps escaping got out.
+    BreakOut,
     EnergyExhausted,
     Fault,
 }
@@ -23,6 +25,7 @@ impl EventKind {
             EventKind::SlotAssignment => "slot_assignment",
             EventKind::MessageDropped => "message_dropped",
             EventKind::Capture => "capture",
+            EventKind::BreakOut => "break_out",
             EventKind::EnergyExhausted => "energy_exhausted",
             EventKind::Fault => "fault",
         }

@@ -1,6 +1,7 @@
 //! Mission logic: target location, messages and the radio, slot assignment, the capture referee.
 
 mod capture;
+mod capture_referee;
 mod fault_schedule;
 mod location;
 mod mailbox;
@@ -11,7 +12,8 @@ mod slot_assignment;
 mod spatial_grid;
 mod static_map;
 
-pub use capture::{CaptureReferee, is_enclosed};
+pub use capture::is_enclosed;
+pub use capture_referee::{BreakOut, CaptureReferee, GapSide, escape_gap};
 pub use fault_schedule::{
     FaultSchedule, RadioConditions, ScheduledFault, describe as describe_fault,
 };
@@ -22,4 +24,4 @@ pub use mission_event::{EventKind, MissionEvent};
 pub use radio::Radio;
 pub use slot_assignment::{assign_slots, choose_own_slot};
 pub use spatial_grid::SpatialGrid;
-pub use static_map::StaticMap;
+pub use static_map::{StaticMap, to_f32};

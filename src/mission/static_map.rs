@@ -108,7 +108,7 @@ impl StaticMap {
 }
 
 /// A point in cm as parry's (f32) vector.
-pub(super) fn to_f32(point_cm: Point2<f64>) -> Vector {
+pub fn to_f32(point_cm: Point2<f64>) -> Vector {
     Vector::new(point_cm.x as f32, point_cm.y as f32)
 }
 

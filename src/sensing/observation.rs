@@ -23,6 +23,9 @@ pub struct SensedRobot {
     pub kind: RobotKind,
     pub position_cm: Point2<f64>,
     pub velocity_cm_s: Vector2<f64>,
+    /// A target the mission has declared captured, as a hunter sees it (a
+    /// captured target signals it, as a robot would with a light).
+    pub declared_captured: bool,
 }
 
 /// The nearest point of a wall or obstacle within sensing range.
@@ -141,6 +144,7 @@ mod tests {
                     kind: RobotKind::Hunter,
                     position_cm: Point2::new(k as f64, 0.0),
                     velocity_cm_s: Vector2::zeros(),
+                    declared_captured: false,
                 })
                 .collect();
             for k in 0..count {

@@ -120,6 +120,7 @@ impl Sensor {
                         kind: scene.kind(other),
                         position_cm: to_point(state.position_cm),
                         velocity_cm_s: to_vector(state.velocity_cm_s),
+                        declared_captured: false,
                     };
                     match sensed.kind {
                         RobotKind::Hunter => observation.hunters.push(sensed),

@@ -306,9 +306,15 @@ impl Default for HuntersFile {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum TargetPolicy {
-    /// Flee the hunters it senses, avoid walls, head for the widest gap.
+    /// Flee the hunters it senses through the widest way out that neither
+    /// a hunter nor a wall or obstacle blocks (gaps between a hunter and a
+    /// wall included).
     #[default]
     Escape,
+    /// The paper's policy: flee the hunters, head for the widest angular gap
+    /// between them, pushed off walls but blind to the gaps they leave.
+    #[serde(rename = "paper_escape")]
+    PaperEscape,
     /// Random walk, ignoring hunters.
     Wander,
     /// Stand still (drive holds zero speed).
@@ -427,6 +433,12 @@ pub struct CaptureFile {
     pub distance_cm: f64,
     /// The enclosure must hold this long.
     pub hold_s: f64,
+    /// What a captured target does: stops (the paper's Step 9) or keeps
+    /// trying to escape, so that the hold of the formation is measured.
+    pub captured_target: CapturedTarget,
+    /// With `captured_target = "keeps_escaping"`: a capture counts as
+    /// contained when the target has not broken out this long after it.
+    pub contained_for_s: f64,
 }
 
 impl Default for CaptureFile {
@@ -434,8 +446,22 @@ impl Default for CaptureFile {
         Self {
             distance_cm: 30.0,
             hold_s: 1.0,
+            captured_target: CapturedTarget::Stops,
+            contained_for_s: 10.0,
         }
     }
+}
+
+/// What a target does once it is captured.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CapturedTarget {
+    /// It stops moving and the run ends at the last capture (the paper).
+    #[default]
+    Stops,
+    /// It keeps its escape policy; the run goes on for `contained_for_s`
+    /// after the last capture and records every break-out.
+    KeepsEscaping,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

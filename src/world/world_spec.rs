@@ -267,6 +267,12 @@ impl WorldSpec {
         )?;
         self.positive("capture.distance_cm", w.capture.distance_cm)?;
         self.in_range("capture.hold_s", w.capture.hold_s, 0.0, 1e9)?;
+        self.in_range(
+            "capture.contained_for_s",
+            w.capture.contained_for_s,
+            1e-6,
+            1e9,
+        )?;
         self.positive("energy.budget", w.energy.budget)?;
         self.positive("energy.unit_j", w.energy.unit_j)?;
         let dt = w.timing.physics_dt_s;

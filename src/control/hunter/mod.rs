@@ -38,6 +38,10 @@ pub struct HuntSettings {
     pub patrol_speed_cm_s: f64,
     /// f1's convergence time constant (see [`CenterController`]).
     pub center_time_constant_s: f64,
+    /// The mission's capture distance: a hunter this close to the target
+    /// (body to body) that sees it enclosed holds the ring (drives into the
+    /// target instead of keeping its slot).
+    pub capture_distance_cm: f64,
 }
 
 /// What a hunter is doing in the hunt.

@@ -12,6 +12,12 @@ use crate::sensing::Observation;
 
 use super::{Hunter, Role};
 
+/// A hunter holding a closed ring closes on the target this much faster
+/// than the target moves, cm/s: blocked by the target's body, its servo
+/// then pushes with up to the motor's force, as a robot braced against a
+/// push would.
+const HOLD_PRESS_CM_S: f64 = 5.0;
+
 impl<F: Formation> Hunter<F> {
     /// Slot angle and the f2 neighbour (theta_next, preset) for `me` in `table`.
     fn my_slot(
@@ -80,6 +86,71 @@ impl<F: Formation> Hunter<F> {
             twist.v_cm_s = 0.0;
         }
         Command::Drive(twist)
+    }
+
+    /// Hold a captured target's ring: when this hunter sees its target
+    /// declared captured, is within the capture distance of it, and the
+    /// gaps either side of it, as it senses them, are
+    /// too narrow for the target (to its nearest sensed neighbour round the
+    /// target, hunter or wall), it drives into the target, at the target's
+    /// velocity plus [`HOLD_PRESS_CM_S`], instead of keeping its slot, which
+    /// moves away as the target pushes. Each hunter judges only its own two
+    /// gaps (it cannot see across the ring), so a closed ring is held all
+    /// round while an open one is not. `None` otherwise.
+    fn hold(
+        &self,
+        observation: &Observation,
+        target: usize,
+        target_cm: Point2<f64>,
+        target_velocity_cm_s: Vector2<f64>,
+        map: &MapKnowledge,
+    ) -> Option<Vector2<f64>> {
+        if !observation
+            .targets
+            .iter()
+            .any(|t| t.index == target && t.declared_captured)
+        {
+            return None;
+        }
+        let position = observation.position_cm();
+        // Sensed hunters are taken to be this hunter's size, as is the target.
+        let radius = map.robot_radius_cm;
+        let to_target = target_cm - position;
+        let distance = to_target.norm();
+        let reach = self.settings.capture_distance_cm + 2.0 * radius;
+        if distance > reach || distance < 1e-9 {
+            return None;
+        }
+        let angle_of = |p: Point2<f64>| {
+            let d = p - target_cm;
+            crate::math::atan2(d.y, d.x)
+        };
+        let mine = angle_of(position);
+        // Angle of each other blocker anticlockwise from me, and the width of
+        // the gap between it and me.
+        let mut sides: Vec<(f64, f64)> = observation
+            .hunters
+            .iter()
+            .filter(|h| (h.position_cm - target_cm).norm() <= reach)
+            .map(|h| {
+                let offset = (angle_of(h.position_cm) - mine).rem_euclid(std::f64::consts::TAU);
+                (offset, (h.position_cm - position).norm() - 2.0 * radius)
+            })
+            .collect();
+        let wall_gap = map.static_map.clearance_cm(position) - radius;
+        for (pose, shape) in map.static_map.shapes_near(target_cm, reach) {
+            let p = shape
+                .project_point(pose, crate::mission::to_f32(target_cm), true)
+                .point;
+            let point = Point2::new(f64::from(p.x), f64::from(p.y));
+            let offset = (angle_of(point) - mine).rem_euclid(std::f64::consts::TAU);
+            sides.push((offset, wall_gap));
+        }
+        let anticlockwise = sides.iter().min_by(|a, b| a.0.total_cmp(&b.0))?;
+        let clockwise = sides.iter().max_by(|a, b| a.0.total_cmp(&b.0))?;
+        let closed = |gap_cm: f64| gap_cm < 2.0 * radius;
+        (closed(anticlockwise.1) && closed(clockwise.1))
+            .then(|| target_velocity_cm_s + to_target / distance * HOLD_PRESS_CM_S)
     }
 
     /// The circle a hunter orbits on towards its slot: the formation circle,
@@ -156,6 +227,16 @@ impl<F: Formation> Hunter<F> {
         };
         let distance = (position - estimate).norm();
         let slot = Self::my_slot(table, me, center, radius, observation);
+        // A closed ring is held whatever slot, if any, this hunter has.
+        if let Some(press) = self.hold(
+            observation,
+            track.target,
+            estimate,
+            track.velocity_cm_s,
+            context.map,
+        ) {
+            return Self::drive(observation, press, context.map);
+        }
         let wanted = match slot {
             Some((angle, neighbour)) if distance <= 3.0 * radius => {
                 let lane = Self::lane_radius(observation, center, radius, angle, context.map);

@@ -115,6 +115,7 @@ mod tests {
             kind: RobotKind::Target,
             position_cm: Point2::new(x, y),
             velocity_cm_s: Vector2::zeros(),
+            declared_captured: false,
         }
     }
 
