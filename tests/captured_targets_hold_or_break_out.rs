@@ -14,6 +14,16 @@ use corral::mission::GapSide;
 /// default policy and keeps escaping once captured. `hunter_model` is
 /// extra `[hunters]` model keys.
 fn ring(ring_radius_cm: f64, segments: &str, hunter_model: &str) -> corral::Simulation {
+    ring_where(ring_radius_cm, segments, hunter_model, "keeps_escaping")
+}
+
+/// [`ring`], with the captured target doing `captured_target`.
+fn ring_where(
+    ring_radius_cm: f64,
+    segments: &str,
+    hunter_model: &str,
+    captured_target: &str,
+) -> corral::Simulation {
     let poses: Vec<String> = (0..6)
         .map(|k| {
             let angle = 30.0 + 60.0 * f64::from(k);
@@ -42,7 +52,7 @@ spawn.poses = [[300.0, 140.0, 0.0]]
 [timing]
 max_time_s = 60.0
 [capture]
-captured_target = "keeps_escaping"
+captured_target = "{captured_target}"
 contained_for_s = 10.0
 [scripted]
 segments = {segments}
@@ -116,24 +126,7 @@ fn a_weak_ring_of_braked_light_hunters_lets_the_target_out_and_says_when() {
 
 #[test]
 fn a_target_that_stops_ends_the_run_at_its_capture_and_reports_no_containment() {
-    let mut sim = simulation(
-        r#"
-algorithm = "scripted"
-[arena]
-width_cm = 600.0
-height_cm = 280.0
-[hunters]
-count = 6
-spawn.poses = [[316.0, 140.0, 180.0], [308.0, 153.9, 240.0], [292.0, 153.9, 300.0], [284.0, 140.0, 0.0], [292.0, 126.1, 60.0], [308.0, 126.1, 120.0]]
-[targets]
-count = 1
-spawn.poses = [[300.0, 140.0, 0.0]]
-[timing]
-max_time_s = 60.0
-[scripted]
-segments = [{ duration_s = 100.0, v_cm_s = 0.0 }]
-"#,
-    );
+    let mut sim = ring_where(16.0, "[{ duration_s = 100.0, v_cm_s = 0.0 }]", "", "stops");
     assert_eq!(sim.run_for(60.0), Some(Outcome::Captured));
     let summary = sim.summary(0.0);
     let target = &summary.targets[0];
