@@ -51,24 +51,6 @@ pub(super) fn default_output(world: &Path, kind: &str) -> PathBuf {
     PathBuf::from("runs").join(format!("{kind}-{}", world_stem(world)))
 }
 
-/// Refuse to write `output` where `input` is (the log would replace the world file).
-pub(super) fn refuse_output_over_input(
-    output: &Path,
-    input: &Path,
-    what: &str,
-) -> anyhow::Result<()> {
-    if let (Ok(out), Ok(input)) = (output.canonicalize(), input.canonicalize())
-        && out == input
-    {
-        anyhow::bail!(
-            "{what} {}: is the input {}; refusing to overwrite it",
-            output.display(),
-            input.display()
-        );
-    }
-    Ok(())
-}
-
 /// Default log path: runs/<world stem>-<algorithm>-seed<N>.mcap.
 pub(super) fn default_log_path(world: &Path, algorithm: Algorithm, seed: u64) -> PathBuf {
     PathBuf::from("runs").join(format!(

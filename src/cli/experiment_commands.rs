@@ -84,7 +84,7 @@ fn parse_algorithms(text: &str) -> anyhow::Result<Vec<Algorithm>> {
 
 /// Validated trial settings: algorithms, shard, job count.
 /// The most trials one compare or sweep runs (each keeps a row in memory).
-const MAX_TRIALS: usize = 1_000_000;
+use corral::experiments::MAX_TRIALS;
 /// The most threads `--jobs` starts.
 const MAX_JOBS: usize = 1024;
 /// The most combinations one sweep runs.
@@ -151,12 +151,17 @@ fn world_name(path: &Path) -> String {
 pub(super) fn compare(args: CompareArgs) -> anyhow::Result<ExitCode> {
     let (algorithms, shard, jobs) = trial_settings(&args.trials)?;
     let spec = with_faults(WorldSpec::load(&args.world)?, &args.faults)?;
-    // Read before the run: a missing or broken baseline is bad input, found at once.
+    let name = world_name(&args.world);
+    let out = args
+        .out
+        .clone()
+        .unwrap_or_else(|| default_output(&args.world, "compare"));
+    // Read and check before the run: a missing, broken or foreign baseline
+    // is bad input, found at once.
     let baseline = match &args.baseline {
-        Some(dir) => Some(read_trials(&dir.join("trials.csv"))?),
+        Some(dir) => Some(read_baseline(dir, &name, &spec.source, &out)?),
         None => None,
     };
-    let name = world_name(&args.world);
     let plan = plan_trials(
         &algorithms,
         args.trials.seed_base,
@@ -168,9 +173,6 @@ pub(super) fn compare(args: CompareArgs) -> anyhow::Result<ExitCode> {
     let rows = run_trials(&spec, &name, &plan, jobs, &|| bar.inc(1))?;
     bar.finish_and_clear();
     let wall = started.elapsed().as_secs_f64();
-    let out = args
-        .out
-        .unwrap_or_else(|| default_output(&args.world, "compare"));
     let summary = write_outputs(&out, &rows)?;
     // Written last: the mark that this output is finished.
     ShardManifest::new(
@@ -203,6 +205,57 @@ pub(super) fn compare(args: CompareArgs) -> anyhow::Result<ExitCode> {
         out.display()
     );
     Ok(ExitCode::SUCCESS)
+}
+
+/// Two paths that name the same existing directory.
+fn same_directory(a: &Path, b: &Path) -> bool {
+    use std::os::unix::fs::MetadataExt;
+    match (std::fs::metadata(a), std::fs::metadata(b)) {
+        (Ok(a), Ok(b)) => a.dev() == b.dev() && a.ino() == b.ino(),
+        _ => false,
+    }
+}
+
+/// The rows of a finished compare output `dir`, checked against its own
+/// manifest and against this run (world `name`, world text `source`,
+/// output directory `out`).
+fn read_baseline(
+    dir: &Path,
+    name: &str,
+    source: &str,
+    out: &Path,
+) -> anyhow::Result<Vec<TrialResult>> {
+    if same_directory(dir, out) {
+        anyhow::bail!(
+            "--baseline {}: is this run's --out; refusing to overwrite the baseline it compares against (give another --out)",
+            dir.display()
+        );
+    }
+    let Some(manifest) = ShardManifest::read(dir)? else {
+        anyhow::bail!(
+            "--baseline {}: has no {MANIFEST_FILE}, so it is not a finished compare output",
+            dir.display()
+        );
+    };
+    if manifest.world != name {
+        anyhow::bail!(
+            "--baseline {}: is a run of {}, not of {name}",
+            dir.display(),
+            manifest.world
+        );
+    }
+    let path = dir.join("trials.csv");
+    let rows = read_trials(&path)?;
+    manifest.check_rows(&rows, &path)?;
+    if manifest.world_hash != corral::experiments::world_hash(source) {
+        eprintln!(
+            "corral: note: --baseline {}: the world file differs from the one the baseline ran (hash {} against {})",
+            dir.display(),
+            manifest.world_hash,
+            corral::experiments::world_hash(source)
+        );
+    }
+    Ok(rows)
 }
 
 pub(super) fn merge(
@@ -253,17 +306,18 @@ pub(super) fn merge(
     let missing: Vec<usize> = (0..first.shard_count)
         .filter(|i| indexes.binary_search(i).is_err())
         .collect();
+    if let Some(dir) = shards.iter().find(|dir| same_directory(dir, out)) {
+        anyhow::bail!(
+            "merge --out {}: is the shard {}; refusing to overwrite an input",
+            out.display(),
+            dir.display()
+        );
+    }
     let mut rows: Vec<TrialResult> = Vec::new();
     for (dir, manifest) in &finished {
-        let shard_rows = read_trials(&dir.join("trials.csv"))?;
-        if shard_rows.len() != manifest.rows {
-            anyhow::bail!(
-                "merge: {}: trials.csv has {} rows, its {MANIFEST_FILE} says {}",
-                dir.display(),
-                shard_rows.len(),
-                manifest.rows
-            );
-        }
+        let path = dir.join("trials.csv");
+        let shard_rows = read_trials(&path)?;
+        manifest.check_rows(&shard_rows, &path)?;
         rows.extend(shard_rows);
     }
     if !missing.is_empty() {
@@ -375,7 +429,7 @@ pub(super) fn sweep(args: SweepArgs) -> anyhow::Result<ExitCode> {
         .unwrap_or_else(|| default_output(&args.world, "sweep"));
     std::fs::create_dir_all(&out).with_context(|| format!("{}: cannot create", out.display()))?;
     let path = out.join("sweep.csv");
-    std::fs::write(&path, csv).with_context(|| format!("{}: cannot write", path.display()))?;
+    corral::files::write_atomically(&path, csv.as_bytes())?;
     println!(
         "{runs} runs ({} settings x {} trials) on {jobs} threads in {:.2} s: {}",
         points.len(),

@@ -7,8 +7,6 @@ use anyhow::Context;
 
 use corral::logging::{LogFile, Verification, verify};
 
-use super::arguments::refuse_output_over_input;
-
 pub(super) fn inspect(path: &Path) -> anyhow::Result<ExitCode> {
     let log = LogFile::open(path)?;
     let overview = log.overview()?;
@@ -55,9 +53,7 @@ pub(super) fn diff_logs(
         anyhow::bail!("--tolerance-cm: must be a distance of 0 cm or more, got {tolerance_cm}");
     }
     if let Some(out) = csv {
-        for input in [a, b] {
-            refuse_output_over_input(out, input, "--csv")?;
-        }
+        corral::files::check_output(out, &[a, b], "--csv")?;
     }
     let (log_a, log_b) = (LogFile::open(a)?, LogFile::open(b)?);
     let found = corral::logging::diff(&log_a, &log_b, tolerance_cm)?;

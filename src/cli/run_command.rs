@@ -12,7 +12,7 @@ use corral::logging::RunRecorder;
 use corral::world::Algorithm;
 use corral::{Simulation, WorldSpec};
 
-use super::arguments::{default_log_path, parse_algorithm, refuse_output_over_input, with_faults};
+use super::arguments::{default_log_path, parse_algorithm, with_faults};
 
 #[derive(Debug, clap::Args)]
 pub(super) struct RunArgs {
@@ -80,7 +80,20 @@ pub(super) fn run_world(args: RunArgs) -> anyhow::Result<ExitCode> {
             .unwrap_or_else(|| default_log_path(&args.world, simulation.algorithm, simulation.seed))
     });
     if let Some(out) = &log_path {
-        refuse_output_over_input(out, &args.world, "--out")?;
+        corral::files::check_output(out, &[&args.world], "--out")?;
+    }
+    if let Some(path) = &args.summary_json {
+        // Checked before the run: the summary replaces neither the world
+        // nor the log, nor anything but a regular file.
+        let mut inputs: Vec<&std::path::Path> = vec![&args.world];
+        inputs.extend(log_path.as_deref());
+        corral::files::check_output(path, &inputs, "--summary-json")?;
+        if log_path.as_deref() == Some(path.as_path()) {
+            anyhow::bail!(
+                "--summary-json {}: is the log's --out; give the summary its own path",
+                path.display()
+            );
+        }
     }
     // Ctrl-C stops the run between steps so the log is finished, not cut.
     let interrupted = Arc::new(AtomicBool::new(false));
@@ -96,8 +109,17 @@ pub(super) fn run_world(args: RunArgs) -> anyhow::Result<ExitCode> {
         (None, true) => Some(RunRecorder::without_file(&simulation)?),
         (None, false) => None,
     };
-    if let Some(recorder) = recorder.as_mut().filter(|_| args.live) {
-        let port = recorder.serve("127.0.0.1", args.port)?;
+    if let Some(recorder_ref) = recorder.as_mut().filter(|_| args.live) {
+        let port = match recorder_ref.serve("127.0.0.1", args.port) {
+            Ok(port) => port,
+            Err(error) => {
+                // Nothing was run: leave whatever is at --out as it was.
+                if let Some(recorder) = recorder.take() {
+                    recorder.discard();
+                }
+                return Err(error.into());
+            }
+        };
         println!(
             "live: in Foxglove, Open connection → Foxglove WebSocket → ws://127.0.0.1:{port} \
              (layout: corral layout {}); Ctrl-C ends the run",
@@ -174,8 +196,7 @@ pub(super) fn run_world(args: RunArgs) -> anyhow::Result<ExitCode> {
     }
     if let Some(path) = &args.summary_json {
         let json = serde_json::to_string_pretty(&summary).context("serialising the summary")?;
-        std::fs::write(path, json + "\n")
-            .with_context(|| format!("{}: cannot write summary", path.display()))?;
+        corral::files::write_atomically(path, (json + "\n").as_bytes())?;
     }
     if let Some(check) = &invariants {
         match check.violation() {

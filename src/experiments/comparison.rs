@@ -311,6 +311,15 @@ pub fn write_outputs(dir: &Path, rows: &[TrialResult]) -> Result<ComparisonSumma
         source,
     };
     std::fs::create_dir_all(dir).map_err(|e| write_error(dir, e))?;
+    // The completion mark goes first, so an output that fails half-way
+    // is never taken for a finished one.
+    let manifest = dir.join(crate::experiments::shard_manifest::MANIFEST_FILE);
+    match std::fs::remove_file(&manifest) {
+        Err(error) if error.kind() != std::io::ErrorKind::NotFound => {
+            return Err(write_error(&manifest, error));
+        }
+        _ => {}
+    }
     let rows = canonical(rows.to_vec());
     let mut csv = String::from(CSV_HEADER);
     csv.push('\n');
@@ -328,10 +337,7 @@ pub fn write_outputs(dir: &Path, rows: &[TrialResult]) -> Result<ComparisonSumma
 
 /// Read a `trials.csv` written by `compare`.
 pub fn read_trials(path: &Path) -> Result<Vec<TrialResult>> {
-    let text = std::fs::read_to_string(path).map_err(|source| CorralError::Read {
-        path: path.to_owned(),
-        source,
-    })?;
+    let text = crate::files::read_regular_text(path)?;
     let mut lines = text.lines();
     if lines.next() != Some(CSV_HEADER) {
         return Err(CorralError::Argument {

@@ -23,7 +23,7 @@ pub use convergence::{
     CONVERGED_RELATIVE, ConvergedQuantity, ConvergenceReport, step_convergence, step_convergence_of,
 };
 pub use shard::Shard;
-pub use shard_manifest::{MANIFEST_FILE, ShardManifest, world_hash};
+pub use shard_manifest::{MANIFEST_FILE, MAX_TRIALS, ShardManifest, world_hash};
 pub use statistics::{
     Describe, PairedDifference, describe, paired_difference, wilcoxon_signed_rank_p,
 };

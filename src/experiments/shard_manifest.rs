@@ -6,7 +6,11 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{CorralError, Result};
 use crate::experiments::shard::Shard;
-use crate::files::write_atomically;
+use crate::experiments::trial_result::TrialResult;
+use crate::files::{read_regular_text, write_atomically};
+
+/// The most trials per algorithm a run (and so a manifest) may hold.
+pub const MAX_TRIALS: usize = 1_000_000;
 
 /// `shard.json` in a compare output directory. It is written after every
 /// other output, in one rename, so a directory without it (a task killed
@@ -64,20 +68,119 @@ impl ShardManifest {
         write_atomically(&dir.join(MANIFEST_FILE), text.as_bytes())
     }
 
-    /// The manifest of `dir`, or `None` when it has none (an unfinished shard).
+    /// The manifest of `dir`, or `None` when it has none (an unfinished
+    /// shard). Its counts are checked before anything is sized by them.
     pub fn read(dir: &Path) -> Result<Option<Self>> {
         let path = dir.join(MANIFEST_FILE);
-        let text = match std::fs::read_to_string(&path) {
-            Ok(text) => text,
-            Err(error) if error.kind() == std::io::ErrorKind::NotFound => return Ok(None),
-            Err(source) => return Err(CorralError::Read { path, source }),
+        if std::fs::symlink_metadata(&path).is_err() {
+            return Ok(None);
+        }
+        let text = read_regular_text(&path)?;
+        let bad = |problem: String| CorralError::Argument {
+            what: path.display().to_string(),
+            problem,
         };
-        serde_json::from_str(&text)
-            .map(Some)
-            .map_err(|e| CorralError::Argument {
-                what: path.display().to_string(),
-                problem: format!("not a corral shard manifest: {e}"),
-            })
+        let manifest: Self = serde_json::from_str(&text)
+            .map_err(|e| bad(format!("not a corral shard manifest: {e}")))?;
+        if manifest.trials == 0 || manifest.trials > MAX_TRIALS {
+            return Err(bad(format!(
+                "trials {} is outside 1..={MAX_TRIALS}",
+                manifest.trials
+            )));
+        }
+        if manifest.shard_count == 0 || manifest.shard_count > manifest.trials {
+            return Err(bad(format!(
+                "shard_count {} is outside 1..={} (its trials)",
+                manifest.shard_count, manifest.trials
+            )));
+        }
+        if manifest.shard_index >= manifest.shard_count {
+            return Err(bad(format!(
+                "shard_index {} is not below shard_count {}",
+                manifest.shard_index, manifest.shard_count
+            )));
+        }
+        if manifest.algorithms.is_empty() {
+            return Err(bad("names no algorithm".to_owned()));
+        }
+        if manifest
+            .seed_base
+            .checked_add(manifest.trials as u64)
+            .is_none()
+        {
+            return Err(bad(format!("seed_base {} overflows", manifest.seed_base)));
+        }
+        Ok(Some(manifest))
+    }
+
+    /// The shard this manifest describes.
+    pub fn shard(&self) -> Shard {
+        Shard {
+            index: self.shard_index,
+            count: self.shard_count,
+        }
+    }
+
+    /// Check that `rows`, read from `file`, are exactly this shard's: its
+    /// world, its algorithms, each of its seeds once per algorithm and no
+    /// other (every value finite, which parsing already ensures). Errors
+    /// name the file and the row.
+    pub fn check_rows(&self, rows: &[TrialResult], file: &Path) -> Result<()> {
+        let bad = |what: String, problem: String| CorralError::Argument { what, problem };
+        let shard = self.shard();
+        let mut seen = std::collections::BTreeSet::new();
+        for (k, row) in rows.iter().enumerate() {
+            let at = format!("{}: row {}", file.display(), k + 2);
+            if row.world != self.world {
+                return Err(bad(
+                    at,
+                    format!("world `{}`, not the shard's `{}`", row.world, self.world),
+                ));
+            }
+            if !self.algorithms.contains(&row.algorithm) {
+                return Err(bad(
+                    at,
+                    format!(
+                        "algorithm `{}` is not one of {}",
+                        row.algorithm,
+                        self.algorithms.join(", ")
+                    ),
+                ));
+            }
+            let offset = row.seed.checked_sub(self.seed_base).map(|o| o as usize);
+            if !offset.is_some_and(|o| o < self.trials && shard.contains(o)) {
+                return Err(bad(
+                    at,
+                    format!(
+                        "seed {} is not one of shard {}/{}'s seeds (from {}, {} trials)",
+                        row.seed, self.shard_index, self.shard_count, self.seed_base, self.trials
+                    ),
+                ));
+            }
+            if !seen.insert((row.algorithm.clone(), row.seed)) {
+                return Err(bad(
+                    at,
+                    format!("{} seed {} appears twice", row.algorithm, row.seed),
+                ));
+            }
+        }
+        let expected =
+            (0..self.trials).filter(|&k| shard.contains(k)).count() * self.algorithms.len();
+        if rows.len() != expected || self.rows != expected {
+            return Err(bad(
+                file.display().to_string(),
+                format!(
+                    "{} rows (manifest: {}), but shard {}/{} of {} trials x {} algorithms has {expected}",
+                    rows.len(),
+                    self.rows,
+                    self.shard_index,
+                    self.shard_count,
+                    self.trials,
+                    self.algorithms.len()
+                ),
+            ));
+        }
+        Ok(())
     }
 
     /// The run the shard belongs to, without the shard's own place in it.

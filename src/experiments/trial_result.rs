@@ -121,7 +121,14 @@ impl TrialResult {
             "timeout" => Outcome::Timeout,
             _ => return Err(bad("outcome")),
         };
-        let float = |k: usize, what: &str| fields[k].parse::<f64>().map_err(|_| bad(what));
+        // Only finite numbers: a NaN or inf row is not a trial's.
+        let float = |k: usize, what: &str| {
+            fields[k]
+                .parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| bad(what))
+        };
         let int = |k: usize, what: &str| fields[k].parse::<u64>().map_err(|_| bad(what));
         Ok(Self {
             world: fields[0].to_owned(),
@@ -182,5 +189,7 @@ mod tests {
         assert_eq!(back, trial);
         assert_eq!(back.to_csv(), row);
         assert!(TrialResult::from_csv("a,b", "t.csv", 3).is_err());
+        let nan = row.replacen("0.0345678901234", "NaN", 1);
+        assert!(TrialResult::from_csv(&nan, "t.csv", 4).is_err());
     }
 }

@@ -444,6 +444,20 @@ impl RunRecorder {
     }
 }
 
+impl RunRecorder {
+    /// Drop the recording without finishing it: its partial file is
+    /// removed and the path it would have replaced is left untouched (a
+    /// run that never started, such as a live server that could not bind).
+    pub fn discard(mut self) {
+        self.stop_logger();
+        self.stop_live();
+        drop(self.mcap.take());
+        if let Some(paths) = self.paths.take() {
+            let _ = std::fs::remove_file(&paths.partial);
+        }
+    }
+}
+
 impl Drop for RunRecorder {
     /// A recorder dropped without `finish` (an error unwinding the run)
     /// still completes its file so that what was written stays readable.

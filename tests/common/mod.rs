@@ -57,3 +57,42 @@ segments = {segments}
         count = hunter_poses.matches('[').count() - 1,
     )
 }
+
+/// The built `corral` binary, for tests through the command line.
+pub fn corral_command() -> std::process::Command {
+    std::process::Command::new(env!("CARGO_BIN_EXE_corral"))
+}
+
+/// A fresh directory for one test's files.
+pub fn fresh_dir(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("corral-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// Assert `output` is the shape of bad input: exit 2, one line on stderr
+/// mentioning each of `words`, no panic. Returns the line.
+pub fn assert_bad_input(output: &std::process::Output, words: &[&str]) -> String {
+    let stderr = String::from_utf8_lossy(&output.stderr).to_string();
+    assert_eq!(output.status.code(), Some(2), "{stderr}");
+    assert!(!stderr.contains("panicked"), "panic: {stderr}");
+    assert_eq!(
+        stderr.trim_end().lines().count(),
+        1,
+        "not one line: {stderr}"
+    );
+    for word in words {
+        assert!(stderr.contains(word), "`{word}` not in: {stderr}");
+    }
+    stderr
+}
+
+/// Make a FIFO at `path` (with mkfifo(1)).
+pub fn make_fifo(path: &Path) {
+    let made = std::process::Command::new("mkfifo")
+        .arg(path)
+        .status()
+        .unwrap();
+    assert!(made.success(), "mkfifo {}", path.display());
+}
