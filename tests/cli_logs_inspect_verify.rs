@@ -283,6 +283,8 @@ struct LogEdit<'a> {
     keep: &'a dyn Fn(&str, u64) -> bool,
     /// Edit a kept message's bytes (by topic and its schema).
     data: &'a EditData,
+    /// Edit a channel's schema bytes (by topic).
+    schema: &'a dyn Fn(&str, &[u8]) -> Vec<u8>,
 }
 
 impl LogEdit<'_> {
@@ -291,6 +293,7 @@ impl LogEdit<'_> {
         world: &|text| text.to_owned(),
         keep: &|_, _| true,
         data: &|_, _, data| data.to_vec(),
+        schema: &|_, data| data.to_vec(),
     };
 }
 
@@ -317,14 +320,30 @@ fn copy_log(log: &std::path::Path, out: &std::path::Path, edit: LogEdit<'_>) {
             })
             .unwrap();
     }
+    let mut channels: std::collections::BTreeMap<u16, std::sync::Arc<mcap::Channel<'_>>> =
+        std::collections::BTreeMap::new();
     for message in mcap::MessageStream::new(&bytes).unwrap() {
         let message = message.unwrap();
         if (edit.keep)(&message.channel.topic, message.log_time) {
             let schema = message.channel.schema.as_ref().expect("a schema");
             let data = (edit.data)(&message.channel.topic, schema, &message.data);
+            let channel = channels
+                .entry(message.channel.id)
+                .or_insert_with(|| {
+                    let schema_data = (edit.schema)(&message.channel.topic, &schema.data);
+                    std::sync::Arc::new(mcap::Channel {
+                        schema: Some(std::sync::Arc::new(mcap::Schema {
+                            data: std::borrow::Cow::Owned(schema_data),
+                            ..(**schema).clone()
+                        })),
+                        ..(*message.channel).clone()
+                    })
+                })
+                .clone();
             writer
                 .write(&mcap::Message {
                     data: std::borrow::Cow::Owned(data),
+                    channel,
                     ..message
                 })
                 .unwrap();
@@ -403,7 +422,7 @@ fn verify_fails_on_a_log_with_nothing_to_check_or_cut_short() {
     let verify = corral().arg("verify").arg(&partial).output().unwrap();
     let text = String::from_utf8_lossy(&verify.stdout);
     assert_eq!(verify.status.code(), Some(1), "{text}");
-    assert!(text.contains("robot states"), "{text}");
+    assert!(text.contains("holds 4 states, not one for each"), "{text}");
     // The untouched log still verifies.
     let verify = corral().arg("verify").arg(&log).output().unwrap();
     assert_eq!(
@@ -493,4 +512,115 @@ fn verify_of_a_crafted_log_ends_by_what_the_log_holds() {
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert_eq!(output.status.code(), Some(2), "{stderr}");
     assert!(stderr.contains("max_time_s"), "{stderr}");
+}
+
+/// A `/robot_states` message re-encoded with every robot's id set to 0.
+fn every_robot_named_0(topic: &str, schema: &mcap::Schema<'_>, data: &[u8]) -> Vec<u8> {
+    use prost_reflect::{DescriptorPool, DynamicMessage, Value};
+    if topic != "/robot_states" {
+        return data.to_vec();
+    }
+    let pool = DescriptorPool::decode(&schema.data[..]).unwrap();
+    let descriptor = pool.get_message_by_name(&schema.name).unwrap();
+    let mut message = DynamicMessage::decode(descriptor, data).unwrap();
+    if let Value::List(list) = message.get_field_by_name_mut("robots").unwrap() {
+        for robot in list.iter_mut() {
+            if let Value::Message(robot) = robot {
+                robot.set_field_by_name("id", Value::U32(0));
+            }
+        }
+    }
+    prost::Message::encode_to_vec(&message)
+}
+
+#[test]
+fn verify_and_diff_refuse_frames_that_do_not_name_each_robot_once() {
+    let dir = temp_dir().join("robot-0");
+    std::fs::create_dir_all(&dir).unwrap();
+    let log = dir.join("tiny.mcap");
+    run_tiny(&log, "2");
+    let crafted = dir.join("all-robot-0.mcap");
+    copy_log(
+        &log,
+        &crafted,
+        LogEdit {
+            data: &every_robot_named_0,
+            ..LogEdit::NONE
+        },
+    );
+    let output = corral().arg("verify").arg(&crafted).output().unwrap();
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    assert_ne!(output.status.code(), Some(0), "{stdout}");
+    assert!(stdout.contains("names robot 0 more than once"), "{stdout}");
+    let output = corral()
+        .arg("diff")
+        .arg(&log)
+        .arg(&crafted)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("does not name each of its"), "{stderr}");
+}
+
+#[test]
+fn diff_counts_frames_one_log_lacks_as_a_difference() {
+    let dir = temp_dir().join("lengths");
+    std::fs::create_dir_all(&dir).unwrap();
+    let (short, long) = (dir.join("short.mcap"), dir.join("long.mcap"));
+    run_tiny(&short, "2");
+    run_tiny(&long, "4");
+    let output = corral()
+        .arg("diff")
+        .arg(&short)
+        .arg(&long)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    assert_eq!(output.status.code(), Some(1), "{stdout}");
+    assert!(stdout.contains("frames only in"), "{stdout}");
+    assert!(stdout.contains("beyond tolerance"), "{stdout}");
+    // The same log against itself is still within tolerance.
+    let same = corral()
+        .arg("diff")
+        .arg(&short)
+        .arg(&short)
+        .output()
+        .unwrap();
+    assert_eq!(same.status.code(), Some(0));
+}
+
+#[test]
+fn a_schema_prost_reflect_cannot_take_is_a_one_line_error() {
+    let dir = temp_dir().join("proto4");
+    std::fs::create_dir_all(&dir).unwrap();
+    let log = dir.join("tiny.mcap");
+    run_tiny(&log, "2");
+    let crafted = dir.join("proto4.mcap");
+    let proto4 = |topic: &str, data: &[u8]| {
+        let mut data = data.to_vec();
+        if topic == "/robot_states" {
+            let at = data
+                .windows(6)
+                .position(|w| w == b"proto3")
+                .expect("the schema names its syntax");
+            data[at + 5] = b'4';
+        }
+        data
+    };
+    copy_log(
+        &log,
+        &crafted,
+        LogEdit {
+            schema: &proto4,
+            ..LogEdit::NONE
+        },
+    );
+    for args in [vec!["verify"], vec!["diff", log.to_str().unwrap()]] {
+        let output = corral().args(&args).arg(&crafted).output().unwrap();
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert_eq!(output.status.code(), Some(2), "{args:?}: {stderr}");
+        assert_eq!(stderr.trim_end().lines().count(), 1, "{stderr}");
+        assert!(stderr.contains("proto4"), "{stderr}");
+    }
 }

@@ -102,6 +102,14 @@ pub(super) fn diff_logs(
         ),
         None => println!("no divergence ({what})"),
     }
+    for (log, (count, first)) in [(a, found.only_in_a), (b, found.only_in_b)] {
+        if let Some(first) = first {
+            println!(
+                "{count} frames only in {} (the first at {first:.3} s): the logs differ in length or rate",
+                log.display()
+            );
+        }
+    }
     let (a_end, b_end) = (&found.endings.a, &found.endings.b);
     println!(
         "endings: {} (capture {} s) and {} (capture {} s): {}",

@@ -64,12 +64,60 @@ pub struct LogDiff {
     pub first_divergence: Option<(f64, u32, f64)>,
     pub endings: Endings,
     pub deviations: Vec<Deviation>,
+    /// Frames one log has and the other does not: (count, first time s),
+    /// for a and for b. Two logs of different lengths differ.
+    pub only_in_a: (usize, Option<f64>),
+    pub only_in_b: (usize, Option<f64>),
 }
 
 impl LogDiff {
-    /// Within tolerance: no divergence and the same endings.
+    /// Within tolerance: the same frames, no divergence and the same endings.
     pub fn within_tolerance(&self) -> bool {
-        self.first_divergence.is_none() && self.endings.agree()
+        self.first_divergence.is_none()
+            && self.endings.agree()
+            && self.only_in_a.0 == 0
+            && self.only_in_b.0 == 0
+    }
+}
+
+/// Frames of `frames` at times `other` lacks: how many, and the first.
+fn unmatched(
+    frames: &BTreeMap<u64, Vec<RobotState>>,
+    other: &BTreeMap<u64, Vec<RobotState>>,
+) -> (usize, Option<f64>) {
+    let mut times = frames.keys().filter(|t| !other.contains_key(t));
+    let first = times.next().map(|&t| t as f64 * 1e-9);
+    (first.map_or(0, |_| 1 + times.count()), first)
+}
+
+/// Every frame of `frames` names robots 0 .. n once each, n the first
+/// frame's count.
+fn check_frames(frames: &BTreeMap<u64, Vec<RobotState>>, path: &std::path::Path) -> Result<()> {
+    let robots = frames.values().next().map_or(0, Vec::len);
+    for (time, states) in frames {
+        let mut ids: Vec<u32> = states.iter().map(|s| s.id).collect();
+        ids.sort_unstable();
+        if ids.len() != robots || ids.iter().enumerate().any(|(k, &id)| id as usize != k) {
+            return Err(CorralError::Log {
+                path: path.to_owned(),
+                message: format!(
+                    "the frame at {:.6} s does not name each of its {robots} robots once (ids {})",
+                    *time as f64 * 1e-9,
+                    crate::logging::log_diff::short_list(&ids)
+                ),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Up to eight ids, then how many more.
+pub(crate) fn short_list(ids: &[u32]) -> String {
+    let shown: Vec<String> = ids.iter().take(8).map(ToString::to_string).collect();
+    if ids.len() > 8 {
+        format!("{}, ... {} more", shown.join(", "), ids.len() - 8)
+    } else {
+        shown.join(", ")
     }
 }
 
@@ -103,6 +151,8 @@ pub fn diff(a: &LogFile, b: &LogFile, tolerance_cm: f64) -> Result<LogDiff> {
     let (world_a, world_b) = (a.world()?, b.world()?);
     let frames_a = by_time(a.robot_states()?);
     let frames_b = by_time(b.robot_states()?);
+    check_frames(&frames_a, &a.path)?;
+    check_frames(&frames_b, &b.path)?;
     let count =
         |frames: &BTreeMap<u64, Vec<RobotState>>| frames.values().next().map_or(0, Vec::len);
     if count(&frames_a) != count(&frames_b) {
@@ -189,5 +239,7 @@ pub fn diff(a: &LogFile, b: &LogFile, tolerance_cm: f64) -> Result<LogDiff> {
             b: ending(b)?,
         },
         deviations,
+        only_in_a: unmatched(&frames_a, &frames_b),
+        only_in_b: unmatched(&frames_b, &frames_a),
     })
 }

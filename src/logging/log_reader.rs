@@ -189,6 +189,24 @@ impl LogFile {
                 schema.encoding
             )));
         }
+        // prost-reflect 0.16.5 panics while it reports some malformed
+        // descriptors (an unknown `syntax` among them): refuse those first.
+        let files = <prost_reflect::prost_types::FileDescriptorSet as prost::Message>::decode(
+            &schema.data[..],
+        )
+        .map_err(|e| self.error(format!("{topic}: schema {}: {e}", schema.name)))?;
+        if let Some(syntax) = files
+            .file
+            .iter()
+            .filter_map(|f| f.syntax.as_deref())
+            .find(|s| !matches!(*s, "" | "proto2" | "proto3"))
+        {
+            return Err(self.error(format!(
+                "{topic}: schema {}: unknown protobuf syntax `{}` (proto2 or proto3)",
+                schema.name,
+                syntax.escape_default()
+            )));
+        }
         let pool = DescriptorPool::decode(&schema.data[..])
             .map_err(|e| self.error(format!("{topic}: schema {}: {e}", schema.name)))?;
         pool.get_message_by_name(&schema.name)

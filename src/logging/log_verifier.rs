@@ -131,13 +131,28 @@ pub fn verify(log: &LogFile, world_override: Option<&Path>) -> Result<Verificati
     let build_note = build_note(corral.get("build").map(String::as_str));
     let mut sim = Simulation::new(&spec, Some(seed), Some(algorithm))?;
     let robot_count = sim.robot_count();
-    if let Some((time, states)) = recorded.iter().find(|(_, s)| s.len() != robot_count) {
+    // Each frame names each robot once: robots 0 .. robot_count.
+    let names_each_robot_once = |states: &Vec<RobotState>| {
+        let mut ids: Vec<u64> = states.iter().map(|s| u64::from(s.id)).collect();
+        ids.sort_unstable();
+        ids.len() == robot_count && ids.iter().enumerate().all(|(k, &id)| id == k as u64)
+    };
+    if let Some((time, states)) = recorded.iter().find(|(_, s)| !names_each_robot_once(s)) {
+        let mut ids: Vec<u64> = states.iter().map(|s| u64::from(s.id)).collect();
+        ids.sort_unstable();
+        let repeated = ids.windows(2).find(|w| w[0] == w[1]).map(|w| w[0]);
         return Ok(Verification::Incomplete {
-            detail: format!(
-                "the frame at {:.6} s holds {} of the world's {robot_count} robot states",
-                *time as f64 * 1e-9,
-                states.len()
-            ),
+            detail: match repeated {
+                Some(id) => format!(
+                    "the frame at {:.6} s names robot {id} more than once; each of the world's {robot_count} robots must appear once",
+                    *time as f64 * 1e-9
+                ),
+                None => format!(
+                    "the frame at {:.6} s holds {} states, not one for each of the world's {robot_count} robots",
+                    *time as f64 * 1e-9,
+                    states.len()
+                ),
+            },
         });
     }
     let mut recorder = RunRecorder::to_memory(&sim)?;
