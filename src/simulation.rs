@@ -533,7 +533,7 @@ impl Simulation {
                 // No robot has that role yet: the fault waits for one.
                 continue;
             }
-            self.faults.start(k, time_s);
+            self.faults.start(k, time_s, robot);
             match (fault.kind, robot) {
                 (FaultKind::Stop, Some(i)) => self.failed[i] = true,
                 (FaultKind::WeakMotor, Some(i)) => {
@@ -551,19 +551,45 @@ impl Simulation {
             });
         }
         let dt = self.spec.dt_s();
-        let ended: Vec<String> = self
+        let ended: Vec<(FaultKind, Option<usize>)> = self
             .faults
-            .ending(time_s, dt)
+            .ending_on(time_s, dt)
             .into_iter()
-            .map(|f| format!("fault {} ends", fault_name(f.kind)))
+            .map(|(f, robot)| (f.kind, robot))
             .collect();
-        for text in ended {
+        for (kind, robot) in ended {
+            // A robot fault that ends gives the robot back, unless another
+            // fault of the same kind still holds it.
+            match (kind, robot) {
+                (FaultKind::Stop, Some(i)) => self.failed[i] = self.faults.stopped(time_s, i),
+                (FaultKind::WeakMotor, Some(i)) => {
+                    let nominal = self.nominal_wheel_speed_cm_s(i);
+                    let limit = self
+                        .faults
+                        .weak_motor_limit(time_s, i)
+                        .map_or(nominal, |weak| weak.min(nominal));
+                    self.scene.robots[i].drive.limits.max_wheel_speed_cm_s = limit as f32;
+                }
+                _ => {}
+            }
             self.events.push(MissionEvent {
                 time_s,
-                robot: None,
+                robot,
                 kind: EventKind::Fault,
-                text,
+                text: match robot {
+                    Some(i) => format!("fault {} on robot {i} ends", fault_name(kind)),
+                    None => format!("fault {} ends", fault_name(kind)),
+                },
             });
+        }
+    }
+
+    /// Robot `index`'s wheel-speed limit from its world-file model.
+    fn nominal_wheel_speed_cm_s(&self, index: usize) -> f64 {
+        let file = &self.spec.file;
+        match self.scene.robots[index].kind {
+            RobotKind::Hunter => file.hunters.model.max_wheel_speed_cm_s,
+            RobotKind::Target => file.targets.model.max_wheel_speed_cm_s,
         }
     }
 

@@ -58,7 +58,10 @@ fn a_rerun_shows_no_change_and_slower_wheels_show_slower_captures() {
         }
     }
 
-    let slow = dir.join("slower.toml");
+    // The same world, edited: a baseline is a run of the same world file
+    // (by name), whose text may have changed.
+    std::fs::create_dir_all(dir.join("edited")).unwrap();
+    let slow = dir.join("edited").join("paper.toml");
     let text = std::fs::read_to_string("worlds/paper.toml").unwrap();
     std::fs::write(
         &slow,
@@ -97,6 +100,7 @@ fn a_missing_baseline_is_refused_before_the_run() {
         .unwrap();
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert_eq!(output.status.code(), Some(2), "{stderr}");
-    assert!(stderr.contains("trials.csv"), "{stderr}");
+    assert!(stderr.contains("no-such-dir"), "{stderr}");
+    assert!(stderr.contains("not a directory"), "{stderr}");
     assert!(!dir.join("x").exists(), "nothing was run");
 }

@@ -178,7 +178,7 @@ fn non_regular_inputs_and_outputs_over_inputs_are_refused() {
         .unwrap();
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert_eq!(output.status.code(), Some(2), "{stderr}");
-    assert!(stderr.contains("refusing to overwrite"), "{stderr}");
+    assert!(stderr.contains("refusing to replace it"), "{stderr}");
     assert_eq!(
         std::fs::read(&world).unwrap(),
         std::fs::read("worlds/tiny.toml").unwrap()
@@ -364,4 +364,50 @@ fn corral_messages_stay_on_one_line_when_a_value_holds_a_newline() {
     assert_eq!(output.status.code(), Some(2), "{stderr}");
     assert_eq!(stderr.trim_end().lines().count(), 1, "{stderr}");
     assert!(stderr.contains("--shard"), "{stderr}");
+}
+
+#[test]
+fn spawn_poses_may_not_overlap_each_other_walls_or_obstacles() {
+    let base = |hunters: &str, extra: &str| {
+        format!(
+            "algorithm = \"scripted\"\n[arena]\nwidth_cm = 200.0\nheight_cm = 150.0\n[hunters]\ncount = 2\nspawn.poses = {hunters}\n[targets]\ncount = 1\nspawn.poses = [[100.0, 100.0, 0.0]]\n[scripted]\nsegments = [{{ duration_s = 1.0 }}]\n{extra}"
+        )
+    };
+    let box_obstacle = "[[obstacles]]\nshape = \"box\"\nx_cm = 150.0\ny_cm = 50.0\nhalf_width_cm = 10.0\nhalf_height_cm = 10.0\n";
+    for (name, text, words) in [
+        (
+            "close.toml",
+            base("[[50.0, 50.0, 0.0], [55.0, 50.0, 0.0]]", ""),
+            vec!["hunters.spawn.poses[1]", "overlaps"],
+        ),
+        (
+            "same.toml",
+            base("[[50.0, 50.0, 0.0], [50.0, 50.0, 0.0]]", ""),
+            vec!["hunters.spawn.poses[1]", "overlaps"],
+        ),
+        (
+            "wall.toml",
+            base("[[2.0, 50.0, 0.0], [50.0, 50.0, 0.0]]", ""),
+            vec!["hunters.spawn.poses[0]", "walls"],
+        ),
+        (
+            "obstacle.toml",
+            base("[[150.0, 50.0, 0.0], [50.0, 50.0, 0.0]]", box_obstacle),
+            vec!["hunters.spawn.poses[0]", "obstacle"],
+        ),
+    ] {
+        let path = temp_world(name, &text);
+        expect_bad_input("check", &path, &words);
+    }
+    // Touching bodies are fine.
+    let path = temp_world(
+        "touch.toml",
+        &base("[[50.0, 50.0, 0.0], [60.0, 50.0, 0.0]]", ""),
+    );
+    let output = corral().arg("check").arg(&path).output().unwrap();
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
 }

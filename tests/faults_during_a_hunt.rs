@@ -157,6 +157,26 @@ fn bad_fault_entries_are_refused_naming_the_key() {
             "kind = \"sensor_miss\"\nprobability = 0.5\nrandom_at_s = [5.0, 1.0]",
             "faults[0].random_at_s",
         ),
+        // Each kind has exactly its own keys.
+        (
+            "kind = \"stop\"\nrobot = 1\nat_s = 1.0\ndrop_probability = 0.5",
+            "faults[0].drop_probability",
+        ),
+        (
+            "kind = \"latency\"\nlatency_s = 0.1\nat_s = 1.0\nprobability = 0.5",
+            "faults[0].probability",
+        ),
+        // Windows and regions are exact lengths.
+        (
+            "kind = \"blackout\"\nrandom_at_s = [1.0, 2.0, 3.0]",
+            "expected 2 numbers",
+        ),
+        (
+            "kind = \"blackout\"\nat_s = 1.0\nregion_cm = [0.0, 0.0, 5.0, 5.0, 9.0]",
+            "expected 4 numbers",
+        ),
+        // A negative robot is named as such, not as an untagged enum.
+        ("kind = \"stop\"\nrobot = -1\nat_s = 1.0", "robot -1"),
     ] {
         let text = format!("{paper}\n[[faults]]\n{fault}\n");
         let error =
@@ -205,4 +225,81 @@ fn faults_can_be_given_on_the_command_line() {
     let stderr = String::from_utf8_lossy(&bad.stderr);
     assert_eq!(bad.status.code(), Some(2), "{stderr}");
     assert!(stderr.contains("faults[0].robot"), "{stderr}");
+}
+
+/// Robot `index`'s speed, cm/s.
+fn speed_of(sim: &Simulation, index: usize) -> f64 {
+    let v = sim.scene.body(index).linvel();
+    f64::from(v.x.hypot(v.y))
+}
+
+#[test]
+fn timed_stop_and_weak_motor_faults_end_when_they_say() {
+    // A patrolling hunter stopped for 2 s drives again after it.
+    let paper = std::fs::read_to_string("worlds/paper.toml").unwrap();
+    let stopped = common::world(&format!(
+        "{paper}\n[[faults]]\nkind = \"stop\"\nrobot = 2\nat_s = 1.0\nduration_s = 2.0\n"
+    ));
+    let mut sim = Simulation::new(&stopped, Some(3), Some(Algorithm::Patrol)).unwrap();
+    sim.run_for(2.5);
+    assert!(sim.is_failed(2), "stopped during the window");
+    assert!(
+        speed_of(&sim, 2) < 0.5,
+        "moving while stopped: {}",
+        speed_of(&sim, 2)
+    );
+    sim.run_for(2.0);
+    assert!(!sim.is_failed(2), "still failed after the window");
+    assert!(
+        speed_of(&sim, 2) > 2.0,
+        "did not drive again: {}",
+        speed_of(&sim, 2)
+    );
+    // A weak motor for 2 s: the limit drops, then comes back.
+    let weak = common::world(&format!(
+        "{paper}\n[[faults]]\nkind = \"weak_motor\"\nrobot = 2\nat_s = 1.0\nduration_s = 2.0\nmax_wheel_speed_cm_s = 2.0\n"
+    ));
+    let mut sim = Simulation::new(&weak, Some(3), Some(Algorithm::Patrol)).unwrap();
+    let limit = |sim: &Simulation| sim.scene.robots[2].drive.limits.max_wheel_speed_cm_s;
+    sim.run_for(2.0);
+    assert_eq!(limit(&sim), 2.0);
+    sim.run_for(2.0);
+    assert_eq!(limit(&sim), 30.0, "the limit did not come back");
+}
+
+#[test]
+fn a_weak_motor_passes_the_invariant_check_while_its_wheels_brake() {
+    let dir = std::env::temp_dir().join(format!("corral-weak-inv-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let output = std::process::Command::new(env!("CARGO_BIN_EXE_corral"))
+        .args([
+            "run",
+            "worlds/paper.toml",
+            "--seed",
+            "3",
+            "--no-log",
+            "--algorithm",
+            "patrol",
+        ])
+        .args(["--duration", "6", "--check-invariants", "--fault"])
+        .arg("kind = \"weak_motor\", robot = 2, at_s = 2, duration_s = 2, max_wheel_speed_cm_s = 2")
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    assert!(output.status.success(), "{stdout}");
+    assert!(stdout.contains("invariants held"), "{stdout}");
+}
+
+#[test]
+fn a_fault_given_on_the_command_line_is_one_entry_only() {
+    for text in [
+        "kind = \"stop\", robot = 1, at_s = 1 }\nseed = 9\nx = {",
+        "kind = \"stop\", robot = 1, at_s = 1\n",
+    ] {
+        let output = std::process::Command::new(env!("CARGO_BIN_EXE_corral"))
+            .args(["run", "worlds/paper.toml", "--no-log", "--fault", text])
+            .output()
+            .unwrap();
+        common::assert_bad_input(&output, &["--fault", "one line"]);
+    }
 }

@@ -225,6 +225,12 @@ fn read_baseline(
     source: &str,
     out: &Path,
 ) -> anyhow::Result<Vec<TrialResult>> {
+    if !dir.is_dir() {
+        anyhow::bail!(
+            "--baseline {}: not a directory (give the --out of an earlier compare)",
+            dir.display()
+        );
+    }
     if same_directory(dir, out) {
         anyhow::bail!(
             "--baseline {}: is this run's --out; refusing to overwrite the baseline it compares against (give another --out)",

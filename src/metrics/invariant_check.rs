@@ -45,6 +45,10 @@ impl std::fmt::Display for Violation {
 #[derive(Debug, Default)]
 pub struct InvariantCheck {
     energy_before: Vec<f64>,
+    /// The wheel speed each robot's motor can be held to now, cm/s: its
+    /// limit, or, just after the limit dropped (a weak-motor fault), what
+    /// the wheels can have braked to since at their acceleration limit.
+    wheel_allowance_cm_s: Vec<f64>,
     /// When each robot last touched anything.
     last_touch_s: Vec<f64>,
     first: Option<Violation>,
@@ -85,6 +89,8 @@ impl InvariantCheck {
             })
         };
         self.energy_before.resize(sim.robot_count(), 0.0);
+        self.wheel_allowance_cm_s
+            .resize(sim.robot_count(), f64::INFINITY);
         self.last_touch_s
             .resize(sim.robot_count(), f64::NEG_INFINITY);
         for (robot, other, depth_cm) in sim.scene.open_depths() {
@@ -123,6 +129,16 @@ impl InvariantCheck {
             }
             self.energy_before[i] = energy;
             let limits = &sim.scene.robots[i].drive.limits;
+            // A lowered limit is reached at the acceleration limit.
+            let dt = sim.spec.dt_s();
+            let limit_now = f64::from(limits.max_wheel_speed_cm_s);
+            let previous = self.wheel_allowance_cm_s[i];
+            let braked = if previous.is_finite() {
+                previous - f64::from(limits.max_wheel_accel_cm_s2) * dt
+            } else {
+                limit_now
+            };
+            self.wheel_allowance_cm_s[i] = braked.max(limit_now);
             let radius = f64::from(limits.radius_cm);
             let (x, y) = (f64::from(p.x), f64::from(p.y));
             let inside = radius - OVERLAP_TOLERANCE_CM;
@@ -146,7 +162,7 @@ impl InvariantCheck {
             {
                 let [left, right] = wheel_ground_speeds(body, limits.wheel_base_cm);
                 let fastest = f64::from(left.abs().max(right.abs()));
-                let max = f64::from(limits.max_wheel_speed_cm_s);
+                let max = self.wheel_allowance_cm_s[i];
                 let limit = max * (1.0 + WHEEL_SPEED_TOLERANCE) + WHEEL_SPEED_SLACK_CM_S;
                 if fastest > limit {
                     return violation(i, "driven wheel ground speed (cm/s)", fastest, limit);

@@ -12,6 +12,8 @@ pub struct ScheduledFault {
     pub start_s: f64,
     pub end_s: f64,
     pub started: bool,
+    /// The robot a stop or weak-motor fault hit, once it started.
+    pub robot: Option<usize>,
 }
 
 /// What the radio suffers at one moment.
@@ -63,6 +65,7 @@ impl FaultSchedule {
                     start_s,
                     end_s: file.duration_s.map_or(f64::INFINITY, |d| start_s + d),
                     started: false,
+                    robot: None,
                 }
             })
             .collect();
@@ -81,10 +84,12 @@ impl FaultSchedule {
             .collect()
     }
 
-    /// Mark fault `k` as started at `time_s` (its window runs from then).
-    pub fn start(&mut self, k: usize, time_s: f64) {
+    /// Mark fault `k` as started at `time_s` on `robot`, if it hits one
+    /// (its window runs from then).
+    pub fn start(&mut self, k: usize, time_s: f64, robot: Option<usize>) {
         let fault = &mut self.faults[k];
         fault.started = true;
+        fault.robot = robot;
         if fault.start_s < time_s {
             let length = fault.end_s - fault.start_s;
             fault.start_s = time_s;
@@ -125,8 +130,24 @@ impl FaultSchedule {
             .fold(0.0, f64::max)
     }
 
-    /// Windowed faults that end at `time_s`, for the event log.
-    pub fn ending(&self, time_s: f64, dt_s: f64) -> Vec<&FaultFile> {
+    /// Whether robot `robot` is stopped by a fault active at `time_s`.
+    pub fn stopped(&self, time_s: f64, robot: usize) -> bool {
+        self.active(time_s, FaultKind::Stop)
+            .any(|f| f.robot == Some(robot))
+    }
+
+    /// The lowest wheel-speed limit of the weak-motor faults on `robot`
+    /// active at `time_s`, if any.
+    pub fn weak_motor_limit(&self, time_s: f64, robot: usize) -> Option<f64> {
+        self.active(time_s, FaultKind::WeakMotor)
+            .filter(|f| f.robot == Some(robot))
+            .filter_map(|f| f.file.max_wheel_speed_cm_s)
+            .reduce(f64::min)
+    }
+
+    /// Faults that end at `time_s` (within one step of `dt_s`), with the
+    /// robot each hit, in file order.
+    pub fn ending_on(&self, time_s: f64, dt_s: f64) -> Vec<(&FaultFile, Option<usize>)> {
         self.faults
             .iter()
             .filter(|f| {
@@ -135,7 +156,7 @@ impl FaultSchedule {
                     && time_s >= f.end_s - 1e-9
                     && time_s - dt_s < f.end_s - 1e-9
             })
-            .map(|f| &f.file)
+            .map(|f| (&f.file, f.robot))
             .collect()
     }
 }

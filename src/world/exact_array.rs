@@ -17,6 +17,13 @@ pub fn region<'de, D: Deserializer<'de>>(deserializer: D) -> Result<Option<[f64;
         .transpose()
 }
 
+/// A fault's `random_at_s = [from, to]`: exactly two numbers.
+pub fn window<'de, D: Deserializer<'de>>(deserializer: D) -> Result<Option<[f64; 2]>, D::Error> {
+    Option::<Vec<f64>>::deserialize(deserializer)?
+        .map(|v| exact(v, "[from, to]"))
+        .transpose()
+}
+
 /// `spawn.poses`: each exactly `[x_cm, y_cm, heading_deg]`.
 pub fn poses<'de, D: Deserializer<'de>>(
     deserializer: D,

@@ -90,9 +90,42 @@ fn place_group(
                 heading_rad: heading_deg.to_radians(),
             })
             .collect();
-        for pose in &poses {
-            grid.insert(placed.len(), pose.x_cm, pose.y_cm);
-            placed.push((pose.x_cm, pose.y_cm, radius_cm));
+        let arena = &spec.file.arena;
+        for (k, pose) in poses.iter().enumerate() {
+            let refuse = |problem: String| CorralError::Spawn {
+                path: spec.path.clone(),
+                key: format!("{prefix}.spawn.poses[{k}]"),
+                problem,
+            };
+            let (x, y) = (pose.x_cm, pose.y_cm);
+            // Bodies may touch (within a micrometre), never overlap.
+            const TOUCH_CM: f64 = 1e-4;
+            if x < radius_cm - TOUCH_CM
+                || y < radius_cm - TOUCH_CM
+                || x > arena.width_cm - radius_cm + TOUCH_CM
+                || y > arena.height_cm - radius_cm + TOUCH_CM
+            {
+                return Err(refuse(format!(
+                    "a body of radius {radius_cm} cm at ({x}, {y}) crosses the arena's walls"
+                )));
+            }
+            let point = Vector::new(x as f32, y as f32);
+            if obstacles.clearance_up_to_cm(point, radius_cm) < radius_cm - TOUCH_CM {
+                return Err(refuse(format!(
+                    "a body of radius {radius_cm} cm at ({x}, {y}) overlaps an obstacle"
+                )));
+            }
+            if let Some(j) = grid.near(x, y).find(|&j| {
+                let (px, py, pr) = placed[j];
+                crate::math::hypot(px - x, py - y) < pr + radius_cm - TOUCH_CM
+            }) {
+                let (px, py, _) = placed[j];
+                return Err(refuse(format!(
+                    "the body at ({x}, {y}) overlaps the one placed at ({px}, {py})"
+                )));
+            }
+            grid.insert(placed.len(), x, y);
+            placed.push((x, y, radius_cm));
         }
         return Ok(poses);
     }

@@ -71,11 +71,41 @@ pub enum FaultKind {
 /// target that has one) or `"follower"` (the lowest index follower of the
 /// first target that has one). A fault on a role waits from its start time
 /// until some robot has that role.
-#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Eq, Serialize)]
 #[serde(untagged)]
 pub enum FaultRobot {
     Index(usize),
     Role(String),
+}
+
+impl<'de> Deserialize<'de> for FaultRobot {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct RobotVisitor;
+        impl serde::de::Visitor<'_> for RobotVisitor {
+            type Value = FaultRobot;
+            fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.write_str("a robot index (0 or more), \"leader\" or \"follower\"")
+            }
+            fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<FaultRobot, E> {
+                usize::try_from(v)
+                    .map(FaultRobot::Index)
+                    .map_err(|_| E::custom(format!("robot index {v} is too large")))
+            }
+            fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<FaultRobot, E> {
+                u64::try_from(v)
+                    .map_err(|_| {
+                        E::custom(format!(
+                            "robot {v}: give a robot index (0 or more), \"leader\" or \"follower\""
+                        ))
+                    })
+                    .and_then(|v| self.visit_u64(v))
+            }
+            fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<FaultRobot, E> {
+                Ok(FaultRobot::Role(v.to_owned()))
+            }
+        }
+        deserializer.deserialize_any(RobotVisitor)
+    }
 }
 
 /// One `[[faults]]` entry. It starts at `at_s`, or at a time drawn from
@@ -86,9 +116,11 @@ pub struct FaultFile {
     pub kind: FaultKind,
     pub robot: Option<FaultRobot>,
     pub at_s: Option<f64>,
+    #[serde(default, deserialize_with = "crate::world::exact_array::window")]
     pub random_at_s: Option<[f64; 2]>,
-    /// Windowed faults: how long (default: to the end of the run).
+    /// How long the fault lasts (default: to the end of the run).
     pub duration_s: Option<f64>,
+    #[serde(default, deserialize_with = "crate::world::exact_array::region")]
     pub region_cm: Option<[f64; 4]>,
     pub drop_probability: Option<f64>,
     pub latency_s: Option<f64>,

@@ -428,6 +428,38 @@ impl WorldSpec {
             }
             FaultKind::Stop | FaultKind::Blackout => {}
         }
+        // Each kind has exactly its own keys.
+        let owned = [
+            (
+                "drop_probability",
+                fault.drop_probability.is_some(),
+                FaultKind::MessageLoss,
+            ),
+            ("latency_s", fault.latency_s.is_some(), FaultKind::Latency),
+            (
+                "probability",
+                fault.probability.is_some(),
+                FaultKind::SensorMiss,
+            ),
+            (
+                "max_wheel_speed_cm_s",
+                fault.max_wheel_speed_cm_s.is_some(),
+                FaultKind::WeakMotor,
+            ),
+        ];
+        if let Some((name, _, owner)) = owned
+            .iter()
+            .find(|(_, given, owner)| *given && *owner != fault.kind)
+        {
+            return Err(self.invalid(
+                key(name),
+                format!(
+                    "not a key of kind = \"{}\" (only of \"{}\")",
+                    fault_name(fault.kind),
+                    fault_name(*owner)
+                ),
+            ));
+        }
         if let Some([x0, y0, x1, y1]) = fault.region_cm {
             if fault.kind != FaultKind::Blackout {
                 return Err(self.invalid(key("region_cm"), "only a blackout has a region"));
