@@ -48,3 +48,29 @@ pub fn hypot(x: f64, y: f64) -> f64 {
         x.hypot(y)
     }
 }
+
+/// A number as a message shows it: short (`1e308`, `5e-324`, `0.25`),
+/// never hundreds of digits.
+pub fn short_number(value: f64) -> String {
+    let magnitude = value.abs();
+    if value.is_finite() && magnitude != 0.0 && !(1e-4..1e9).contains(&magnitude) {
+        format!("{value:e}")
+    } else {
+        format!("{value}")
+    }
+}
+
+#[cfg(test)]
+mod short_number_tests {
+    use super::short_number;
+
+    #[test]
+    fn extremes_are_short_and_ordinary_numbers_plain() {
+        assert_eq!(short_number(1e308), "1e308");
+        assert_eq!(short_number(5e-324), "5e-324");
+        assert_eq!(short_number(-2.5e12), "-2.5e12");
+        assert_eq!(short_number(0.25), "0.25");
+        assert_eq!(short_number(600.0), "600");
+        assert_eq!(short_number(f64::NAN), "NaN");
+    }
+}

@@ -624,3 +624,146 @@ fn a_schema_prost_reflect_cannot_take_is_a_one_line_error() {
         assert!(stderr.contains("proto4"), "{stderr}");
     }
 }
+
+#[test]
+fn an_unfinished_log_is_named_as_such_and_recover_makes_it_readable() {
+    let dir = temp_dir().join("recover");
+    std::fs::create_dir_all(&dir).unwrap();
+    let log = dir.join("tiny.mcap");
+    // Long enough for more than one chunk, so a cut keeps a whole one.
+    run_tiny(&log, "20");
+    let bytes = std::fs::read(&log).unwrap();
+    let cut = dir.join("cut.mcap");
+    std::fs::write(&cut, &bytes[..bytes.len() * 6 / 10]).unwrap();
+    let inspect = corral().arg("inspect").arg(&cut).output().unwrap();
+    let stderr = String::from_utf8_lossy(&inspect.stderr);
+    assert_eq!(inspect.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("unfinished log"), "{stderr}");
+    assert!(stderr.contains("corral recover"), "{stderr}");
+    let recovered = dir.join("recovered.mcap");
+    let output = corral()
+        .arg("recover")
+        .arg(&cut)
+        .arg("--out")
+        .arg(&recovered)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    assert!(stdout.contains("cut short"), "{stdout}");
+    // Finished and indexed: inspect reads it, and every message in it
+    // reads back.
+    let inspect = corral().arg("inspect").arg(&recovered).output().unwrap();
+    assert!(
+        inspect.status.success(),
+        "{}",
+        String::from_utf8_lossy(&inspect.stderr)
+    );
+    let text = std::fs::read(&recovered).unwrap();
+    let summary = mcap::Summary::read(&text)
+        .unwrap()
+        .expect("a summary section");
+    assert!(!summary.chunk_indexes.is_empty(), "indexed");
+    let kept = mcap::MessageStream::new(&text).unwrap().count();
+    assert!(kept > 0);
+    // The frames it kept are the original's, bit for bit; the rest is
+    // reported as missing.
+    let diff = corral()
+        .arg("diff")
+        .arg(&log)
+        .arg(&recovered)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&diff.stdout);
+    assert_eq!(diff.status.code(), Some(1), "{stdout}");
+    assert!(stdout.contains("no divergence"), "{stdout}");
+    assert!(stdout.contains("frames only in"), "{stdout}");
+    // It will not write over its input.
+    let onto = corral()
+        .arg("recover")
+        .arg(&cut)
+        .arg("--out")
+        .arg(&cut)
+        .output()
+        .unwrap();
+    assert_eq!(onto.status.code(), Some(2));
+}
+
+#[test]
+fn a_full_stdout_is_one_line_and_exit_2_and_usage_errors_are_one_line() {
+    let Ok(full) = std::fs::OpenOptions::new().write(true).open("/dev/full") else {
+        return;
+    };
+    for args in [vec!["layout"], vec!["check", "worlds/tiny.toml"]] {
+        let output = corral()
+            .args(&args)
+            .stdout(full.try_clone().unwrap())
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert_eq!(output.status.code(), Some(2), "{args:?}: {stderr}");
+        assert_eq!(stderr.trim_end().lines().count(), 1, "{stderr}");
+        assert!(stderr.contains("standard output"), "{stderr}");
+    }
+    let output = corral().args(["run", "--bogus"]).output().unwrap();
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(2), "{stderr}");
+    assert_eq!(stderr.trim_end().lines().count(), 1, "{stderr}");
+    assert!(
+        stderr.contains("--bogus") && stderr.contains("usage: corral run"),
+        "{stderr}"
+    );
+}
+
+#[test]
+fn a_live_run_at_a_slow_pace_ends_within_a_second_of_sigterm() {
+    let dir = temp_dir().join("slow-live");
+    std::fs::create_dir_all(&dir).unwrap();
+    let log = dir.join("slow.mcap");
+    // 0.001 x real time: one physics step is 17 s of wall time.
+    let mut child = corral()
+        .args([
+            "run",
+            "worlds/tiny.toml",
+            "--live",
+            "--port",
+            "0",
+            "--speed",
+            "0.001",
+            "--out",
+        ])
+        .arg(&log)
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(Duration::from_millis(1500));
+    let sent = std::time::Instant::now();
+    assert!(
+        Command::new("kill")
+            .args(["-TERM", &child.id().to_string()])
+            .status()
+            .unwrap()
+            .success()
+    );
+    let status = loop {
+        if let Some(status) = child.try_wait().unwrap() {
+            break status;
+        }
+        assert!(
+            sent.elapsed() < Duration::from_secs(5),
+            "still running 5 s after SIGTERM"
+        );
+        std::thread::sleep(Duration::from_millis(20));
+    };
+    let took = sent.elapsed();
+    assert_eq!(status.code(), Some(130));
+    assert!(
+        took < Duration::from_secs(1),
+        "ended {took:?} after SIGTERM"
+    );
+    assert!(log.exists(), "the log is finished");
+}

@@ -188,7 +188,7 @@ pub(super) fn compare(args: CompareArgs) -> anyhow::Result<ExitCode> {
         rows.len(),
     )
     .write(&out)?;
-    print!("{}", table(&summary));
+    out!("{}", table(&summary));
     if let Some(baseline) = &baseline {
         let changes = corral::experiments::compare_to_baseline(baseline, &rows);
         if changes.is_empty() {
@@ -197,9 +197,9 @@ pub(super) fn compare(args: CompareArgs) -> anyhow::Result<ExitCode> {
                 args.baseline.as_ref().expect("given").display()
             );
         }
-        print!("{}", corral::experiments::baseline_table(&changes));
+        out!("{}", corral::experiments::baseline_table(&changes));
     }
-    println!(
+    outln!(
         "{} runs on {jobs} threads in {wall:.2} s; outputs in {}",
         plan.len(),
         out.display()
@@ -370,8 +370,8 @@ pub(super) fn merge(
     {
         return Err(error.into());
     }
-    print!("{}", table(&summary));
-    println!(
+    out!("{}", table(&summary));
+    outln!(
         "merged {} rows from {} shards into {}",
         rows.len(),
         finished.len(),
@@ -436,7 +436,7 @@ pub(super) fn sweep(args: SweepArgs) -> anyhow::Result<ExitCode> {
     std::fs::create_dir_all(&out).with_context(|| format!("{}: cannot create", out.display()))?;
     let path = out.join("sweep.csv");
     corral::files::write_atomically(&path, csv.as_bytes())?;
-    println!(
+    outln!(
         "{runs} runs ({} settings x {} trials) on {jobs} threads in {:.2} s: {}",
         points.len(),
         plan.len(),

@@ -10,35 +10,35 @@ use corral::logging::{LogFile, Verification, verify};
 pub(super) fn inspect(path: &Path) -> anyhow::Result<ExitCode> {
     let log = LogFile::open(path)?;
     let overview = log.overview()?;
-    println!("{}: written by {}", path.display(), overview.library);
+    outln!("{}: written by {}", path.display(), overview.library);
     let seconds = |ns: u64| ns as f64 * 1e-9;
-    println!(
+    outln!(
         "{} messages from {:.3} s to {:.3} s (duration {:.3} s of simulated time)",
         overview.message_count,
         seconds(overview.start_ns),
         seconds(overview.end_ns),
         seconds(overview.end_ns.saturating_sub(overview.start_ns))
     );
-    println!("channels:");
+    outln!("channels:");
     for (topic, schema, count) in &overview.channels {
-        println!("  {topic:<24} {schema:<24} {count:>8}");
+        outln!("  {topic:<24} {schema:<24} {count:>8}");
     }
     for (name, entries) in &overview.metadata {
-        println!("metadata {name}:");
+        outln!("metadata {name}:");
         for (key, value) in entries {
-            println!("  {key} = {value}");
+            outln!("  {key} = {value}");
         }
     }
     for (name, media_type, size) in &overview.attachments {
-        println!("attachment {name} ({media_type}, {size} bytes)");
+        outln!("attachment {name} ({media_type}, {size} bytes)");
     }
     match overview
         .metadata
         .get("corral.outcome")
         .and_then(|m| m.get("outcome"))
     {
-        Some(outcome) => println!("outcome: {outcome}"),
-        None => println!("outcome: not recorded"),
+        Some(outcome) => outln!("outcome: {outcome}"),
+        None => outln!("outcome: not recorded"),
     }
     Ok(ExitCode::SUCCESS)
 }
@@ -50,7 +50,10 @@ pub(super) fn diff_logs(
     csv: Option<&Path>,
 ) -> anyhow::Result<ExitCode> {
     if !(tolerance_cm.is_finite() && tolerance_cm >= 0.0) {
-        anyhow::bail!("--tolerance-cm: must be a distance of 0 cm or more, got {tolerance_cm}");
+        anyhow::bail!(
+            "--tolerance-cm: must be a distance of 0 cm or more, got {}",
+            corral::math::short_number(tolerance_cm)
+        );
     }
     if let Some(out) = csv {
         corral::files::check_output(out, &[a, b], "--csv")?;
@@ -69,18 +72,18 @@ pub(super) fn diff_logs(
         corral::files::write_atomically(path, text.as_bytes())
             .with_context(|| format!("{}: cannot write the deviation CSV", path.display()))?;
     }
-    println!(
+    outln!(
         "{} against {}: {} common frames, {} robots",
         b.display(),
         a.display(),
         found.frames,
         found.robots.len()
     );
-    println!(
+    outln!(
         "robot  largest position difference   largest heading difference   largest energy difference"
     );
     for robot in &found.robots {
-        println!(
+        outln!(
             "{:>5}  {:>12.6} cm at {:>9.3} s   {:>10.6} rad at {:>9.3} s   {:>10.3e} at {:>9.3} s",
             robot.robot,
             robot.position_cm.value,
@@ -97,21 +100,21 @@ pub(super) fn diff_logs(
         "bit for bit".to_owned()
     };
     match found.first_divergence {
-        Some((time_s, robot, cm)) => println!(
-            "first divergence ({what}): t = {time_s:.6} s, robot {robot}, {cm:.6} cm apart"
-        ),
-        None => println!("no divergence ({what})"),
+        Some((time_s, robot, cm)) => {
+            outln!("first divergence ({what}): t = {time_s:.6} s, robot {robot}, {cm:.6} cm apart")
+        }
+        None => outln!("no divergence ({what})"),
     }
     for (log, (count, first)) in [(a, found.only_in_a), (b, found.only_in_b)] {
         if let Some(first) = first {
-            println!(
+            outln!(
                 "{count} frames only in {} (the first at {first:.3} s): the logs differ in length or rate",
                 log.display()
             );
         }
     }
     let (a_end, b_end) = (&found.endings.a, &found.endings.b);
-    println!(
+    outln!(
         "endings: {} (capture {} s) and {} (capture {} s): {}",
         a_end.0,
         a_end.1,
@@ -124,7 +127,7 @@ pub(super) fn diff_logs(
         }
     );
     let within = found.within_tolerance();
-    println!(
+    outln!(
         "{}",
         if within {
             "within tolerance"
@@ -139,7 +142,7 @@ pub(super) fn verify_log(path: &Path, world: Option<&Path>) -> anyhow::Result<Ex
     let log = LogFile::open(path)?;
     match verify(&log, world)? {
         Verification::Identical { frames, poses } => {
-            println!(
+            outln!(
                 "{}: identical: {poses} poses in {frames} frames reproduced bit for bit",
                 path.display()
             );
@@ -152,14 +155,14 @@ pub(super) fn verify_log(path: &Path, world: Option<&Path>) -> anyhow::Result<Ex
             build_note,
         } => {
             let note = build_note.map_or_else(String::new, |n| format!(" ({n})"));
-            println!(
+            outln!(
                 "{}: diverged at t = {time_s:.6} s, robot {robot}: {detail}{note}",
                 path.display()
             );
             Ok(ExitCode::from(1))
         }
         Verification::Incomplete { detail } => {
-            println!("{}: cannot be verified: {detail}", path.display());
+            outln!("{}: cannot be verified: {detail}", path.display());
             Ok(ExitCode::from(1))
         }
     }

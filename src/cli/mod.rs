@@ -1,5 +1,27 @@
 //! Command-line parsing (clap) and the subcommands that drive the library.
 
+/// `println!` to standard output that returns a write error (a full disk,
+/// a closed terminal) to the caller instead of panicking.
+macro_rules! outln {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        writeln!(std::io::stdout(), $($arg)*).map_err($crate::cli::stdout_error)?;
+    }};
+}
+
+/// `print!` to standard output, as [`outln!`].
+macro_rules! out {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        write!(std::io::stdout(), $($arg)*).map_err($crate::cli::stdout_error)?;
+    }};
+}
+
+/// A failed write to standard output, as the one-line error `main` prints.
+pub(crate) fn stdout_error(error: std::io::Error) -> anyhow::Error {
+    anyhow::anyhow!("cannot write to standard output: {error}")
+}
+
 mod arguments;
 mod experiment_commands;
 mod log_commands;
@@ -71,6 +93,16 @@ enum CommandLine {
         /// The world whose arena the 3D view shows whole.
         world: Option<PathBuf>,
     },
+    /// Rewrite what an interrupted or full-disk run wrote (a `.partial-*`
+    /// file, or a log cut short) as a finished, indexed log that inspect,
+    /// diff and Foxglove read.
+    Recover {
+        /// The unfinished log.
+        partial: PathBuf,
+        /// Where to write the finished log.
+        #[arg(long)]
+        out: PathBuf,
+    },
     /// Run a world at its physics step and at successive halvings of it and
     /// report how far each summary quantity moves (exit 0 when the world's
     /// step is converged, 1 when it is not).
@@ -110,19 +142,53 @@ enum CommandLine {
 pub fn run() -> anyhow::Result<ExitCode> {
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
-        Err(error) => {
-            let code = if error.use_stderr() { 2 } else { 0 };
+        Err(error) if !error.use_stderr() => {
+            // --help and --version: clap's own text, exit 0.
             let _ = error.print();
-            return Ok(ExitCode::from(code));
+            return Ok(ExitCode::SUCCESS);
         }
+        Err(error)
+            if error.kind() == clap::error::ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand =>
+        {
+            // `corral` alone: the help screen, as an error.
+            let _ = error.print();
+            return Ok(ExitCode::from(2));
+        }
+        Err(error) => anyhow::bail!("{}", one_line_usage_error(&error.render().to_string())),
     };
-    match cli.command {
+    let code = run_command(cli.command)?;
+    // What print! left in the buffer must reach its reader too.
+    std::io::Write::flush(&mut std::io::stdout()).map_err(stdout_error)?;
+    Ok(code)
+}
+
+/// clap's multi-line error as one line: its first line, with the usage it
+/// names, if any.
+fn one_line_usage_error(rendered: &str) -> String {
+    let mut lines = rendered.lines().map(str::trim).filter(|l| !l.is_empty());
+    let first = lines
+        .next()
+        .unwrap_or("bad arguments")
+        .trim_start_matches("error: ")
+        .to_owned();
+    let usage = rendered
+        .lines()
+        .map(str::trim)
+        .find_map(|l| l.strip_prefix("Usage: "));
+    match usage {
+        Some(usage) => format!("{first} (usage: {usage}; see --help)"),
+        None => first,
+    }
+}
+
+fn run_command(command: CommandLine) -> anyhow::Result<ExitCode> {
+    match command {
         CommandLine::Check { world } => {
             let spec = WorldSpec::load(&world)?;
             let mut rng =
                 <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(spec.file.seed);
             let spawn = plan_spawn(&spec, &mut rng)?;
-            println!(
+            outln!(
                 "{}: ok ({} hunters, {} targets, {} obstacles, algorithm {})",
                 world.display(),
                 spawn.hunters.len(),
@@ -153,12 +219,29 @@ pub fn run() -> anyhow::Result<ExitCode> {
                 .map_err(|problem| anyhow::anyhow!("--algorithm: {problem}"))?;
             let report =
                 corral::experiments::step_convergence_of(&world, seed, algorithm, levels as usize)?;
-            print!("{}", report.to_text());
+            out!("{}", report.to_text());
             Ok(if report.converged() {
                 ExitCode::SUCCESS
             } else {
                 ExitCode::from(1)
             })
+        }
+        CommandLine::Recover { partial, out } => {
+            let recovery = corral::logging::recover(&partial, &out)?;
+            outln!(
+                "{}: {} messages on {} channels up to {:.3} s, {} metadata records, {} attachments; {}",
+                out.display(),
+                recovery.messages,
+                recovery.channels,
+                recovery.last_log_time_ns.map_or(0.0, |t| t as f64 * 1e-9),
+                recovery.metadata,
+                recovery.attachments,
+                match &recovery.stopped {
+                    Some(why) => format!("reading stopped at a record cut short ({why})"),
+                    None => "read to the end of its data".to_owned(),
+                }
+            );
+            Ok(ExitCode::SUCCESS)
         }
         CommandLine::Compare(args) => compare(args),
         CommandLine::Sweep(args) => sweep(args),
@@ -178,7 +261,7 @@ pub fn run() -> anyhow::Result<ExitCode> {
                 }
                 None => ArenaExtent::default(),
             };
-            println!(
+            outln!(
                 "{}",
                 serde_json::to_string_pretty(&foxglove_layout(arena)).expect("layout serialises")
             );

@@ -60,7 +60,10 @@ pub(super) fn run_world(args: RunArgs) -> anyhow::Result<ExitCode> {
     if let Some(duration) = args.duration
         && !(duration.is_finite() && duration > 0.0)
     {
-        anyhow::bail!("--duration: must be a positive number of seconds, got {duration}");
+        anyhow::bail!(
+            "--duration: must be a positive number of seconds, got {}",
+            corral::math::short_number(duration)
+        );
     }
     if !(args.speed.is_finite() && args.speed > 0.0 && args.speed <= 1e6) {
         anyhow::bail!(
@@ -120,7 +123,7 @@ pub(super) fn run_world(args: RunArgs) -> anyhow::Result<ExitCode> {
                 return Err(error.into());
             }
         };
-        println!(
+        outln!(
             "live: in Foxglove, Open connection → Foxglove WebSocket → ws://127.0.0.1:{port} \
              (layout: corral layout {}); Ctrl-C ends the run",
             args.world.display()
@@ -139,9 +142,17 @@ pub(super) fn run_world(args: RunArgs) -> anyhow::Result<ExitCode> {
         }
         if let Some((start, speed)) = pace {
             // Live: no faster than real time x --speed.
+            // In short naps, so Ctrl-C or SIGTERM ends the run within one
+            // at any --speed.
             let due = std::time::Duration::from_secs_f64(simulation.time_s() / speed);
-            if let Some(wait) = due.checked_sub(start.elapsed()) {
-                std::thread::sleep(wait);
+            while let Some(wait) = due.checked_sub(start.elapsed()) {
+                if interrupted.load(Ordering::SeqCst) {
+                    break;
+                }
+                std::thread::sleep(wait.min(std::time::Duration::from_millis(50)));
+            }
+            if interrupted.load(Ordering::SeqCst) {
+                break;
             }
         }
         let step = match (recorder.as_mut(), invariants.as_mut()) {
@@ -184,15 +195,15 @@ pub(super) fn run_world(args: RunArgs) -> anyhow::Result<ExitCode> {
         return Err(error.into());
     }
     let summary = simulation.summary(started.elapsed().as_secs_f64());
-    print!("{}", summary.to_text());
+    out!("{}", summary.to_text());
     if was_interrupted {
-        println!(
+        outln!(
             "interrupted at {:.2} s of simulated time",
             simulation.time_s()
         );
     }
     if let Some(path) = &log_path {
-        println!("log: {}", path.display());
+        outln!("log: {}", path.display());
     }
     if let Some(path) = &args.summary_json {
         let json = serde_json::to_string_pretty(&summary).context("serialising the summary")?;
@@ -201,10 +212,10 @@ pub(super) fn run_world(args: RunArgs) -> anyhow::Result<ExitCode> {
     if let Some(check) = &invariants {
         match check.violation() {
             Some(violation) => {
-                println!("invariant violated: {violation}");
+                outln!("invariant violated: {violation}");
                 return Ok(ExitCode::from(1));
             }
-            None => println!("invariants held over {} steps", check.steps_checked()),
+            None => outln!("invariants held over {} steps", check.steps_checked()),
         }
     }
     Ok(if was_interrupted {

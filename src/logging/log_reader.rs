@@ -53,7 +53,19 @@ impl LogFile {
         }
     }
 
+    /// A file that starts as MCAP but does not end as one: a run cut short
+    /// (killed, or a full disk) before its log was finished.
+    fn is_unfinished(&self) -> bool {
+        self.bytes.starts_with(mcap::MAGIC) && !self.bytes.ends_with(mcap::MAGIC)
+    }
+
     fn summary(&self) -> Result<mcap::Summary> {
+        if self.is_unfinished() {
+            return Err(self.error(format!(
+                "an unfinished log (it stops before its end, as a run cut short or a full disk leaves it); `corral recover {} --out LOG` rewrites what it holds as a finished log",
+                self.path.display()
+            )));
+        }
         mcap::Summary::read(&self.bytes)
             .map_err(|e| self.error(e))?
             .ok_or_else(|| self.error("no summary section (the file was not finished)"))

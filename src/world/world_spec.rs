@@ -83,10 +83,19 @@ impl WorldSpec {
         } else if value.is_finite() && value > 0.0 {
             Err(self.invalid(
                 key,
-                format!("{value} is outside what the f32 physics can represent (about 1.2e-38 to 3.4e38)"),
+                format!(
+                    "{} is outside what the f32 physics can represent (about 1.2e-38 to 3.4e38)",
+                    crate::math::short_number(value)
+                ),
             ))
         } else {
-            Err(self.invalid(key, format!("must be a positive number, got {value}")))
+            Err(self.invalid(
+                key,
+                format!(
+                    "must be a positive number, got {}",
+                    crate::math::short_number(value)
+                ),
+            ))
         }
     }
 
@@ -94,7 +103,15 @@ impl WorldSpec {
         if value.is_finite() && (low..=high).contains(&value) {
             Ok(())
         } else {
-            Err(self.invalid(key, format!("must lie in [{low}, {high}], got {value}")))
+            Err(self.invalid(
+                key,
+                format!(
+                    "must lie in [{}, {}], got {}",
+                    crate::math::short_number(low),
+                    crate::math::short_number(high),
+                    crate::math::short_number(value)
+                ),
+            ))
         }
     }
 
