@@ -69,27 +69,24 @@ pub fn recover(partial: &Path, out: &Path) -> Result<Recovery> {
             }
         };
         match record {
-            Record::Schema { header, data } => {
-                if schemas.insert(header.id) {
-                    writer
-                        .add_schema_with_id(header.id, &header.name, &header.encoding, &data)
-                        .map_err(write_error)?;
-                    recovery.schemas += 1;
-                }
+            // Schemas and channels repeat (in every chunk): each is added once.
+            Record::Schema { header, data } if schemas.insert(header.id) => {
+                writer
+                    .add_schema_with_id(header.id, &header.name, &header.encoding, &data)
+                    .map_err(write_error)?;
+                recovery.schemas += 1;
             }
-            Record::Channel(channel) => {
-                if channels.insert(channel.id) {
-                    writer
-                        .add_channel_with_id(
-                            channel.id,
-                            channel.schema_id,
-                            &channel.topic,
-                            &channel.message_encoding,
-                            &channel.metadata,
-                        )
-                        .map_err(write_error)?;
-                    recovery.channels += 1;
-                }
+            Record::Channel(channel) if channels.insert(channel.id) => {
+                writer
+                    .add_channel_with_id(
+                        channel.id,
+                        channel.schema_id,
+                        &channel.topic,
+                        &channel.message_encoding,
+                        &channel.metadata,
+                    )
+                    .map_err(write_error)?;
+                recovery.channels += 1;
             }
             Record::Message { header, data } if channels.contains(&header.channel_id) => {
                 writer
