@@ -411,3 +411,13 @@ fn spawn_poses_may_not_overlap_each_other_walls_or_obstacles() {
         String::from_utf8_lossy(&output.stderr)
     );
 }
+
+#[test]
+fn extreme_numbers_are_shown_short_in_errors() {
+    let path = temp_world("huge.toml", "[arena]\nwidth_cm = 1e308\n");
+    let line = expect_bad_input("check", &path, &["arena.width_cm", "1e308"]);
+    assert!(line.len() < 200, "{line}");
+    let path = temp_world("tiny-value.toml", "[hunters.model]\nmass_kg = 5e-324\n");
+    let line = expect_bad_input("check", &path, &["mass_kg", "5e-324"]);
+    assert!(line.len() < 200, "{line}");
+}

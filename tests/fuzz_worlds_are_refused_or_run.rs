@@ -36,3 +36,58 @@ fn the_shipped_worlds_themselves_are_accepted() {
         assert!(exercise(&world), "{world}");
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 150, ..ProptestConfig::default() })]
+
+    #[test]
+    fn fault_tables_never_panic(picks in proptest::collection::vec((0usize..64, 0usize..64), 1..8)) {
+        common::fuzz::exercise(&common::fuzz::fault_table(&picks));
+    }
+
+    #[test]
+    fn fault_strings_never_panic(picks in proptest::collection::vec((0usize..64, 0usize..64), 1..8)) {
+        common::fuzz::exercise_fault_string(&common::fuzz::fault_string(&picks));
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 100, ..ProptestConfig::default() })]
+
+    #[test]
+    fn mutated_shards_and_baselines_never_panic(
+        in_manifest in any::<bool>(),
+        edits in proptest::collection::vec((any::<u8>(), any::<usize>(), any::<usize>(), any::<u8>()), 1..4),
+    ) {
+        let (mut trials, mut manifest) = SHARD.clone();
+        for (kind, at, len, byte) in edits {
+            if in_manifest {
+                manifest = common::fuzz::mutate(&manifest, kind, at, len, byte);
+            } else {
+                trials = common::fuzz::mutate(&trials, kind, at, len, byte);
+            }
+        }
+        common::fuzz::exercise_shard(&trials, &manifest);
+    }
+
+    #[test]
+    fn crafted_protobuf_logs_never_panic(
+        target in any::<usize>(), kind in any::<u8>(), at in any::<usize>(), len in any::<usize>(), byte in any::<u8>(),
+    ) {
+        common::fuzz::exercise_log(common::fuzz::mutate_log(&LOG, target, kind, at, len, byte));
+    }
+}
+
+static SHARD: std::sync::LazyLock<(String, String)> =
+    std::sync::LazyLock::new(common::fuzz::shard_files);
+static LOG: std::sync::LazyLock<Vec<u8>> = std::sync::LazyLock::new(common::fuzz::tiny_log);
+
+#[test]
+fn the_fuzz_seeds_themselves_are_accepted() {
+    let (trials, manifest) = SHARD.clone();
+    assert!(common::fuzz::exercise_shard(&trials, &manifest));
+    assert!(common::fuzz::exercise_log(LOG.clone()));
+    assert!(common::fuzz::exercise_fault_string(
+        "kind = \"stop\", robot = 2, at_s = 1"
+    ));
+}

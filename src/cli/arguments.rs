@@ -7,34 +7,7 @@ use corral::world::Algorithm;
 
 /// `spec` with the `--fault` entries added (validated like the world's own).
 pub(super) fn with_faults(spec: WorldSpec, faults: &[String]) -> anyhow::Result<WorldSpec> {
-    if faults.is_empty() {
-        return Ok(spec);
-    }
-    #[derive(serde::Deserialize)]
-    #[serde(deny_unknown_fields)]
-    struct One {
-        fault: corral::world::FaultFile,
-    }
-    let mut file = spec.file;
-    for text in faults {
-        // One inline table's keys: a line break could close it and add
-        // top-level TOML.
-        if text.contains(['\n', '\r', '}']) {
-            anyhow::bail!(
-                "--fault `{}`: give the keys of one [[faults]] entry on one line, without braces",
-                text.escape_default()
-            );
-        }
-        let one: One = toml::from_str(&format!("fault = {{ {text} }}")).map_err(|e| {
-            anyhow::anyhow!(
-                "--fault `{}`: {}",
-                text.replace('\n', " "),
-                e.message().replace('\n', " ")
-            )
-        })?;
-        file.faults.push(one.fault);
-    }
-    Ok(WorldSpec::from_file(&spec.path, file)?)
+    Ok(spec.with_fault_entries(faults)?)
 }
 
 pub(super) fn parse_algorithm(text: &str) -> Result<Algorithm, String> {

@@ -53,6 +53,39 @@ impl WorldSpec {
     }
 
     /// Build from an in-memory structure (tests, sweeps), validating it.
+    /// This world with more `[[faults]]` entries, each given as the keys of
+    /// one entry on one line (`kind = "stop", robot = 2, at_s = 10`, as
+    /// `--fault` takes them), validated like the world's own.
+    pub fn with_fault_entries(self, entries: &[String]) -> Result<Self> {
+        if entries.is_empty() {
+            return Ok(self);
+        }
+        #[derive(serde::Deserialize)]
+        #[serde(deny_unknown_fields)]
+        struct One {
+            fault: FaultFile,
+        }
+        let bad = |text: &str, problem: String| CorralError::Argument {
+            what: format!("--fault `{}`", text.escape_default()),
+            problem,
+        };
+        let mut file = self.file;
+        for text in entries {
+            // One inline table's keys: a line break or brace could close it
+            // and add top-level TOML.
+            if text.contains(['\n', '\r', '}']) {
+                return Err(bad(
+                    text,
+                    "give the keys of one [[faults]] entry on one line, without braces".to_owned(),
+                ));
+            }
+            let one: One = toml::from_str(&format!("fault = {{ {text} }}"))
+                .map_err(|e| bad(text, e.message().replace('\n', " ")))?;
+            file.faults.push(one.fault);
+        }
+        Self::from_file(&self.path, file)
+    }
+
     pub fn from_file(path: &Path, file: WorldFile) -> Result<Self> {
         let source = toml::to_string(&file).map_err(|error| CorralError::Parse {
             path: path.to_owned(),

@@ -158,3 +158,283 @@ pub fn shipped_worlds() -> Vec<String> {
     worlds.sort();
     worlds
 }
+
+/// Keys a `[[faults]]` entry may hold, and values to put there (right and
+/// wrong types, lengths and ranges).
+pub const FAULT_KEYS: &[&str] = &[
+    "kind",
+    "robot",
+    "at_s",
+    "random_at_s",
+    "duration_s",
+    "region_cm",
+    "drop_probability",
+    "latency_s",
+    "probability",
+    "max_wheel_speed_cm_s",
+    "bogus",
+];
+pub const FAULT_VALUES: &[&str] = &[
+    "\"stop\"",
+    "\"blackout\"",
+    "\"message_loss\"",
+    "\"latency\"",
+    "\"sensor_miss\"",
+    "\"weak_motor\"",
+    "\"leader\"",
+    "\"follower\"",
+    "\"captain\"",
+    "0",
+    "3",
+    "-1",
+    "99999999999",
+    "0.5",
+    "1.5",
+    "1e308",
+    "nan",
+    "inf",
+    "[1.0, 2.0]",
+    "[2.0, 1.0]",
+    "[1.0, 2.0, \"three\", [4]]",
+    "[0.0, 0.0, 100.0, 100.0]",
+    "[0.0, 0.0, 100.0]",
+    "[]",
+    "true",
+    "{ a = 1 }",
+];
+
+/// The keys and values `picks` chooses, as `key = value` pairs. Half the
+/// cases start from a kind and a start time, so that more of them get past
+/// the parser to validation and the run.
+fn fault_pairs(picks: &[(usize, usize)]) -> Vec<String> {
+    let skeleton = picks.first().filter(|(k, _)| k % 2 == 0).map(|&(_, v)| {
+        let kinds = [
+            "stop",
+            "blackout",
+            "message_loss",
+            "latency",
+            "sensor_miss",
+            "weak_motor",
+        ];
+        vec![
+            format!("kind = \"{}\"", kinds[v % kinds.len()]),
+            "at_s = 1.0".to_owned(),
+        ]
+    });
+    let with_skeleton = skeleton.is_some();
+    let picked = picks
+        .iter()
+        .skip(usize::from(with_skeleton))
+        .filter(move |&&(k, _)| {
+            // Keys the skeleton holds are not repeated.
+            !with_skeleton || !matches!(FAULT_KEYS[k % FAULT_KEYS.len()], "kind" | "at_s")
+        });
+    skeleton
+        .into_iter()
+        .flatten()
+        .chain(picked.map(|&(k, v)| {
+            format!(
+                "{} = {}",
+                FAULT_KEYS[k % FAULT_KEYS.len()],
+                FAULT_VALUES[v % FAULT_VALUES.len()]
+            )
+        }))
+        .collect()
+}
+
+/// The paper world with one `[[faults]]` table of the picked keys.
+pub fn fault_table(picks: &[(usize, usize)]) -> String {
+    let paper = std::fs::read_to_string("worlds/paper.toml").unwrap();
+    format!("{paper}\n[[faults]]\n{}\n", fault_pairs(picks).join("\n"))
+}
+
+/// A `--fault` string of the picked keys (or, with `raw`, the bytes given).
+pub fn fault_string(picks: &[(usize, usize)]) -> String {
+    fault_pairs(picks).join(", ")
+}
+
+/// Build and step a world given as a spec.
+fn exercise_spec(spec: &WorldSpec) -> bool {
+    match Simulation::new(spec, Some(1), None) {
+        Ok(mut sim) => {
+            for _ in 0..30 {
+                if sim.step().is_some() {
+                    break;
+                }
+            }
+            true
+        }
+        Err(_) => false,
+    }
+}
+
+/// A `--fault` string on the paper world: refused, or run a little.
+pub fn exercise_fault_string(text: &str) -> bool {
+    let spec = WorldSpec::load(Path::new("worlds/paper.toml")).unwrap();
+    match spec.with_fault_entries(&[text.to_owned()]) {
+        Ok(spec) => exercise_spec(&spec),
+        Err(_) => false,
+    }
+}
+
+/// A directory of this process's own for one fuzz case's files.
+fn case_dir(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!(
+        "corral-fuzz-{name}-{}-{:?}",
+        std::process::id(),
+        std::thread::current().id()
+    ));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// A real shard's files: (trials.csv, shard.json) of a 4-seed tiny compare.
+pub fn shard_files() -> (String, String) {
+    use corral::experiments::{Shard, ShardManifest, plan_trials, run_trials};
+    use corral::world::Algorithm;
+    let spec = WorldSpec::load(Path::new("worlds/tiny.toml")).unwrap();
+    let algorithms = [Algorithm::Adaptive, Algorithm::Rigid];
+    let shard = Shard { index: 0, count: 1 };
+    let plan = plan_trials(&algorithms, 1, 4, shard);
+    let rows = run_trials(&spec, "tiny.toml", &plan, 1, &|| {}).unwrap();
+    let mut csv = String::from(corral::experiments::CSV_HEADER) + "\n";
+    for row in corral::experiments::canonical(rows.clone()) {
+        csv.push_str(&row.to_csv());
+        csv.push('\n');
+    }
+    let manifest = ShardManifest::new(
+        "tiny.toml",
+        &spec.source,
+        &["adaptive".to_owned(), "rigid".to_owned()],
+        1,
+        4,
+        shard,
+        rows.len(),
+    );
+    (csv, serde_json::to_string_pretty(&manifest).unwrap())
+}
+
+/// A shard directory of `trials` and `manifest` text, read and checked as
+/// merge and compare --baseline do: refused, or accepted. Never a panic,
+/// never a huge allocation.
+pub fn exercise_shard(trials: &str, manifest: &str) -> bool {
+    let dir = case_dir("shard");
+    std::fs::write(dir.join("trials.csv"), trials).unwrap();
+    std::fs::write(dir.join("shard.json"), manifest).unwrap();
+    let Ok(Some(manifest)) = corral::experiments::ShardManifest::read(&dir) else {
+        return false;
+    };
+    let path = dir.join("trials.csv");
+    let Ok(rows) = corral::experiments::read_trials(&path) else {
+        return false;
+    };
+    manifest.check_rows(&rows, &path).is_ok()
+}
+
+/// A log read as inspect, verify and diff read it: its overview, its
+/// robot states, and a diff against itself. Returns whether it was read.
+pub fn exercise_log(bytes: Vec<u8>) -> bool {
+    let log = corral::logging::LogFile::from_bytes("fuzz.mcap", bytes);
+    let overview = log.overview().is_ok();
+    let states = log.robot_states().is_ok();
+    let diff = corral::logging::diff(&log, &log, 0.0).is_ok();
+    overview && states && diff
+}
+
+/// `log` rewritten with one message's payload or one schema mutated:
+/// `target` picks which record, the rest as [`mutate`] on bytes.
+pub fn mutate_log(log: &[u8], target: usize, kind: u8, at: usize, len: usize, byte: u8) -> Vec<u8> {
+    let mut writer = mcap::WriteOptions::new()
+        .create(std::io::Cursor::new(Vec::new()))
+        .unwrap();
+    // The log's metadata and attachment (its world) go along, so the
+    // readers get past them to the messages.
+    let summary = mcap::Summary::read(log).unwrap().unwrap();
+    for index in &summary.metadata_indexes {
+        writer
+            .write_metadata(&mcap::read::metadata(log, index).unwrap())
+            .unwrap();
+    }
+    for index in &summary.attachment_indexes {
+        writer
+            .attach(&mcap::read::attachment(log, index).unwrap())
+            .unwrap();
+    }
+    let messages: Vec<mcap::Message<'_>> = mcap::MessageStream::new(log)
+        .unwrap()
+        .map(|m| m.unwrap())
+        .collect();
+    let pick = target % (messages.len().max(1));
+    let schema_too = target.is_multiple_of(7);
+    let mut swapped: std::collections::BTreeMap<u16, std::sync::Arc<mcap::Channel<'_>>> =
+        Default::default();
+    for (k, message) in messages.into_iter().enumerate() {
+        let mutate_bytes = |data: &[u8]| {
+            let mut bytes = data.to_vec();
+            if bytes.is_empty() {
+                return bytes;
+            }
+            let at = at % bytes.len();
+            let end = (at + len % 16).min(bytes.len());
+            match kind % 3 {
+                0 => bytes[at] = byte,
+                1 => {
+                    bytes.drain(at..end);
+                }
+                _ => {
+                    let slice = bytes[at..end].to_vec();
+                    bytes.splice(at..at, slice);
+                }
+            }
+            bytes
+        };
+        let channel = if schema_too && k == pick {
+            swapped
+                .entry(message.channel.id)
+                .or_insert_with(|| {
+                    let schema = message.channel.schema.as_ref().unwrap();
+                    // New ids: the writer keeps one content per id.
+                    std::sync::Arc::new(mcap::Channel {
+                        id: message.channel.id + 1000,
+                        schema: Some(std::sync::Arc::new(mcap::Schema {
+                            id: schema.id + 1000,
+                            data: std::borrow::Cow::Owned(mutate_bytes(&schema.data)),
+                            ..(**schema).clone()
+                        })),
+                        ..(*message.channel).clone()
+                    })
+                })
+                .clone()
+        } else {
+            swapped
+                .get(&message.channel.id)
+                .cloned()
+                .unwrap_or_else(|| message.channel.clone())
+        };
+        let data = if k == pick && !schema_too {
+            mutate_bytes(&message.data)
+        } else {
+            message.data.to_vec()
+        };
+        let _ = writer.write(&mcap::Message {
+            channel,
+            data: std::borrow::Cow::Owned(data),
+            ..message
+        });
+    }
+    writer.finish().unwrap();
+    writer.into_inner().into_inner()
+}
+
+/// A real short log of tiny.toml, in memory.
+pub fn tiny_log() -> Vec<u8> {
+    let spec = WorldSpec::load(Path::new("worlds/tiny.toml")).unwrap();
+    let mut sim = Simulation::new(&spec, None, None).unwrap();
+    let mut recorder = corral::logging::RunRecorder::to_memory(&sim).unwrap();
+    for _ in 0..120 {
+        if sim.step_with(&mut recorder).unwrap().is_some() {
+            break;
+        }
+    }
+    recorder.finish(&sim, false).unwrap().unwrap()
+}
