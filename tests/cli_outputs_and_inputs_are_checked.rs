@@ -347,3 +347,33 @@ fn a_compare_that_fails_half_way_leaves_no_manifest_and_no_partial_files() {
         .unwrap();
     assert_bad_input(&merged, &["finished shard"]);
 }
+
+#[test]
+fn layout_writes_whole_to_out_and_never_over_its_world() {
+    let dir = fresh_dir("layout-out");
+    let world = dir.join("w.toml");
+    std::fs::copy("worlds/tiny.toml", &world).unwrap();
+    let out = dir.join("corral.json");
+    run_ok(
+        corral_command()
+            .arg("layout")
+            .arg(&world)
+            .arg("--out")
+            .arg(&out),
+    );
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    assert!(json["configById"].is_object());
+    let over = corral_command()
+        .arg("layout")
+        .arg(&world)
+        .arg("--out")
+        .arg(&world)
+        .output()
+        .unwrap();
+    assert_bad_input(&over, &["--out", "input"]);
+    assert_eq!(
+        std::fs::read(&world).unwrap(),
+        std::fs::read("worlds/tiny.toml").unwrap()
+    );
+}

@@ -92,6 +92,10 @@ enum CommandLine {
     Layout {
         /// The world whose arena the 3D view shows whole.
         world: Option<PathBuf>,
+        /// Write the layout to this file (whole or not at all) instead of
+        /// standard output.
+        #[arg(long)]
+        out: Option<PathBuf>,
     },
     /// Rewrite what an interrupted or full-disk run wrote (a `.partial-*`
     /// file, or a log cut short) as a finished, indexed log that inspect,
@@ -250,7 +254,11 @@ fn run_command(command: CommandLine) -> anyhow::Result<ExitCode> {
             out,
             allow_partial,
         } => merge(&shards, &out, allow_partial),
-        CommandLine::Layout { world } => {
+        CommandLine::Layout { world, out } => {
+            if let Some(path) = &out {
+                let inputs: Vec<&std::path::Path> = world.iter().map(PathBuf::as_path).collect();
+                corral::files::check_output(path, &inputs, "--out")?;
+            }
             let arena = match world {
                 Some(world) => {
                     let spec = WorldSpec::load(&world)?;
@@ -261,10 +269,12 @@ fn run_command(command: CommandLine) -> anyhow::Result<ExitCode> {
                 }
                 None => ArenaExtent::default(),
             };
-            outln!(
-                "{}",
-                serde_json::to_string_pretty(&foxglove_layout(arena)).expect("layout serialises")
-            );
+            let json =
+                serde_json::to_string_pretty(&foxglove_layout(arena)).expect("layout serialises");
+            match &out {
+                Some(path) => corral::files::write_atomically(path, (json + "\n").as_bytes())?,
+                None => outln!("{json}"),
+            }
             Ok(ExitCode::SUCCESS)
         }
     }
