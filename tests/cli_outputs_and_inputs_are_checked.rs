@@ -7,17 +7,7 @@ mod common;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
-use common::{assert_bad_input, corral_command, fresh_dir, make_fifo};
-
-fn run_ok(command: &mut std::process::Command) -> String {
-    let output = command.output().unwrap();
-    assert!(
-        output.status.success(),
-        "{}",
-        String::from_utf8_lossy(&output.stderr)
-    );
-    String::from_utf8_lossy(&output.stdout).to_string()
-}
+use common::{assert_bad_input, corral_command, fresh_dir, make_fifo, run_ok};
 
 /// A finished 4-trial compare of tiny.toml in `dir`/`name`.
 fn compare_output(dir: &Path, name: &str, extra: &[&str]) -> PathBuf {
