@@ -86,9 +86,16 @@ impl Frame {
             });
             radii_cm.push(f64::from(robot.drive.limits.radius_cm));
         }
-        let formations: Vec<FormationView> = (0..sim.robot_count())
-            .filter_map(|i| sim.controller(i).formation_view())
-            .collect();
+        // One formation per target: a stopped leader's team is gone, and
+        // of two leaders of one target the lower index is shown.
+        let mut formations: Vec<FormationView> = Vec::new();
+        for i in (0..sim.robot_count()).filter(|&i| !sim.is_failed(i)) {
+            if let Some(view) = sim.controller(i).formation_view()
+                && formations.iter().all(|shown| shown.target != view.target)
+            {
+                formations.push(view);
+            }
+        }
         let position = |i: usize| Point2::new(f64::from(robots[i].x_cm), f64::from(robots[i].y_cm));
         let (mut team_errors, mut center_errors, mut radius_errors, mut angle_errors) =
             (Vec::new(), Vec::new(), Vec::new(), Vec::new());

@@ -3,13 +3,18 @@
 //! What is written, and how often:
 //! - `/tf` (robot poses), `/robot_states` (every robot in one message),
 //!   `/metrics` and `/formation`: every frame, at `logging.rate_hz`;
-//! - `/robots` (one entity per robot, locked to its tf frame): a robot's
-//!   entity when its role changes, and every robot once a second;
+//! - `/robots` (one entity per robot, locked to its tf frame): every robot
+//!   in one message, when a role changes (at most every
+//!   [`ROBOTS_MIN_INTERVAL_NS`], so a change waits at most that long) and
+//!   once a second;
 //! - `/arena` (floor, walls, obstacles): once a second;
 //! - `/events`, `/contacts`, `/contact_markers`: when they happen.
 //!
-//! The once-a-second copies keep the scene on screen after a seek, and
-//! show a live viewer the whole scene within a second of connecting.
+//! After a seek Foxglove draws each scene topic's latest message alone, so
+//! every `/robots` message carries every robot and every `/formation`
+//! message every formation: the scene is whole at any moment. The
+//! once-a-second copies show a live viewer the whole scene within a second
+//! of connecting.
 
 use std::sync::Arc;
 
@@ -24,6 +29,8 @@ use crate::mission::MissionEvent;
 
 /// How often the scenery and every robot entity are sent again.
 const REFRESH_NS: u64 = 1_000_000_000;
+/// The shortest time between two `/robots` messages sent for role changes.
+pub const ROBOTS_MIN_INTERVAL_NS: u64 = 250_000_000;
 
 /// The run's channels, all on its own context.
 struct Channels {
@@ -56,6 +63,8 @@ pub struct FrameLogger {
     next_refresh_ns: u64,
     /// Per robot: the role its entity was last sent with.
     shown_roles: Vec<Option<Role>>,
+    /// When `/robots` was last sent, ns.
+    robots_sent_ns: Option<u64>,
     /// Targets whose formation the last frame showed.
     shown_formations: Vec<usize>,
     /// `robot_<id>`, built once.
@@ -79,6 +88,7 @@ impl FrameLogger {
             arena,
             next_refresh_ns: 0,
             shown_roles: vec![None; robot_count],
+            robots_sent_ns: None,
             shown_formations: Vec::new(),
             frame_ids: (0..robot_count as u32)
                 .map(scene_encoder::robot_frame)
@@ -107,24 +117,33 @@ impl FrameLogger {
             channels.arena.log(&self.arena, t);
             self.next_refresh_ns = t.saturating_add(REFRESH_NS);
         }
-        let changed: Vec<_> = frame
+        let role_changed = frame
             .states
             .robots
             .iter()
-            .zip(&frame.radii_cm)
-            .zip(&mut self.shown_roles)
-            .filter(|((robot, _), shown)| refresh || **shown != Some(robot.role))
-            .map(|((robot, radius), shown)| {
-                *shown = Some(robot.role);
-                scene_encoder::robot_entity(t, robot, *radius)
-            })
-            .collect();
-        if !changed.is_empty() {
+            .zip(&self.shown_roles)
+            .any(|(robot, shown)| *shown != Some(robot.role));
+        let due = self
+            .robots_sent_ns
+            .is_none_or(|sent| t >= sent.saturating_add(ROBOTS_MIN_INTERVAL_NS));
+        if refresh || (role_changed && due) {
+            let entities = frame
+                .states
+                .robots
+                .iter()
+                .zip(&frame.radii_cm)
+                .zip(&mut self.shown_roles)
+                .map(|((robot, radius), shown)| {
+                    *shown = Some(robot.role);
+                    scene_encoder::robot_entity(t, robot, *radius)
+                })
+                .collect();
             let update = SceneUpdate {
                 deletions: Vec::new(),
-                entities: changed,
+                entities,
             };
             channels.robots.log(&update, t);
+            self.robots_sent_ns = Some(t);
         }
         let transforms = scene_encoder::transforms(frame, &self.frame_ids);
         channels.tf.log(&transforms, t);

@@ -1,0 +1,108 @@
+//! After a seek Foxglove draws each scene topic's latest message alone: at
+//! 200 evenly spaced times of a log, the latest `/robots` message names
+//! every robot once and the latest `/formation` message each formation
+//! once, also in a run whose leader is stopped by a fault.
+
+use std::path::Path;
+
+use corral::logging::{LogFile, RunRecorder};
+use corral::{Simulation, WorldSpec};
+
+/// A whole run of `world` (with `faults` added) as a log in memory.
+fn log_of(world: &str, seed: u64, faults: &[&str]) -> (LogFile, usize) {
+    let spec = WorldSpec::load(Path::new(world))
+        .unwrap()
+        .with_fault_entries(&faults.iter().map(|f| (*f).to_owned()).collect::<Vec<_>>())
+        .unwrap();
+    let mut sim = Simulation::new(&spec, Some(seed), None).unwrap();
+    let mut recorder = RunRecorder::to_memory(&sim).unwrap();
+    while sim.step_with(&mut recorder).unwrap().is_none() {}
+    let robots = sim.robot_count();
+    let bytes = recorder.finish(&sim, false).unwrap().unwrap();
+    (LogFile::from_bytes(world, bytes), robots)
+}
+
+/// Entity ids of each message on `topic`, by log time.
+fn entity_ids(log: &LogFile, topic: &str) -> Vec<(u64, Vec<String>)> {
+    log.messages_json(topic)
+        .unwrap()
+        .into_iter()
+        .map(|(t, json)| {
+            let ids = json["entities"]
+                .as_array()
+                .map(|entities| {
+                    entities
+                        .iter()
+                        .map(|e| e["id"].as_str().unwrap().to_owned())
+                        .collect()
+                })
+                .unwrap_or_default();
+            (t, ids)
+        })
+        .collect()
+}
+
+/// The latest message at or before `t`.
+fn latest(messages: &[(u64, Vec<String>)], t: u64) -> Option<&Vec<String>> {
+    messages
+        .iter()
+        .rev()
+        .find(|(time, _)| *time <= t)
+        .map(|(_, ids)| ids)
+}
+
+fn assert_whole_at_every_sampled_time(log: &LogFile, robots: usize) {
+    let robot_messages = entity_ids(log, "/robots");
+    let formation_messages = entity_ids(log, "/formation");
+    let end = robot_messages
+        .last()
+        .unwrap()
+        .0
+        .max(formation_messages.last().map_or(0, |m| m.0));
+    let mut every_robot: Vec<String> = (0..robots).map(|i| format!("robot_{i}")).collect();
+    every_robot.sort();
+    for k in 0..200u64 {
+        let t = end * k / 199;
+        let mut shown = latest(&robot_messages, t)
+            .unwrap_or_else(|| panic!("no /robots message by {t} ns"))
+            .clone();
+        shown.sort();
+        assert_eq!(
+            shown,
+            every_robot,
+            "{}: /robots at {t} ns",
+            log.path.display()
+        );
+        if let Some(formations) = latest(&formation_messages, t) {
+            let mut unique = formations.clone();
+            unique.sort();
+            unique.dedup();
+            assert_eq!(
+                unique.len(),
+                formations.len(),
+                "{}: a formation twice at {t} ns: {formations:?}",
+                log.path.display()
+            );
+        }
+    }
+}
+
+#[test]
+fn every_robot_and_each_formation_once_after_any_seek() {
+    let (log, robots) = log_of("worlds/paper.toml", 3, &[]);
+    assert_whole_at_every_sampled_time(&log, robots);
+    let (log, robots) = log_of("worlds/two_targets.toml", 1, &[]);
+    assert_whole_at_every_sampled_time(&log, robots);
+}
+
+#[test]
+fn a_stopped_leaders_formation_is_not_drawn_twice() {
+    for seed in [1, 3] {
+        let (log, robots) = log_of(
+            "worlds/paper.toml",
+            seed,
+            &["kind = \"stop\", robot = \"leader\", at_s = 10"],
+        );
+        assert_whole_at_every_sampled_time(&log, robots);
+    }
+}
