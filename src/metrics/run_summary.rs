@@ -71,11 +71,27 @@ pub struct RobotSummary {
     pub contact_impulse_n_s: f64,
 }
 
+/// Simulated over wall-clock time, with digits where they matter: 731,
+/// 12, 0.25, 0.0013.
+fn real_time_factor(sim_time_s: f64, wall_time_s: f64) -> String {
+    if wall_time_s <= 0.0 {
+        return "inf".to_owned();
+    }
+    let factor = sim_time_s / wall_time_s;
+    if factor >= 100.0 {
+        format!("{factor:.0}")
+    } else {
+        // Two significant digits.
+        let digits = (1.0 - factor.max(1e-12).log10().floor()).max(0.0) as usize;
+        format!("{factor:.digits$}")
+    }
+}
+
 impl RunSummary {
     /// A short human-readable report.
     pub fn to_text(&self) -> String {
         let mut text = format!(
-            "world {}  seed {}  algorithm {}\noutcome {}{}\nsimulated {:.2} s in {} steps, wall {:.3} s ({:.0}x real time)\ncollisions: robot-robot {}, robot-wall {}, fastest impact {:.1} cm/s\nhunter energy used (mean): {:.1}% of budget\n",
+            "world {}  seed {}  algorithm {}\noutcome {}{}\nsimulated {:.2} s in {} steps, wall {:.3} s ({}x real time)\ncollisions: robot-robot {}, robot-wall {}, fastest impact {:.1} cm/s\nhunter energy used (mean): {:.1}% of budget\n",
             self.world,
             self.seed,
             self.algorithm,
@@ -86,11 +102,7 @@ impl RunSummary {
             self.sim_time_s,
             self.steps,
             self.wall_time_s,
-            if self.wall_time_s > 0.0 {
-                self.sim_time_s / self.wall_time_s
-            } else {
-                f64::INFINITY
-            },
+            real_time_factor(self.sim_time_s, self.wall_time_s),
             self.collisions.robot_robot,
             self.collisions.robot_wall,
             self.max_impact_speed_cm_s,
@@ -126,5 +138,19 @@ impl RunSummary {
             ));
         }
         text
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::real_time_factor;
+
+    #[test]
+    fn slow_runs_show_their_real_time_factor() {
+        assert_eq!(real_time_factor(731.0, 1.0), "731");
+        assert_eq!(real_time_factor(12.4, 1.0), "12");
+        assert_eq!(real_time_factor(1.0, 4.0), "0.25");
+        assert_eq!(real_time_factor(1.0, 800.0), "0.0013");
+        assert_eq!(real_time_factor(1.0, 0.0), "inf");
     }
 }

@@ -71,6 +71,9 @@ pub struct Hunter<F: Formation> {
     spare_inbox: Vec<Message>,
     /// The sensed targets grouped, regrouped every tick in the same memory.
     target_groups: TargetGroups,
+    /// The target this hunter saw last tick, if any: a detection is
+    /// reported once per sighting, not every tick it lasts.
+    sighted: Option<usize>,
 }
 
 /// How many times followers and free hunters pass a recruitment on.
@@ -91,6 +94,7 @@ impl<F: Formation> Hunter<F> {
             dismissed: None,
             spare_inbox: Vec::new(),
             target_groups: TargetGroups::default(),
+            sighted: None,
         }
     }
 
@@ -197,6 +201,9 @@ impl<F: Formation> Controller for Hunter<F> {
                     .total_cmp(&(b.centroid_cm - position).norm_squared())
             }),
         };
+        if seen.is_none() {
+            self.sighted = None;
+        }
         if let Some(group) = seen {
             let target = committed.unwrap_or(group.id);
             self.update_track(TargetTrack {
@@ -208,14 +215,23 @@ impl<F: Formation> Controller for Hunter<F> {
             if let Role::Leader(state) = &mut self.role {
                 state.extent_cm = group.extent_cm;
             }
+            // Once per sighting, and never of a target already captured.
+            let new_sighting = self.sighted != Some(target);
+            self.sighted = Some(target);
+            let captured = observation
+                .targets
+                .iter()
+                .any(|t| t.index == target && t.declared_captured);
             if self.role == Role::Patrolling {
-                Self::event(
-                    context,
-                    now,
-                    me,
-                    EventKind::Detection,
-                    format!("hunter {me} detects target {target}"),
-                );
+                if new_sighting && !captured {
+                    Self::event(
+                        context,
+                        now,
+                        me,
+                        EventKind::Detection,
+                        format!("hunter {me} detects target {target}"),
+                    );
+                }
                 match self.known_leader(target, now) {
                     // Dismissed from a complete team: go on patrolling.
                     Some(leader) if leader != me && self.was_dismissed(target, now) => {}
