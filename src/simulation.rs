@@ -792,11 +792,6 @@ impl Simulation {
                 energy_exhausted_at_s: self.stats[i].exhausted_at_s,
             })
             .collect();
-        let hunter_energy: Vec<f64> = robots
-            .iter()
-            .filter(|r| r.kind == "hunter")
-            .map(|r| r.energy_used)
-            .collect();
         // Each target's leader, the lowest index first, in one pass.
         let mut leaders: Vec<Option<usize>> = vec![None; self.scene.robots.len()];
         for (i, controller) in self.controllers.iter().enumerate().rev() {
@@ -845,11 +840,7 @@ impl Simulation {
                 .iter()
                 .map(|r| r.max_impact_speed_cm_s)
                 .fold(0.0, f64::max),
-            hunter_energy_used_mean: if hunter_energy.is_empty() {
-                0.0
-            } else {
-                hunter_energy.iter().sum::<f64>() / hunter_energy.len() as f64
-            },
+            hunter_energy_used_mean: self.hunter_energy_mean(),
             hunter_energy_used_at_capture_mean: self.energy_at_capture.filter(|_| {
                 self.spec.file.capture.captured_target == CapturedTarget::KeepsEscaping
             }),

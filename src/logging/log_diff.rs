@@ -103,7 +103,7 @@ fn check_frames(frames: &BTreeMap<u64, Vec<RobotState>>, path: &std::path::Path)
                 message: format!(
                     "the frame at {:.6} s does not name each of its {robots} robots once (ids {})",
                     *time as f64 * 1e-9,
-                    crate::logging::log_diff::short_list(&ids)
+                    short_list(&ids)
                 ),
             });
         }
@@ -112,7 +112,7 @@ fn check_frames(frames: &BTreeMap<u64, Vec<RobotState>>, path: &std::path::Path)
 }
 
 /// Up to eight ids, then how many more.
-pub(crate) fn short_list(ids: &[u32]) -> String {
+fn short_list(ids: &[u32]) -> String {
     let shown: Vec<String> = ids.iter().take(8).map(ToString::to_string).collect();
     if ids.len() > 8 {
         format!("{}, ... {} more", shown.join(", "), ids.len() - 8)
