@@ -1,7 +1,9 @@
 //! `corral run --live` through the built binary: a plain WebSocket client
 //! speaking Foxglove's protocol (subprotocol `foxglove.sdk.v1`) sees the
 //! channels advertised, subscribes and receives `/tf` at the paced rate;
-//! a port in use is refused with exit 2; Ctrl-C ends it with a finished log.
+//! a client offering only the older name `foxglove.websocket.v1` (Foxglove
+//! 1.x, Lichtblick) is answered in that name and receives `/tf` too; a port
+//! in use is refused with exit 2; Ctrl-C ends it with a finished log.
 
 use std::io::{BufRead, BufReader};
 use std::net::TcpStream;
@@ -48,17 +50,19 @@ fn start_live(extra: &[&str]) -> (Child, u16) {
 }
 
 fn connect(port: u16) -> WebSocket<MaybeTlsStream<TcpStream>> {
+    connect_offering(port, "foxglove.sdk.v1")
+}
+
+/// Connect offering only `subprotocol`; the server must answer in it.
+fn connect_offering(port: u16, subprotocol: &str) -> WebSocket<MaybeTlsStream<TcpStream>> {
     let mut request = format!("ws://127.0.0.1:{port}")
         .into_client_request()
         .unwrap();
     request
         .headers_mut()
-        .insert("Sec-WebSocket-Protocol", "foxglove.sdk.v1".parse().unwrap());
+        .insert("Sec-WebSocket-Protocol", subprotocol.parse().unwrap());
     let (socket, response) = tungstenite::connect(request).unwrap();
-    assert_eq!(
-        response.headers()["Sec-WebSocket-Protocol"],
-        "foxglove.sdk.v1"
-    );
+    assert_eq!(response.headers()["Sec-WebSocket-Protocol"], subprotocol);
     socket
 }
 
@@ -163,6 +167,25 @@ fn a_websocket_client_subscribes_and_receives_tf_paced_by_speed() {
         "the live run's log: {}",
         String::from_utf8_lossy(&verify.stdout)
     );
+}
+
+#[test]
+fn a_client_offering_only_the_foxglove_1x_name_receives_tf() {
+    let (mut child, port) = start_live(&["--no-log", "--duration", "120"]);
+    // Two clients at once, one per name, both served by the same run.
+    let mut legacy = connect_offering(port, "foxglove.websocket.v1");
+    let mut sdk = connect(port);
+    let (tf, topics) = subscribe_all(&mut legacy);
+    assert!(topics.iter().any(|t| t == "/robots"), "{topics:?}");
+    let (first_ns, _, transforms) = next_tf(&mut legacy, tf);
+    assert_eq!(transforms.transforms.len(), 11, "one transform per robot");
+    let (later_ns, _, _) = next_tf(&mut legacy, tf);
+    assert!(later_ns > first_ns, "the legacy client keeps receiving");
+    let (sdk_tf, _) = subscribe_all(&mut sdk);
+    next_tf(&mut sdk, sdk_tf);
+    drop(legacy);
+    drop(sdk);
+    assert_eq!(interrupt(&mut child), Some(130));
 }
 
 #[test]

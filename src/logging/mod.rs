@@ -12,6 +12,7 @@ mod log_verifier;
 mod positioned_writer;
 mod run_recorder;
 mod scene_encoder;
+mod subprotocol_relay;
 
 pub use corral_messages::{
     Contact, ContactOther, ContactPhase, Kind, Metrics, RobotState, RobotStates, Role,

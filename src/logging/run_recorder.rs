@@ -20,6 +20,7 @@ use crate::logging::frame::{Frame, time_ns};
 use crate::logging::frame_logger::{FrameLogger, LogItem};
 use crate::logging::positioned_writer::{IoErrorSlot, PositionedWriter};
 use crate::logging::scene_encoder;
+use crate::logging::subprotocol_relay::SubprotocolRelay;
 use crate::simulation::{RunLog, Simulation};
 
 /// What a run log says about itself before the first message.
@@ -96,7 +97,7 @@ pub struct RunRecorder {
     mcap: Option<McapWriterHandle<PositionedWriter<LogTarget>>>,
     paths: Option<LogPaths>,
     io_error: IoErrorSlot,
-    live: Option<foxglove::WebSocketServerHandle>,
+    live: Option<(foxglove::WebSocketServerHandle, SubprotocolRelay)>,
     logger: Option<(SyncSender<Vec<LogItem>>, JoinHandle<()>)>,
     /// Items not yet handed to the logger thread, and the robot states in them.
     batch: Vec<LogItem>,
@@ -272,20 +273,39 @@ impl RunRecorder {
 
     /// Serve this run's channels over the Foxglove WebSocket protocol on
     /// `host:port` (port 0: any free port); returns the bound port.
+    ///
+    /// corral binds the public port itself and relays each connection to
+    /// the SDK server on a loopback port, so that clients offering the
+    /// older subprotocol name `foxglove.websocket.v1` connect too.
     pub fn serve(&mut self, host: &str, port: u16) -> Result<u16> {
+        let address = format!("{host}:{port}");
+        let live_error = |message: String| CorralError::Live {
+            address: address.clone(),
+            message,
+        };
+        let listener =
+            std::net::TcpListener::bind((host, port)).map_err(|e| live_error(e.to_string()))?;
+        let bound = listener
+            .local_addr()
+            .map_err(|e| live_error(e.to_string()))?
+            .port();
         let handle = self
             .context
             .websocket_server()
             .name("corral")
-            .bind(host, port)
+            .bind("127.0.0.1", 0)
             .capabilities([foxglove::websocket::Capability::Time])
             .start_blocking()
-            .map_err(|e| CorralError::Live {
-                address: format!("{host}:{port}"),
-                message: e.to_string(),
-            })?;
-        let bound = handle.port();
-        self.live = Some(handle);
+            .map_err(|e| live_error(e.to_string()))?;
+        let backend = std::net::SocketAddr::from(([127, 0, 0, 1], handle.port()));
+        let relay = match SubprotocolRelay::start(listener, backend) {
+            Ok(relay) => relay,
+            Err(e) => {
+                handle.stop().wait_blocking();
+                return Err(live_error(e.to_string()));
+            }
+        };
+        self.live = Some((handle, relay));
         // A client that connects now sees the scene at once.
         self.send(LogItem::Refresh)?;
         Ok(bound)
@@ -338,8 +358,9 @@ impl RunRecorder {
 
     /// Stop the live server, if one is running, after its last messages.
     fn stop_live(&mut self) {
-        if let Some(live) = self.live.take() {
-            live.stop().wait_blocking();
+        if let Some((server, relay)) = self.live.take() {
+            relay.stop();
+            server.stop().wait_blocking();
         }
     }
 
@@ -356,7 +377,7 @@ impl RunRecorder {
 
     fn frame(&mut self, sim: &Simulation) -> Result<()> {
         let frame = Frame::capture(sim);
-        if let Some(live) = &self.live {
+        if let Some((live, _)) = &self.live {
             live.broadcast_time(frame.time_ns);
         }
         self.send(LogItem::Frame(Box::new(frame)))
