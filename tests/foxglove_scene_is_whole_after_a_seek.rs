@@ -1,7 +1,9 @@
 //! After a seek Foxglove draws each scene topic's latest message alone: at
-//! 200 evenly spaced times of a log, the latest `/robots` message names
-//! every robot once and the latest `/formation` message each formation
-//! once, also in a run whose leader is stopped by a fault.
+//! 200 evenly spaced times of a log, the latest `/robots` and `/labels`
+//! messages name every robot once, the latest `/formation` message each
+//! formation once, and the latest `/contact_markers` message every contact
+//! that started in the second before, also in a run whose leader is
+//! stopped by a fault.
 
 use std::path::Path;
 
@@ -61,6 +63,18 @@ fn assert_whole_at_every_sampled_time(log: &LogFile, robots: usize) {
         .max(formation_messages.last().map_or(0, |m| m.0));
     let mut every_robot: Vec<String> = (0..robots).map(|i| format!("robot_{i}")).collect();
     every_robot.sort();
+    let label_messages = entity_ids(log, "/labels");
+    let mut every_label: Vec<String> = (0..robots).map(|i| format!("label_{i}")).collect();
+    every_label.sort();
+    let marker_messages = entity_ids(log, "/contact_markers");
+    let starts: Vec<(u64, String)> = log
+        .messages_json("/contacts")
+        .unwrap()
+        .into_iter()
+        .filter(|(_, c)| c["phase"].as_u64().unwrap_or(0) == 0)
+        .map(|(t, c)| (t, format!("contact_{}", c["id"].as_u64().unwrap_or(0))))
+        .collect();
+    assert!(!starts.is_empty(), "{}: no contacts", log.path.display());
     for k in 0..200u64 {
         let t = end * k / 199;
         let mut shown = latest(&robot_messages, t)
@@ -71,6 +85,35 @@ fn assert_whole_at_every_sampled_time(log: &LogFile, robots: usize) {
             shown,
             every_robot,
             "{}: /robots at {t} ns",
+            log.path.display()
+        );
+        let mut labels = latest(&label_messages, t)
+            .unwrap_or_else(|| panic!("no /labels message by {t} ns"))
+            .clone();
+        labels.sort();
+        assert_eq!(
+            labels,
+            every_label,
+            "{}: /labels at {t} ns",
+            log.path.display()
+        );
+        let mut recent: Vec<String> = starts
+            .iter()
+            .filter(|(start, _)| *start <= t && t < start + 1_000_000_000)
+            .map(|(_, id)| id.clone())
+            .collect();
+        recent.sort();
+        let mut drawn: Vec<String> = latest(&marker_messages, t)
+            .cloned()
+            .unwrap_or_default()
+            .into_iter()
+            .filter(|id| recent.contains(id))
+            .collect();
+        drawn.sort();
+        assert_eq!(
+            drawn,
+            recent,
+            "{}: contact markers at {t} ns",
             log.path.display()
         );
         if let Some(formations) = latest(&formation_messages, t) {

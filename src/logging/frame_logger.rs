@@ -7,8 +7,10 @@
 //!   in one message, when a role changes (at most every
 //!   [`ROBOTS_MIN_INTERVAL_NS`], so a change waits at most that long) and
 //!   once a second;
-//! - `/arena` (floor, walls, obstacles): once a second;
-//! - `/events`, `/contacts`, `/contact_markers`: when they happen.
+//! - `/labels` (one label per robot, locked to its tf frame) and `/arena`
+//!   (floor, walls, obstacles, the legend of role colours): once a second;
+//! - `/events`, `/contacts`: when they happen; `/contact_markers` when a
+//!   contact starts, with every contact that started in the last second.
 //!
 //! After a seek Foxglove draws each scene topic's latest message alone, so
 //! every `/robots` message carries every robot and every `/formation`
@@ -36,6 +38,7 @@ pub const ROBOTS_MIN_INTERVAL_NS: u64 = 250_000_000;
 struct Channels {
     arena: EncodedChannel<SceneUpdate>,
     robots: EncodedChannel<SceneUpdate>,
+    labels: EncodedChannel<SceneUpdate>,
     formation: EncodedChannel<SceneUpdate>,
     contact_markers: EncodedChannel<SceneUpdate>,
     tf: EncodedChannel<FrameTransforms>,
@@ -69,14 +72,27 @@ pub struct FrameLogger {
     shown_formations: Vec<usize>,
     /// `robot_<id>`, built once.
     frame_ids: Vec<String>,
+    /// Contacts that started within the last marker lifetime: start ns, contact.
+    recent_contacts: Vec<(u64, Contact)>,
+    /// How wide a contact marker is drawn: the widest robot as drawn, m.
+    marker_diameter_m: f64,
+    /// The smallest radius a robot is drawn with, cm (see
+    /// [`scene_encoder::min_drawn_radius_cm`]).
+    min_drawn_radius_cm: f64,
 }
 
 impl FrameLogger {
-    pub fn new(context: &Arc<Context>, arena: SceneUpdate, robot_count: usize) -> Self {
+    pub fn new(
+        context: &Arc<Context>,
+        arena: SceneUpdate,
+        robot_count: usize,
+        min_drawn_radius_cm: f64,
+    ) -> Self {
         Self {
             channels: Channels {
                 arena: EncodedChannel::foxglove(context, "/arena"),
                 robots: EncodedChannel::foxglove(context, "/robots"),
+                labels: EncodedChannel::foxglove(context, "/labels"),
                 formation: EncodedChannel::foxglove(context, "/formation"),
                 contact_markers: EncodedChannel::foxglove(context, "/contact_markers"),
                 tf: EncodedChannel::foxglove(context, "/tf"),
@@ -93,6 +109,9 @@ impl FrameLogger {
             frame_ids: (0..robot_count as u32)
                 .map(scene_encoder::robot_frame)
                 .collect(),
+            recent_contacts: Vec::new(),
+            marker_diameter_m: 0.0,
+            min_drawn_radius_cm,
         }
     }
 
@@ -115,7 +134,24 @@ impl FrameLogger {
                 entity.timestamp = Some(stamp);
             }
             channels.arena.log(&self.arena, t);
+            let labels = SceneUpdate {
+                deletions: Vec::new(),
+                entities: frame
+                    .states
+                    .robots
+                    .iter()
+                    .zip(&frame.radii_cm)
+                    .map(|(robot, radius)| {
+                        scene_encoder::robot_label(t, robot, radius.max(self.min_drawn_radius_cm))
+                    })
+                    .collect(),
+            };
+            channels.labels.log(&labels, t);
             self.next_refresh_ns = t.saturating_add(REFRESH_NS);
+        }
+        if self.marker_diameter_m == 0.0 {
+            let widest_cm = frame.radii_cm.iter().copied().fold(0.0, f64::max);
+            self.marker_diameter_m = 2.0 * 0.01 * widest_cm.max(self.min_drawn_radius_cm);
         }
         let role_changed = frame
             .states
@@ -135,7 +171,7 @@ impl FrameLogger {
                 .zip(&mut self.shown_roles)
                 .map(|((robot, radius), shown)| {
                     *shown = Some(robot.role);
-                    scene_encoder::robot_entity(t, robot, *radius)
+                    scene_encoder::robot_entity(t, robot, radius.max(self.min_drawn_radius_cm))
                 })
                 .collect();
             let update = SceneUpdate {
@@ -155,15 +191,21 @@ impl FrameLogger {
         channels.metrics.log(&frame.metrics, t);
     }
 
-    /// Contacts that started (a message and a marker), ended or are still
-    /// open at the end (a message with the totals).
+    /// Contacts that started (a message and the markers of every contact
+    /// started in the last second), ended or are still open at the end (a
+    /// message with the totals).
     fn contacts(&mut self, contacts: &[(u64, Contact)]) {
         for (t, contact) in contacts {
             let t = *t;
             self.channels.contacts.log(contact, t);
             if contact.phase == ContactPhase::Start {
-                let marker = scene_encoder::contact_marker(contact, t);
-                self.channels.contact_markers.log(&marker, t);
+                self.recent_contacts.retain(|(start, _)| {
+                    start.saturating_add(scene_encoder::CONTACT_MARKER_NS) > t
+                });
+                self.recent_contacts.push((t, contact.clone()));
+                let markers =
+                    scene_encoder::contact_markers(&self.recent_contacts, self.marker_diameter_m);
+                self.channels.contact_markers.log(&markers, t);
             }
         }
     }

@@ -10,6 +10,7 @@ mod log_reader;
 mod log_recovery;
 mod log_verifier;
 mod positioned_writer;
+mod role_legend;
 mod run_recorder;
 mod scene_encoder;
 mod subprotocol_relay;

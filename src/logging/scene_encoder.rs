@@ -10,11 +10,12 @@ use foxglove::schemas::{
 use crate::control::{FormationView, Slot};
 use crate::logging::corral_messages::{Contact, Kind, RobotState, Role};
 use crate::logging::frame::{Frame, quantize};
+use crate::logging::role_legend;
 use crate::mission::{EventKind, MissionEvent};
 use crate::world::{ObstacleShape, WorldSpec};
 
-const CM: f64 = 0.01;
-const ROBOT_HEIGHT_M: f64 = 0.04;
+pub(crate) const CM: f64 = 0.01;
+pub(crate) const ROBOT_HEIGHT_M: f64 = 0.04;
 const RING_Z_M: f64 = 0.002;
 
 /// Log time (simulation ns) as a Foxglove timestamp.
@@ -25,11 +26,11 @@ pub fn timestamp(time_ns: u64) -> Timestamp {
     )
 }
 
-fn rgba(r: f64, g: f64, b: f64, a: f64) -> Option<Color> {
+pub(crate) fn rgba(r: f64, g: f64, b: f64, a: f64) -> Option<Color> {
     Some(Color { r, g, b, a })
 }
 
-fn vector(x: f64, y: f64, z: f64) -> Option<Vector3> {
+pub(crate) fn vector(x: f64, y: f64, z: f64) -> Option<Vector3> {
     Some(Vector3 { x, y, z })
 }
 
@@ -45,14 +46,14 @@ fn yaw(yaw_rad: f64) -> Quaternion {
 }
 
 /// A pose in the plane, metres and radians.
-fn planar(x_m: f64, y_m: f64, z_m: f64, yaw_rad: f64) -> Option<Pose> {
+pub(crate) fn planar(x_m: f64, y_m: f64, z_m: f64, yaw_rad: f64) -> Option<Pose> {
     Some(Pose {
         position: vector(x_m, y_m, z_m),
         orientation: Some(yaw(yaw_rad)),
     })
 }
 
-fn entity(time_ns: u64, id: String) -> SceneEntity {
+pub(crate) fn entity(time_ns: u64, id: String) -> SceneEntity {
     SceneEntity {
         timestamp: Some(timestamp(time_ns)),
         frame_id: "world".to_owned(),
@@ -85,7 +86,7 @@ fn disc(cx_cm: f64, cy_cm: f64, radius_cm: f64, color: Option<Color>) -> Cylinde
     }
 }
 
-/// `/arena`: floor, walls and obstacles. Republished about once a second
+/// `/arena`: floor, walls, obstacles and the legend of role colours. Republished about once a second
 /// (same entity ids, so each copy replaces the last) so that the scenery
 /// is on screen again after a seek.
 pub fn arena(spec: &WorldSpec, time_ns: u64) -> SceneUpdate {
@@ -160,10 +161,20 @@ pub fn arena(spec: &WorldSpec, time_ns: u64) -> SceneUpdate {
             }
         }
     }
+    let legend = role_legend::role_legend(time_ns, w, t);
     SceneUpdate {
         deletions: Vec::new(),
-        entities: vec![floor, walls, obstacles],
+        entities: vec![floor, walls, obstacles, legend],
     }
+}
+
+/// The smallest radius a robot is drawn with in an arena `width_cm` wide:
+/// 1/250 of the width, about 5 px across at the fitted camera. The paper's
+/// robots (5 cm in 600 cm) are drawn at their size; in a 60 m swarm arena
+/// they are drawn 48 cm wide, so that their colours can be told apart.
+/// Only the drawing grows: physics and `/robot_states` keep the true size.
+pub fn min_drawn_radius_cm(width_cm: f64) -> f64 {
+    width_cm / 250.0
 }
 
 /// The tf frame a robot is drawn in.
@@ -172,8 +183,7 @@ pub fn robot_frame(id: u32) -> String {
 }
 
 /// One robot's entity, drawn in its own tf frame and locked to it, so that
-/// it changes only with the robot's role (color). A body, a heading arrow,
-/// and a short label ("H3", "T10") behind the robot, clear of its body.
+/// it changes only with the robot's role (color): a body and a heading arrow.
 pub fn robot_entity(time_ns: u64, robot: &RobotState, radius_cm: f64) -> SceneEntity {
     let mut entity = entity(time_ns, robot_frame(robot.id));
     entity.frame_id = robot_frame(robot.id);
@@ -194,21 +204,6 @@ pub fn robot_entity(time_ns: u64, robot: &RobotState, radius_cm: f64) -> SceneEn
         head_diameter: 0.4 * diameter,
         color: rgba(0.1, 0.1, 0.1, 1.0),
     });
-    let letter = match robot.kind {
-        Kind::Hunter => 'H',
-        Kind::Target => 'T',
-    };
-    // Text in metres (not scale invariant), so it keeps its distance from
-    // the body at every zoom.
-    let font_m = 1.2 * diameter;
-    entity.texts.push(TextPrimitive {
-        pose: planar(-(0.5 * diameter + 0.8 * font_m), 0.0, ROBOT_HEIGHT_M, 0.0),
-        billboard: true,
-        font_size: font_m,
-        scale_invariant: false,
-        color: rgba(0.1, 0.1, 0.1, 1.0),
-        text: format!("{letter}{}", robot.id),
-    });
     entity.metadata = vec![
         KeyValuePair {
             key: "kind".to_owned(),
@@ -223,6 +218,37 @@ pub fn robot_entity(time_ns: u64, robot: &RobotState, radius_cm: f64) -> SceneEn
             value: robot.role.name().to_owned(),
         },
     ];
+    entity
+}
+
+/// The entity id of a robot's label.
+pub fn label_id(id: u32) -> String {
+    format!("label_{id}")
+}
+
+/// One robot's label ("H3", "T10") on `/labels`, locked to its tf frame
+/// behind the robot, as tall as the robot is wide, clear of its body.
+/// Labels are a topic of their own so that a view can switch them off
+/// (the 3D panel's topic list), as the swarm layout does.
+pub fn robot_label(time_ns: u64, robot: &RobotState, radius_cm: f64) -> SceneEntity {
+    let mut entity = entity(time_ns, label_id(robot.id));
+    entity.frame_id = robot_frame(robot.id);
+    entity.frame_locked = true;
+    let font_m = 2.0 * radius_cm * CM;
+    let letter = match robot.kind {
+        Kind::Hunter => 'H',
+        Kind::Target => 'T',
+    };
+    // Text in metres (not scale invariant), so it keeps its distance from
+    // the body at every zoom.
+    entity.texts.push(TextPrimitive {
+        pose: planar(-(radius_cm * CM + 0.9 * font_m), 0.0, ROBOT_HEIGHT_M, 0.0),
+        billboard: true,
+        font_size: font_m,
+        scale_invariant: false,
+        color: rgba(0.1, 0.1, 0.1, 1.0),
+        text: format!("{letter}{}", robot.id),
+    });
     entity
 }
 
@@ -245,27 +271,44 @@ fn slot_marker(slot: &Slot) -> CubePrimitive {
     }
 }
 
-/// How long a contact's marker stays in the 3D view, s.
-const CONTACT_MARKER_S: i32 = 1;
+/// How long a contact's marker stays in the 3D view, ns.
+pub const CONTACT_MARKER_NS: u64 = 1_000_000_000;
 
-/// `/contact_markers`: a ball where a contact started, redder the harder
-/// the impact (full red at 60 cm/s), shown for a second.
-pub fn contact_marker(contact: &Contact, time_ns: u64) -> SceneUpdate {
-    let mut entity = entity(time_ns, format!("contact_{}", contact.id));
-    entity.lifetime = Some(Duration::new(CONTACT_MARKER_S, 0));
-    let hardness = (contact.impact_speed_cm_s / 60.0).clamp(0.0, 1.0);
-    entity.spheres.push(SpherePrimitive {
-        pose: planar(contact.x_cm * CM, contact.y_cm * CM, 0.03, 0.0),
-        size: vector(0.025, 0.025, 0.025),
-        color: rgba(1.0, 0.85 * (1.0 - hardness), 0.0, 0.9),
-    });
-    entity.metadata = vec![KeyValuePair {
-        key: "impact_speed_cm_s".to_owned(),
-        value: format!("{:.2}", contact.impact_speed_cm_s),
-    }];
+/// `/contact_markers`: a ball per contact that started in the last
+/// [`CONTACT_MARKER_NS`] (`recent`: start time ns and contact), where it
+/// started, redder the harder the impact (full red at 60 cm/s), as wide as
+/// a robot and drawn above the robots, each shown until a second after its
+/// start. Every message carries all of them, so a seek shows them all.
+pub fn contact_markers(recent: &[(u64, Contact)], diameter_m: f64) -> SceneUpdate {
+    let entities = recent
+        .iter()
+        .map(|(start_ns, contact)| {
+            let mut entity = entity(*start_ns, format!("contact_{}", contact.id));
+            entity.lifetime = Some(Duration::new(
+                (CONTACT_MARKER_NS / 1_000_000_000) as i32,
+                (CONTACT_MARKER_NS % 1_000_000_000) as u32,
+            ));
+            let hardness = (contact.impact_speed_cm_s / 60.0).clamp(0.0, 1.0);
+            entity.spheres.push(SpherePrimitive {
+                pose: planar(
+                    contact.x_cm * CM,
+                    contact.y_cm * CM,
+                    ROBOT_HEIGHT_M + 0.5 * diameter_m,
+                    0.0,
+                ),
+                size: vector(diameter_m, diameter_m, diameter_m),
+                color: rgba(1.0, 0.85 * (1.0 - hardness), 0.0, 0.75),
+            });
+            entity.metadata = vec![KeyValuePair {
+                key: "impact_speed_cm_s".to_owned(),
+                value: format!("{:.2}", contact.impact_speed_cm_s),
+            }];
+            entity
+        })
+        .collect();
     SceneUpdate {
         deletions: Vec::new(),
-        entities: vec![entity],
+        entities,
     }
 }
 
@@ -294,6 +337,11 @@ fn circle_points(radius_cm: f64) -> Vec<Point3> {
         })
         .collect()
 }
+
+/// Line widths in screen pixels (scale invariant), so that the formation
+/// circle and the slot links stay visible at any zoom.
+const RING_PX: f64 = 2.0;
+const LINK_PX: f64 = 1.5;
 
 /// The entity id of the formation around `target`.
 pub fn formation_id(target: usize) -> String {
@@ -353,8 +401,8 @@ fn formation_entity(
     entity.lines.push(LinePrimitive {
         r#type: line_primitive::Type::LineStrip as i32,
         pose: planar(center.0, center.1, RING_Z_M, 0.0),
-        thickness: 0.004,
-        scale_invariant: false,
+        thickness: RING_PX,
+        scale_invariant: true,
         points: circle_points(view.radius_cm),
         color: rgba(0.2, 0.2, 0.2, 0.8),
         colors: Vec::new(),
@@ -373,8 +421,8 @@ fn formation_entity(
         entity.lines.push(LinePrimitive {
             r#type: line_primitive::Type::LineList as i32,
             pose: planar(0.0, 0.0, 0.02, 0.0),
-            thickness: 0.003,
-            scale_invariant: false,
+            thickness: LINK_PX,
+            scale_invariant: true,
             points: links,
             color: rgba(1.0, 0.6, 0.0, 0.9),
             colors: Vec::new(),
