@@ -265,6 +265,8 @@ fn run_command(command: CommandLine) -> anyhow::Result<ExitCode> {
                     ArenaExtent {
                         width_cm: spec.file.arena.width_cm,
                         height_cm: spec.file.arena.height_cm,
+                        wall_thickness_cm: spec.file.arena.wall_thickness_cm,
+                        robot_count: spec.file.hunters.count + spec.file.targets.count,
                     }
                 }
                 None => ArenaExtent::default(),

@@ -100,6 +100,8 @@ pub struct Metrics {
     pub radius_error_cm: Option<f64>,
     pub angle_error_rad: Option<f64>,
     pub hunter_energy_used_mean: f64,
+    /// The most any hunter has used, fraction of its budget.
+    pub hunter_energy_used_max: f64,
     pub energy_used_total: f64,
     pub collisions_robot_robot: u64,
     pub collisions_robot_wall: u64,

@@ -142,6 +142,7 @@ impl Frame {
             radius_error_cm: mean(&radius_errors),
             angle_error_rad: mean(&angle_errors),
             hunter_energy_used_mean: mean(&hunters).unwrap_or(0.0),
+            hunter_energy_used_max: hunters.iter().copied().fold(0.0, f64::max),
             energy_used_total: robots.iter().map(|r| r.energy_used).sum(),
             collisions_robot_robot: collisions.robot_robot,
             collisions_robot_wall: collisions.robot_wall,

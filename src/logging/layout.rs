@@ -2,22 +2,32 @@
 
 use serde_json::{Value, json};
 
-/// The arena the 3D view is fitted to, cm.
+use crate::logging::role_legend::legend_depth_cm;
+
+/// The arena the 3D view is fitted to, cm, and how many robots it holds.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ArenaExtent {
     pub width_cm: f64,
     pub height_cm: f64,
+    pub wall_thickness_cm: f64,
+    pub robot_count: usize,
 }
 
 impl Default for ArenaExtent {
-    /// The paper's arena.
+    /// The paper's arena and robots.
     fn default() -> Self {
         Self {
             width_cm: 600.0,
             height_cm: 280.0,
+            wall_thickness_cm: 20.0,
+            robot_count: 11,
         }
     }
 }
+
+/// Above this many robots the labels start hidden (they would cover the
+/// view); the 3D panel's topic list shows them again.
+const LABELLED_ROBOTS_MAX: usize = 100;
 
 /// How far the orthographic camera stands per metre of arena width, and per
 /// metre of height: measured in the Foxglove app with the layout's panel
@@ -25,17 +35,26 @@ impl Default for ArenaExtent {
 const DISTANCE_PER_WIDTH: f64 = 1.5;
 const DISTANCE_PER_HEIGHT: f64 = 2.3;
 
-/// The layout `corral layout` prints, with the 3D view fitted to `arena`.
+/// The layout `corral layout` prints, with the 3D view fitted to `arena`
+/// and the legend of role colours below it. The plots read only `/metrics`
+/// and `/contacts`, small topics, so that they load as fast for a swarm as
+/// for ten robots (`/robot_states` holds every robot in every frame).
 pub fn foxglove_layout(arena: ArenaExtent) -> Value {
-    let (w_m, h_m) = (arena.width_cm * 0.01, arena.height_cm * 0.01);
+    let w_m = arena.width_cm * 0.01;
+    // From the legend's bottom to the top wall's outer edge.
+    let below_m = (arena.wall_thickness_cm + legend_depth_cm(arena.width_cm)) * 0.01;
+    let above_m = arena.wall_thickness_cm * 0.01;
+    let h_m = arena.height_cm * 0.01 + below_m + above_m;
+    let center_y_m = 0.5 * h_m - below_m;
     let distance = (DISTANCE_PER_WIDTH * w_m).max(DISTANCE_PER_HEIGHT * h_m);
+    let labels_visible = arena.robot_count <= LABELLED_ROBOTS_MAX;
     let plot_path = |value: &str, label: &str| json!({ "value": value, "enabled": true, "timestampMethod": "receiveTime", "label": label });
     let plot = |title: &str, paths: Vec<Value>, unit: &str| {
         json!({
             "title": title,
             "paths": paths,
             "showLegend": true,
-            "legendDisplay": "floating",
+            "legendDisplay": "top",
             "xAxisVal": "timestamp",
             "yAxisLabel": unit,
         })
@@ -55,7 +74,7 @@ pub fn foxglove_layout(arena: ArenaExtent) -> Value {
                     "distance": distance,
                     "phi": 0.0,
                     "thetaOffset": 0.0,
-                    "targetOffset": [0.5 * w_m, 0.5 * h_m, 0.0],
+                    "targetOffset": [0.5 * w_m, center_y_m, 0.0],
                     "target": [0.0, 0.0, 0.0],
                     "targetOrientation": [0.0, 0.0, 0.0, 1.0],
                     "fovy": 45.0,
@@ -65,6 +84,7 @@ pub fn foxglove_layout(arena: ArenaExtent) -> Value {
                 "topics": {
                     "/arena": { "visible": true },
                     "/robots": { "visible": true },
+                    "/labels": { "visible": labels_visible },
                     "/formation": { "visible": true },
                     "/contact_markers": { "visible": true }
                 },
@@ -74,7 +94,7 @@ pub fn foxglove_layout(arena: ArenaExtent) -> Value {
                 "Energy used (fraction of budget)",
                 vec![
                     plot_path("/metrics.hunter_energy_used_mean", "hunters, mean"),
-                    plot_path("/robot_states.robots[:]{id==0}.energy_used", "robot 0"),
+                    plot_path("/metrics.hunter_energy_used_max", "hunters, most used"),
                 ],
                 "fraction of budget",
             ),
