@@ -92,6 +92,28 @@ pub fn check_output(path: &Path, inputs: &[&Path], flag: &str) -> Result<()> {
     Ok(())
 }
 
+/// Check, before any work, that `path` can be written: it passes
+/// [`check_output`] and its directory takes a new file (one is created
+/// beside it and removed at once). `flag` names the output in the error.
+pub fn check_writable(path: &Path, inputs: &[&Path], flag: &str) -> Result<()> {
+    check_output(path, inputs, flag)?;
+    let probe = partial_path(path);
+    let created = std::fs::OpenOptions::new()
+        .write(true)
+        .create_new(true)
+        .open(&probe);
+    match created {
+        Ok(_) => {
+            let _ = std::fs::remove_file(&probe);
+            Ok(())
+        }
+        Err(error) => Err(CorralError::Argument {
+            what: format!("{flag} {}", path.display()),
+            problem: format!("cannot be written: {error}"),
+        }),
+    }
+}
+
 /// The temporary name `path` is written under before the rename.
 pub fn partial_path(path: &Path) -> PathBuf {
     let mut name = path.file_name().unwrap_or_default().to_os_string();

@@ -15,6 +15,7 @@ pub mod math;
 pub mod metrics;
 pub mod mission;
 pub mod physics;
+pub mod provenance;
 pub mod sensing;
 pub mod simulation;
 pub mod simulation_builder;

@@ -267,6 +267,11 @@ impl Simulation {
         })
     }
 
+    /// What happened in the last step (detections, elections, captures...).
+    pub fn events(&self) -> &[MissionEvent] {
+        &self.events
+    }
+
     pub fn time_s(&self) -> f64 {
         self.step_index as f64 * self.spec.dt_s()
     }
@@ -457,8 +462,7 @@ impl Simulation {
         };
         #[cfg(not(feature = "parallel"))]
         let contacts = self.scene.step_physics(self.time_s());
-        self.collisions.robot_robot += contacts.robot_robot;
-        self.collisions.robot_wall += contacts.robot_wall;
+        self.count_collisions(contacts);
         // Measure.
         let time_after_s = self.time_s();
         for i in 0..self.scene.robots.len() {
@@ -495,6 +499,28 @@ impl Simulation {
 
     /// Between control ticks, robots whose controllers command by time
     /// alone (scripts) take this step's command.
+    /// Add the last step's contact starts to the run's counts, robot
+    /// pairs split by the robots' kinds.
+    fn count_collisions(&mut self, contacts: crate::physics::CollisionCounts) {
+        let c = &mut self.collisions;
+        c.robot_robot += contacts.robot_robot;
+        c.robot_wall += contacts.robot_wall;
+        c.robot_obstacle += contacts.robot_obstacle;
+        for (_, record) in &self.scene.contact_changes().started {
+            if let crate::physics::ContactParty::Robot(j) = record.other {
+                let kinds = (
+                    self.scene.robots[record.robot].kind,
+                    self.scene.robots[j].kind,
+                );
+                match kinds {
+                    (RobotKind::Hunter, RobotKind::Hunter) => c.hunter_hunter += 1,
+                    (RobotKind::Target, RobotKind::Target) => c.target_target += 1,
+                    _ => c.hunter_target += 1,
+                }
+            }
+        }
+    }
+
     fn timed_commands(&mut self, time_s: f64) {
         for &i in &self.timed_controllers {
             if self.stats[i].exhausted_at_s.is_some()
@@ -786,9 +812,9 @@ impl Simulation {
                 role: self.role(i).to_owned(),
                 id: i,
                 kind: robot.kind.name().to_owned(),
-                energy_used: self.energy_used(i),
-                distance: self.stats[i].distance_cm,
-                max_speed_seen: self.stats[i].max_speed_cm_s,
+                energy_used_fraction: self.energy_used(i),
+                distance_cm: self.stats[i].distance_cm,
+                max_speed_seen_cm_s: self.stats[i].max_speed_cm_s,
                 energy_exhausted_at_s: self.stats[i].exhausted_at_s,
             })
             .collect();

@@ -80,7 +80,7 @@ fn a_ring_with_six_cm_gaps_that_presses_in_holds_a_full_force_push() {
     );
     // And the target pushed all along: it is a full-force push that held.
     assert!(
-        summary.robots[6].energy_used > 0.0,
+        summary.robots[6].energy_used_fraction > 0.0,
         "the target drew no energy: it did not push"
     );
 }

@@ -53,14 +53,33 @@ fn compare_writes_outputs_that_agree_with_single_runs() {
             && table.contains("paired adaptive - rigid"),
         "{table}"
     );
-    for file in ["trials.csv", "summary.json", "time.svg", "energy.svg"] {
+    for file in [
+        "trials.csv",
+        "summary.json",
+        "time.svg",
+        "energy.svg",
+        "time.png",
+        "energy.png",
+        "time.pdf",
+        "energy.pdf",
+    ] {
         let size = std::fs::metadata(dir.join(file))
             .map(|m| m.len())
             .unwrap_or(0);
         assert!(size > 100, "{file} missing or empty");
     }
     let svg = std::fs::read_to_string(dir.join("time.svg")).unwrap();
-    assert!(svg.contains("capture time (s, simulated)") && svg.contains("trial (seed order)"));
+    assert!(svg.contains("capture time (s)") && svg.contains("trial (seed order)"));
+    assert!(
+        std::fs::read(dir.join("time.png"))
+            .unwrap()
+            .starts_with(b"\x89PNG")
+    );
+    assert!(
+        std::fs::read(dir.join("time.pdf"))
+            .unwrap()
+            .starts_with(b"%PDF-")
+    );
     let csv = std::fs::read_to_string(dir.join("trials.csv")).unwrap();
     let rows: Vec<Vec<&str>> = csv
         .lines()
@@ -149,7 +168,16 @@ fn trials_do_not_depend_on_jobs_and_shards_merge_byte_for_byte() {
             .arg("--out")
             .arg(&merged),
     );
-    for file in ["trials.csv", "summary.json", "time.svg", "energy.svg"] {
+    for file in [
+        "trials.csv",
+        "summary.json",
+        "time.svg",
+        "energy.svg",
+        "time.png",
+        "energy.png",
+        "time.pdf",
+        "energy.pdf",
+    ] {
         assert!(
             read(&merged, file) == read(&one, file),
             "{file} differs after merging"
@@ -271,10 +299,21 @@ fn merge_names_missing_shards_refuses_partial_results_and_mismatched_runs() {
     assert_eq!(refused.status.code(), Some(2), "{message}");
     assert_eq!(message.lines().count(), 1, "{message}");
     assert!(
-        message.contains("shards 1 of 3 are missing or incomplete"),
+        message.contains("shard 1 of 3 is missing or incomplete"),
         "{message}"
     );
-    assert!(message.contains("--array=1"), "{message}");
+    // The Slurm re-run line only under Slurm.
+    assert!(!message.contains("sbatch"), "{message}");
+    let under_slurm = corral()
+        .arg("merge")
+        .args([&s0, &empty, &s2])
+        .arg("--out")
+        .arg(&out)
+        .env("SLURM_ARRAY_JOB_ID", "77")
+        .output()
+        .unwrap();
+    let message = String::from_utf8_lossy(&under_slurm.stderr);
+    assert!(message.contains("sbatch --array=1"), "{message}");
     assert!(!out.join("trials.csv").exists(), "nothing written");
     // --allow-partial writes what there is, without a completion mark.
     let partial = merge(&[s0.clone(), s2.clone()], &out, &["--allow-partial"]);

@@ -143,7 +143,13 @@ fn good_world_checks_and_runs_with_json_summary() {
     assert_eq!(summary["steps"], 120);
     assert_eq!(summary["robots"].as_array().unwrap().len(), 5);
     for robot in summary["robots"].as_array().unwrap() {
-        for key in ["id", "kind", "energy_used", "distance", "max_speed_seen"] {
+        for key in [
+            "id",
+            "kind",
+            "energy_used_fraction",
+            "distance_cm",
+            "max_speed_seen_cm_s",
+        ] {
             assert!(robot.get(key).is_some(), "robot lacks {key}");
         }
     }

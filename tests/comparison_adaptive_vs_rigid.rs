@@ -18,7 +18,11 @@ fn compare(spec: &WorldSpec, seeds: usize) -> corral::experiments::ComparisonSum
         Shard::WHOLE,
     );
     let rows = run_trials(spec, "test", &plan, 2, &|| {}).unwrap();
-    summarize(&rows)
+    let names = ["adaptive".to_owned(), "rigid".to_owned()];
+    summarize(
+        &rows,
+        &corral::experiments::ContenderOrder::new(&names, None).unwrap(),
+    )
 }
 
 fn load(path: &str) -> WorldSpec {
@@ -33,7 +37,7 @@ fn assert_paper_claims(name: &str, summary: &corral::experiments::ComparisonSumm
         (adaptive.algorithm.as_str(), rigid.algorithm.as_str()),
         ("adaptive", "rigid")
     );
-    let paired = summary.paired.as_ref().expect("paired seeds");
+    let paired = summary.paired.first().expect("paired seeds");
     let time = &paired.capture_time_s;
     let energy = &paired.energy_used;
     eprintln!(

@@ -9,7 +9,7 @@ use std::path::Path;
 use std::sync::Arc;
 
 use corral::control::Scripted;
-use corral::experiments::{Contender, run_contenders, summarize, table};
+use corral::experiments::{Contender, contender_order, run_contenders, summarize, table};
 use corral::world::Algorithm;
 use corral::{NamedFactory, Simulation, WorldSpec};
 use ring_pursuit::RingPursuit;
@@ -42,7 +42,10 @@ fn the_example_controller_hunts_in_a_comparison_with_the_built_ins() {
         captured >= 1,
         "ring pursuit captured on {captured} of 10 seeds"
     );
-    let text = table(&summarize(&rows));
+    let text = table(&summarize(
+        &rows,
+        &contender_order(&contenders, None).unwrap(),
+    ));
     assert!(
         text.lines().any(|l| l.starts_with("ring-pursuit ")),
         "{text}"

@@ -11,7 +11,7 @@ mod ring_pursuit;
 use std::path::Path;
 use std::sync::Arc;
 
-use corral::experiments::{Contender, run_contenders, summarize, table};
+use corral::experiments::{Contender, contender_order, run_contenders, summarize, table};
 use corral::world::Algorithm;
 use corral::{NamedFactory, WorldSpec};
 use ring_pursuit::RingPursuit;
@@ -33,6 +33,7 @@ fn main() -> corral::Result<()> {
     ];
     let jobs = std::thread::available_parallelism().map_or(1, |n| n.get());
     let rows = run_contenders(&spec, "paper.toml", &contenders, 1, trials, jobs)?;
-    print!("{}", table(&summarize(&rows)));
+    let order = contender_order(&contenders, None)?;
+    print!("{}", table(&summarize(&rows, &order)));
     Ok(())
 }

@@ -8,12 +8,13 @@ use anyhow::Context;
 
 use corral::WorldSpec;
 use corral::experiments::{
-    MANIFEST_FILE, Shard, ShardManifest, SweepAxis, TrialResult, combinations, plan_trials,
-    read_trials, run_trials, table, with_setting, write_outputs,
+    ContenderOrder, FigureOptions, MANIFEST_FILE, Shard, ShardManifest, SweepAxis, TrialResult,
+    combinations, plan_trials, read_trials, run_trials, table, with_setting, write_outputs,
 };
+use corral::provenance::Provenance;
 use corral::world::Algorithm;
 
-use super::arguments::{default_output, parse_algorithm, with_faults};
+use super::arguments::{default_output, parse_algorithm, plural, with_faults};
 
 #[derive(Debug, clap::Args)]
 pub(super) struct TrialArgs {
@@ -23,9 +24,16 @@ pub(super) struct TrialArgs {
     /// First seed; trial k uses seed-base + k.
     #[arg(long, default_value_t = 1)]
     seed_base: u64,
-    /// Comma-separated algorithms, all run on the same seeds.
+    /// Comma-separated algorithms, all run on the same seeds; tables, rows
+    /// and figures keep this order.
     #[arg(long, default_value = "adaptive,rigid")]
     algorithms: String,
+    /// The algorithm every other is paired against (default: the first).
+    #[arg(long)]
+    reference: Option<String>,
+    /// Give each figure a title (off by default: a paper's caption says it).
+    #[arg(long)]
+    figure_titles: bool,
     /// Parallel runs (default: all cores). Each run stays single-threaded.
     #[arg(long)]
     jobs: Option<usize>,
@@ -40,7 +48,8 @@ pub(super) struct CompareArgs {
     world: PathBuf,
     #[command(flatten)]
     trials: TrialArgs,
-    /// Output directory (default: runs/compare-<world>).
+    /// Output directory (default: runs/compare-<world>, or the next free
+    /// runs/compare-<world>-N when that one is the --baseline).
     #[arg(long)]
     out: Option<PathBuf>,
     /// Add a fault, written as the keys of a `[[faults]]` entry, e.g.
@@ -92,6 +101,13 @@ const MAX_SWEEP_POINTS: usize = 10_000;
 
 fn trial_settings(args: &TrialArgs) -> anyhow::Result<(Vec<Algorithm>, Shard, usize)> {
     let algorithms = parse_algorithms(&args.algorithms)?;
+    let names: Vec<String> = algorithms.iter().map(|a| a.name().to_owned()).collect();
+    ContenderOrder::new(&names, args.reference.as_deref()).map_err(|e| match e {
+        corral::CorralError::Argument { what, problem } if what == "contenders" => {
+            anyhow::anyhow!("--algorithms: {problem}")
+        }
+        other => other.into(),
+    })?;
     let shard = match &args.shard {
         Some(text) => Shard::parse(text)?,
         None => Shard::WHOLE,
@@ -148,20 +164,124 @@ fn world_name(path: &Path) -> String {
     )
 }
 
+/// The study's record: this build, the world and what changed it, the
+/// contenders and the seeds.
+fn provenance(
+    world: &Path,
+    world_text: &str,
+    args: &TrialArgs,
+    faults: &[String],
+    overrides: &[String],
+) -> anyhow::Result<Provenance> {
+    let algorithms: Vec<String> = parse_algorithms(&args.algorithms)?
+        .iter()
+        .map(|a| a.name().to_owned())
+        .collect();
+    let reference = args
+        .reference
+        .clone()
+        .unwrap_or_else(|| algorithms[0].clone());
+    Ok(Provenance {
+        faults: faults.to_vec(),
+        overrides: overrides.to_vec(),
+        algorithms,
+        reference,
+        seed_base: args.seed_base,
+        trials: args.trials,
+        ..Provenance::of_this_build(&world_name(world), world_text)
+    })
+}
+
+/// `invocation.json`: how this output was made here (the command line,
+/// the world's path, the shard), beside the study's provenance. It is the
+/// one output that may differ between a sharded and an unsharded run.
+#[derive(Debug, serde::Serialize, serde::Deserialize)]
+pub(super) struct Invocation {
+    pub command_line: Vec<String>,
+    pub working_directory: String,
+    pub world_path: Option<String>,
+    pub shard: Option<String>,
+    /// For a merge: the invocations of the shards it read, where they kept one.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub inputs: Vec<serde_json::Value>,
+}
+
+pub(super) const INVOCATION_FILE: &str = "invocation.json";
+
+impl Invocation {
+    fn here(world_path: Option<&Path>, shard: Option<Shard>) -> Self {
+        Self {
+            command_line: std::env::args().collect(),
+            working_directory: std::env::current_dir()
+                .map(|d| d.display().to_string())
+                .unwrap_or_default(),
+            world_path: world_path.map(|p| p.display().to_string()),
+            shard: shard.map(|s| format!("{}/{}", s.index, s.count)),
+            inputs: Vec::new(),
+        }
+    }
+
+    fn write(&self, dir: &Path) -> anyhow::Result<()> {
+        let text = serde_json::to_string_pretty(self).expect("an invocation serialises") + "\n";
+        corral::files::write_atomically(&dir.join(INVOCATION_FILE), text.as_bytes())?;
+        Ok(())
+    }
+}
+
+/// The default output of a compare: runs/compare-<stem>, or when that is
+/// the baseline being read, the first runs/compare-<stem>-N that does not exist.
+fn default_compare_output(world: &Path, baseline: Option<&Path>) -> PathBuf {
+    let plain = default_output(world, "compare");
+    let Some(baseline) = baseline else {
+        return plain;
+    };
+    if !same_directory(&plain, baseline) {
+        return plain;
+    }
+    (2..)
+        .map(|n| {
+            let mut name = plain.file_name().unwrap_or_default().to_os_string();
+            name.push(format!("-{n}"));
+            plain.with_file_name(name)
+        })
+        .find(|candidate| std::fs::symlink_metadata(candidate).is_err())
+        .expect("a free name")
+}
+
+/// Make `out` and check it takes files, before any run.
+fn prepare_output_directory(out: &Path, flag: &str) -> anyhow::Result<()> {
+    std::fs::create_dir_all(out)
+        .with_context(|| format!("{flag} {}: cannot create", out.display()))?;
+    corral::files::check_writable(&out.join("trials.csv"), &[], flag)?;
+    Ok(())
+}
+
 pub(super) fn compare(args: CompareArgs) -> anyhow::Result<ExitCode> {
     let (algorithms, shard, jobs) = trial_settings(&args.trials)?;
     let spec = with_faults(WorldSpec::load(&args.world)?, &args.faults)?;
     let name = world_name(&args.world);
-    let out = args
-        .out
-        .clone()
-        .unwrap_or_else(|| default_output(&args.world, "compare"));
+    let study = provenance(&args.world, &spec.source, &args.trials, &args.faults, &[])?;
+    let out = match &args.out {
+        Some(out) => out.clone(),
+        None => {
+            let out = default_compare_output(&args.world, args.baseline.as_deref());
+            if args.baseline.is_some() && out != default_output(&args.world, "compare") {
+                eprintln!(
+                    "corral: note: writing to {} ({} is the baseline)",
+                    out.display(),
+                    default_output(&args.world, "compare").display()
+                );
+            }
+            out
+        }
+    };
     // Read and check before the run: a missing, broken or foreign baseline
     // is bad input, found at once.
     let baseline = match &args.baseline {
-        Some(dir) => Some(read_baseline(dir, &name, &spec.source, &out)?),
+        Some(dir) => Some(read_baseline(dir, &name, &study, &out)?),
         None => None,
     };
+    prepare_output_directory(&out, "--out")?;
     let plan = plan_trials(
         &algorithms,
         args.trials.seed_base,
@@ -173,24 +293,18 @@ pub(super) fn compare(args: CompareArgs) -> anyhow::Result<ExitCode> {
     let rows = run_trials(&spec, &name, &plan, jobs, &|| bar.inc(1))?;
     bar.finish_and_clear();
     let wall = started.elapsed().as_secs_f64();
-    let summary = write_outputs(&out, &rows)?;
+    let figures = FigureOptions {
+        titles: args.trials.figure_titles,
+    };
+    let summary = write_outputs(&out, &rows, &study, &figures)?;
+    Invocation::here(Some(&args.world), Some(shard)).write(&out)?;
     // Written last: the mark that this output is finished.
-    ShardManifest::new(
-        &name,
-        &spec.source,
-        &algorithms
-            .iter()
-            .map(|a| a.name().to_owned())
-            .collect::<Vec<_>>(),
-        args.trials.seed_base,
-        args.trials.trials,
-        shard,
-        rows.len(),
-    )
-    .write(&out)?;
+    let study_order = (study.algorithms.clone(), study.reference.clone());
+    ShardManifest::new(study, shard, rows.len()).write(&out)?;
     out!("{}", table(&summary));
     if let Some(baseline) = &baseline {
-        let changes = corral::experiments::compare_to_baseline(baseline, &rows);
+        let order = ContenderOrder::new(&study_order.0, Some(&study_order.1))?;
+        let changes = corral::experiments::compare_to_baseline(baseline, &rows, &order);
         if changes.is_empty() {
             anyhow::bail!(
                 "--baseline {}: shares no algorithm with this run",
@@ -200,8 +314,9 @@ pub(super) fn compare(args: CompareArgs) -> anyhow::Result<ExitCode> {
         out!("{}", corral::experiments::baseline_table(&changes));
     }
     outln!(
-        "{} runs on {jobs} threads in {wall:.2} s; outputs in {}",
-        plan.len(),
+        "{} on {} in {wall:.2} s; outputs in {}",
+        plural(plan.len(), "run"),
+        plural(jobs, "thread"),
         out.display()
     );
     Ok(ExitCode::SUCCESS)
@@ -217,12 +332,13 @@ fn same_directory(a: &Path, b: &Path) -> bool {
 }
 
 /// The rows of a finished compare output `dir`, checked against its own
-/// manifest and against this run (world `name`, world text `source`,
-/// output directory `out`).
+/// manifest and against this run (world `name`, this study's record,
+/// output directory `out`). How the baseline was made differently is
+/// printed before anything is compared.
 fn read_baseline(
     dir: &Path,
     name: &str,
-    source: &str,
+    study: &Provenance,
     out: &Path,
 ) -> anyhow::Result<Vec<TrialResult>> {
     if !dir.is_dir() {
@@ -243,23 +359,30 @@ fn read_baseline(
             dir.display()
         );
     };
-    if manifest.world != name {
+    if manifest.provenance.world != name {
         anyhow::bail!(
             "--baseline {}: is a run of {}, not of {name}",
             dir.display(),
-            manifest.world
+            manifest.provenance.world
         );
     }
     let path = dir.join("trials.csv");
     let rows = read_trials(&path)?;
     manifest.check_rows(&rows, &path)?;
-    if manifest.world_hash != corral::experiments::world_hash(source) {
+    let differences = manifest.provenance.differences(study);
+    if differences.is_empty() {
         eprintln!(
-            "corral: note: --baseline {}: the world file differs from the one the baseline ran (hash {} against {})",
-            dir.display(),
-            manifest.world_hash,
-            corral::experiments::world_hash(source)
+            "corral: note: --baseline {}: the same study (build, world, faults, seeds)",
+            dir.display()
         );
+    } else {
+        eprintln!(
+            "corral: note: --baseline {} differs from this run in:",
+            dir.display()
+        );
+        for line in differences {
+            eprintln!("corral: note:   {line}");
+        }
     }
     Ok(rows)
 }
@@ -268,6 +391,7 @@ pub(super) fn merge(
     shards: &[PathBuf],
     out: &Path,
     allow_partial: bool,
+    figures: &FigureOptions,
 ) -> anyhow::Result<ExitCode> {
     // Every finished shard has a manifest; a directory without one is a
     // task that did not finish.
@@ -286,21 +410,20 @@ pub(super) fn merge(
         );
     };
     for (dir, manifest) in &finished[1..] {
-        if manifest.run_key() != first.run_key() {
+        let differences = first.provenance.differences(&manifest.provenance);
+        if !differences.is_empty() || manifest.shard_count != first.shard_count {
+            let mut problems = differences;
+            if manifest.shard_count != first.shard_count {
+                problems.push(format!(
+                    "shard count: {} -> {}",
+                    first.shard_count, manifest.shard_count
+                ));
+            }
             anyhow::bail!(
-                "merge: {} and {} are shards of different runs ({} {} seeds from {} of {}, {} shards; against {} {} seeds from {} of {}, {} shards)",
+                "merge: {} and {} are shards of different runs ({})",
                 first_dir.display(),
                 dir.display(),
-                first.world,
-                first.trials,
-                first.seed_base,
-                first.algorithms.join("+"),
-                first.shard_count,
-                manifest.world,
-                manifest.trials,
-                manifest.seed_base,
-                manifest.algorithms.join("+"),
-                manifest.shard_count,
+                problems.join("; ")
             );
         }
     }
@@ -320,7 +443,13 @@ pub(super) fn merge(
         );
     }
     let mut rows: Vec<TrialResult> = Vec::new();
+    let mut inputs = Vec::new();
     for (dir, manifest) in &finished {
+        if let Ok(text) = corral::files::read_regular_text(&dir.join(INVOCATION_FILE))
+            && let Ok(value) = serde_json::from_str::<serde_json::Value>(&text)
+        {
+            inputs.push(value);
+        }
         let path = dir.join("trials.csv");
         let shard_rows = read_trials(&path)?;
         manifest.check_rows(&shard_rows, &path)?;
@@ -345,18 +474,35 @@ pub(super) fn merge(
                     .join(" ")
             )
         };
+        let which = if missing.len() == 1 {
+            format!("shard {list} of {} is", first.shard_count)
+        } else {
+            format!("shards {list} of {} are", first.shard_count)
+        };
         if !allow_partial {
+            // The Slurm re-run line only where Slurm runs.
+            let rerun = if std::env::var_os("SLURM_JOB_ID").is_some()
+                || std::env::var_os("SLURM_ARRAY_JOB_ID").is_some()
+            {
+                format!("sbatch --array={list} scripts/slurm/compare-array.sbatch")
+            } else {
+                format!(
+                    "compare ... --shard I/{} for each missing I",
+                    first.shard_count
+                )
+            };
             anyhow::bail!(
-                "merge: shards {list} of {} are missing or incomplete{unfinished_note}; re-run just those (sbatch --array={list} scripts/slurm/compare-array.sbatch) or pass --allow-partial",
-                first.shard_count
+                "merge: {which} missing or incomplete{unfinished_note}; re-run just those ({rerun}) or pass --allow-partial"
             );
         }
-        eprintln!(
-            "corral: merge: writing a partial result without shards {list} of {}{unfinished_note}",
-            first.shard_count
-        );
+        eprintln!("corral: merge: writing a partial result: {which} missing{unfinished_note}");
     }
-    let summary = write_outputs(out, &rows)?;
+    // Made only once every row is checked: bad input leaves nothing behind.
+    prepare_output_directory(out, "merge --out")?;
+    let summary = write_outputs(out, &rows, &first.provenance, figures)?;
+    let mut invocation = Invocation::here(None, None);
+    invocation.inputs = inputs;
+    invocation.write(out)?;
     if missing.is_empty() {
         ShardManifest {
             shard_index: 0,
@@ -372,9 +518,9 @@ pub(super) fn merge(
     }
     out!("{}", table(&summary));
     outln!(
-        "merged {} rows from {} shards into {}",
-        rows.len(),
-        finished.len(),
+        "merged {} from {} into {}",
+        plural(rows.len(), "row"),
+        plural(finished.len(), "shard"),
         out.display()
     );
     Ok(ExitCode::SUCCESS)
@@ -404,6 +550,13 @@ pub(super) fn sweep(args: SweepArgs) -> anyhow::Result<ExitCode> {
         .iter()
         .map(|settings| with_setting(&spec, settings))
         .collect::<corral::Result<Vec<_>>>()?;
+    let out = args
+        .out
+        .clone()
+        .unwrap_or_else(|| default_output(&args.world, "sweep"));
+    prepare_output_directory(&out, "--out")?;
+    corral::files::check_writable(&out.join("sweep.csv"), &[&args.world], "--out")?;
+    let study = provenance(&args.world, &spec.source, &args.trials, &[], &args.sets)?;
     let plan = plan_trials(
         &algorithms,
         args.trials.seed_base,
@@ -421,27 +574,34 @@ pub(super) fn sweep(args: SweepArgs) -> anyhow::Result<ExitCode> {
     csv.push_str(corral::experiments::CSV_HEADER);
     csv.push('\n');
     let mut runs = 0;
+    let mut swept = Vec::new();
     for (settings, variant) in points.iter().zip(&variants) {
         let rows = run_trials(variant, &name, &plan, jobs, &|| bar.inc(1))?;
-        for row in rows {
+        for row in &rows {
             let values: Vec<&str> = settings.iter().map(|(_, v)| v.as_str()).collect();
             csv.push_str(&format!("{},{}\n", values.join(","), row.to_csv()));
             runs += 1;
         }
+        swept.push(corral::experiments::SweepPoint {
+            settings: settings.clone(),
+            rows,
+        });
     }
     bar.finish_and_clear();
-    let out = args
-        .out
-        .unwrap_or_else(|| default_output(&args.world, "sweep"));
-    std::fs::create_dir_all(&out).with_context(|| format!("{}: cannot create", out.display()))?;
     let path = out.join("sweep.csv");
     corral::files::write_atomically(&path, csv.as_bytes())?;
+    let table = corral::experiments::write_sweep_outputs(&out, &axes, &swept, &study)?;
+    Invocation::here(Some(&args.world), Some(shard)).write(&out)?;
+    out!("{table}");
     outln!(
-        "{runs} runs ({} settings x {} trials) on {jobs} threads in {:.2} s: {}",
-        points.len(),
-        plan.len(),
+        "{} ({} x {}) on {} in {:.2} s: {}, summary.txt, summary.json and one figure per key in {}",
+        plural(runs, "run"),
+        plural(points.len(), "setting"),
+        plural(plan.len(), "trial"),
+        plural(jobs, "thread"),
         started.elapsed().as_secs_f64(),
-        path.display()
+        path.display(),
+        out.display()
     );
     Ok(ExitCode::SUCCESS)
 }

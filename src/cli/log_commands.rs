@@ -7,6 +7,34 @@ use anyhow::Context;
 
 use corral::logging::{LogFile, Verification, verify};
 
+/// `corral contacts LOG [--csv FILE]`: one row per contact, as CSV on
+/// standard output or into FILE (then a count by kind is printed).
+pub(super) fn contacts(path: &Path, csv: Option<&Path>) -> anyhow::Result<ExitCode> {
+    if let Some(out) = csv {
+        corral::files::check_writable(out, &[path], "--csv")?;
+    }
+    let log = LogFile::open(path)?;
+    let rows = corral::logging::contact_rows(&log)?;
+    let text = corral::logging::contact_csv(&rows);
+    match csv {
+        None => out!("{text}"),
+        Some(out) => {
+            corral::files::write_atomically(out, text.as_bytes())?;
+            let count = |kind: &str| rows.iter().filter(|r| r.other == kind).count();
+            outln!(
+                "{}: {} contacts ({} robot-robot, {} robot-wall, {} robot-obstacle) in {}",
+                path.display(),
+                rows.len(),
+                count("robot"),
+                count("wall"),
+                count("obstacle"),
+                out.display()
+            );
+        }
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
 pub(super) fn inspect(path: &Path) -> anyhow::Result<ExitCode> {
     let log = LogFile::open(path)?;
     let overview = log.overview()?;
@@ -114,12 +142,17 @@ pub(super) fn diff_logs(
         }
     }
     let (a_end, b_end) = (&found.endings.a, &found.endings.b);
+    let capture = |time: &str| match time {
+        "null" => "no capture".to_owned(),
+        "not recorded" => "capture not recorded".to_owned(),
+        t => format!("capture {t} s"),
+    };
     outln!(
-        "endings: {} (capture {} s) and {} (capture {} s): {}",
+        "endings: {} ({}) and {} ({}): {}",
         a_end.0,
-        a_end.1,
+        capture(&a_end.1),
         b_end.0,
-        b_end.1,
+        capture(&b_end.1),
         if found.endings.agree() {
             "agree"
         } else {

@@ -37,12 +37,12 @@ use corral::logging::{ArenaExtent, foxglove_layout};
 use corral::world::plan_spawn;
 
 use experiment_commands::{CompareArgs, SweepArgs, compare, merge, sweep};
-use log_commands::{diff_logs, inspect, verify_log};
+use log_commands::{contacts, diff_logs, inspect, verify_log};
 use run_command::{RunArgs, run_world};
 
 /// corral: physics-based multi-robot encirclement simulator.
 #[derive(Debug, Parser)]
-#[command(name = "corral", version, about, long_about = None)]
+#[command(name = "corral", version = env!("CORRAL_VERSION_TEXT"), about, long_about = None)]
 struct Cli {
     #[command(subcommand)]
     command: CommandLine,
@@ -56,6 +56,15 @@ enum CommandLine {
     Check {
         /// The world file (TOML).
         world: PathBuf,
+    },
+    /// Every contact a log holds, one CSV row each (time, pair, point,
+    /// normal, impact speed, peak force, impulse, duration).
+    Contacts {
+        /// The MCAP log.
+        log: PathBuf,
+        /// Write the table here instead of standard output.
+        #[arg(long)]
+        csv: Option<PathBuf>,
     },
     /// Show a log's channels, message counts, duration, metadata and outcome.
     Inspect {
@@ -139,6 +148,9 @@ enum CommandLine {
         /// incomplete (the result then has no shard.json).
         #[arg(long)]
         allow_partial: bool,
+        /// Give each figure a title (as the shards' `compare --figure-titles`).
+        #[arg(long)]
+        figure_titles: bool,
     },
 }
 
@@ -193,16 +205,17 @@ fn run_command(command: CommandLine) -> anyhow::Result<ExitCode> {
                 <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(spec.file.seed);
             let spawn = plan_spawn(&spec, &mut rng)?;
             outln!(
-                "{}: ok ({} hunters, {} targets, {} obstacles, algorithm {})",
+                "{}: ok ({}, {}, {}, algorithm {})",
                 world.display(),
-                spawn.hunters.len(),
-                spawn.targets.len(),
-                spec.file.obstacles.len(),
+                arguments::plural(spawn.hunters.len(), "hunter"),
+                arguments::plural(spawn.targets.len(), "target"),
+                arguments::plural(spec.file.obstacles.len(), "obstacle"),
                 spec.file.algorithm.name()
             );
             Ok(ExitCode::SUCCESS)
         }
         CommandLine::Run(args) => run_world(args),
+        CommandLine::Contacts { log, csv } => contacts(&log, csv.as_deref()),
         CommandLine::Inspect { log } => inspect(&log),
         CommandLine::Verify { log, world } => verify_log(&log, world.as_deref()),
         CommandLine::Diff {
@@ -253,7 +266,15 @@ fn run_command(command: CommandLine) -> anyhow::Result<ExitCode> {
             shards,
             out,
             allow_partial,
-        } => merge(&shards, &out, allow_partial),
+            figure_titles,
+        } => merge(
+            &shards,
+            &out,
+            allow_partial,
+            &corral::experiments::FigureOptions {
+                titles: figure_titles,
+            },
+        ),
         CommandLine::Layout { world, out } => {
             if let Some(path) = &out {
                 let inputs: Vec<&std::path::Path> = world.iter().map(PathBuf::as_path).collect();

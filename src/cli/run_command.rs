@@ -90,7 +90,7 @@ pub(super) fn run_world(args: RunArgs) -> anyhow::Result<ExitCode> {
         // nor the log, nor anything but a regular file.
         let mut inputs: Vec<&std::path::Path> = vec![&args.world];
         inputs.extend(log_path.as_deref());
-        corral::files::check_output(path, &inputs, "--summary-json")?;
+        corral::files::check_writable(path, &inputs, "--summary-json")?;
         if log_path.as_deref() == Some(path.as_path()) {
             anyhow::bail!(
                 "--summary-json {}: is the log's --out; give the summary its own path",
@@ -206,7 +206,17 @@ pub(super) fn run_world(args: RunArgs) -> anyhow::Result<ExitCode> {
         outln!("log: {}", path.display());
     }
     if let Some(path) = &args.summary_json {
-        let json = serde_json::to_string_pretty(&summary).context("serialising the summary")?;
+        #[derive(serde::Serialize)]
+        struct SummaryFile<'a> {
+            provenance: corral::provenance::RunProvenance,
+            #[serde(flatten)]
+            summary: &'a corral::metrics::RunSummary,
+        }
+        let file = SummaryFile {
+            provenance: corral::provenance::RunProvenance::of(&simulation),
+            summary: &summary,
+        };
+        let json = serde_json::to_string_pretty(&file).context("serialising the summary")?;
         corral::files::write_atomically(path, (json + "\n").as_bytes())?;
     }
     if let Some(check) = &invariants {

@@ -2,6 +2,7 @@
 
 use std::collections::BTreeMap;
 
+use crate::experiments::contender_order::ContenderOrder;
 use crate::experiments::statistics::{PairedDifference, describe, paired_difference};
 use crate::experiments::trial_result::TrialResult;
 use crate::metrics::Outcome;
@@ -60,7 +61,7 @@ fn captured(row: &TrialResult) -> bool {
 }
 
 fn contacts(row: &TrialResult) -> f64 {
-    (row.collisions_robot_robot + row.collisions_robot_wall) as f64
+    (row.collisions_robot_robot + row.collisions_robot_wall + row.collisions_robot_obstacle) as f64
 }
 
 fn medians(
@@ -79,6 +80,7 @@ fn medians(
 pub fn compare_to_baseline(
     baseline: &[TrialResult],
     current: &[TrialResult],
+    order: &ContenderOrder,
 ) -> Vec<BaselineChange> {
     let group = |rows: &[TrialResult]| {
         let mut by: BTreeMap<String, BTreeMap<u64, TrialResult>> = BTreeMap::new();
@@ -91,7 +93,11 @@ pub fn compare_to_baseline(
     };
     let (old, new) = (group(baseline), group(current));
     let mut changes = Vec::new();
-    for (algorithm, after) in &new {
+    // In the run's order, never by name.
+    let mut algorithms: Vec<&String> = new.keys().collect();
+    algorithms.sort_by_key(|name| order.rank(name));
+    for algorithm in algorithms {
+        let after = &new[algorithm];
         let Some(before) = old.get(algorithm) else {
             continue;
         };
@@ -120,6 +126,7 @@ pub fn compare_to_baseline(
             ci95_low: None,
             ci95_high: None,
             wilcoxon_p: mcnemar_exact_p(gained, gained + lost),
+            wilcoxon_p_holm: None,
         };
         let paired = |value: &dyn Fn(&TrialResult) -> Option<f64>| {
             let differences: Vec<f64> = pairs

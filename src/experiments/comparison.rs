@@ -7,10 +7,13 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{CorralError, Result};
 use crate::experiments::contender::Contender;
+use crate::experiments::contender_order::ContenderOrder;
+use crate::experiments::plots::FigureOptions;
 use crate::experiments::shard::Shard;
 use crate::experiments::statistics::{Describe, PairedDifference, describe, paired_difference};
 use crate::experiments::trial_result::{CSV_HEADER, TrialResult};
 use crate::files::write_atomically;
+use crate::provenance::Provenance;
 use crate::world::{Algorithm, WorldSpec};
 
 /// One run to make.
@@ -76,16 +79,16 @@ pub fn run_trials(
     })
 }
 
-/// Rows in canonical order: by seed, then algorithm name.
-pub fn canonical(mut rows: Vec<TrialResult>) -> Vec<TrialResult> {
+/// Rows in canonical order: by seed, then contender in the order given.
+pub fn canonical(mut rows: Vec<TrialResult>, order: &ContenderOrder) -> Vec<TrialResult> {
     rows.sort_by(|a, b| {
         a.seed
             .cmp(&b.seed)
+            .then_with(|| order.rank(&a.algorithm).cmp(&order.rank(&b.algorithm)))
             .then_with(|| a.algorithm.cmp(&b.algorithm))
     });
     rows
 }
-
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct AlgorithmSummary {
     pub algorithm: String,
@@ -99,7 +102,7 @@ pub struct AlgorithmSummary {
     /// limit's, not a capture's).
     pub energy_used: Describe,
     pub collisions_robot_robot_mean: f64,
-    /// Contact starts (robot-robot and robot-wall) per run.
+    /// Contact starts (robot-robot, robot-wall and robot-obstacle) per run.
     pub contacts_mean: f64,
     /// The fastest impact over all runs, cm/s.
     pub max_impact_speed_cm_s: f64,
@@ -121,7 +124,7 @@ pub const NEAR_WALL_CM: f64 = 40.0;
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct PairedSummary {
-    /// `first - second`, per seed.
+    /// `first - second`, per seed: `first` is the reference contender.
     pub first: String,
     pub second: String,
     /// Over the seeds where both captured only, so a timeout is never set
@@ -135,26 +138,21 @@ pub struct PairedSummary {
 pub struct ComparisonSummary {
     pub world: String,
     pub seeds: usize,
+    /// In the order given.
     pub algorithms: Vec<AlgorithmSummary>,
-    pub paired: Option<PairedSummary>,
+    /// The contender every other is paired against.
+    pub reference: String,
+    /// The reference against each other contender, in the order given.
+    /// With more than one pair, each quantity's Wilcoxon p-values are
+    /// Holm-adjusted over the pairs (`wilcoxon_p_holm`).
+    pub paired: Vec<PairedSummary>,
 }
 
-/// Algorithms in the order the paper compares them: adaptive, rigid, then
-/// the rest by name. The first two are the paired ones.
-fn algorithm_order(rows: &[TrialResult]) -> Vec<String> {
-    let mut names: Vec<String> = rows.iter().map(|r| r.algorithm.clone()).collect();
-    let rank = |name: &str| match name {
-        "adaptive" => 0,
-        "rigid" => 1,
-        _ => 2,
-    };
-    names.sort_by(|a, b| rank(a).cmp(&rank(b)).then_with(|| a.cmp(b)));
-    names.dedup();
-    names
-}
-
-pub fn summarize(rows: &[TrialResult]) -> ComparisonSummary {
-    let names = algorithm_order(rows);
+/// The comparison of `rows`, contenders in `order` (a contender of the
+/// order without rows is listed with none; rows of names outside it are
+/// left out).
+pub fn summarize(rows: &[TrialResult], order: &ContenderOrder) -> ComparisonSummary {
+    let names = order.names();
     let algorithms: Vec<AlgorithmSummary> = names
         .iter()
         .map(|name| {
@@ -188,7 +186,11 @@ pub fn summarize(rows: &[TrialResult]) -> ComparisonSummary {
                     0.0
                 } else {
                     mine.iter()
-                        .map(|r| (r.collisions_robot_robot + r.collisions_robot_wall) as f64)
+                        .map(|r| {
+                            (r.collisions_robot_robot
+                                + r.collisions_robot_wall
+                                + r.collisions_robot_obstacle) as f64
+                        })
                         .sum::<f64>()
                         / mine.len() as f64
                 },
@@ -206,27 +208,28 @@ pub fn summarize(rows: &[TrialResult]) -> ComparisonSummary {
             }
         })
         .collect();
-    let paired = (names.len() >= 2).then(|| {
-        let (first, second) = (&names[0], &names[1]);
-        let mut time_differences = Vec::new();
-        let mut energy_differences = Vec::new();
-        for a in rows.iter().filter(|r| &r.algorithm == first) {
-            if let Some(b) = rows
-                .iter()
-                .find(|r| &r.algorithm == second && r.seed == a.seed)
-                && let (Some(ta), Some(tb)) = (a.capture_time_s, b.capture_time_s)
-            {
-                time_differences.push(ta - tb);
-                energy_differences.push(a.energy_used - b.energy_used);
-            }
-        }
-        PairedSummary {
-            first: first.clone(),
-            second: second.clone(),
-            capture_time_s: paired_difference(&time_differences),
-            energy_used: paired_difference(&energy_differences),
-        }
-    });
+    let reference = order.reference();
+    let mut paired: Vec<PairedSummary> = order
+        .others()
+        .map(|other| paired_summary(rows, reference, other))
+        .collect();
+    let holm = |p: &[Option<f64>]| crate::experiments::statistics::holm_adjusted(p);
+    let time_p = holm(
+        &paired
+            .iter()
+            .map(|p| p.capture_time_s.wilcoxon_p)
+            .collect::<Vec<_>>(),
+    );
+    let energy_p = holm(
+        &paired
+            .iter()
+            .map(|p| p.energy_used.wilcoxon_p)
+            .collect::<Vec<_>>(),
+    );
+    for ((pair, time), energy) in paired.iter_mut().zip(time_p).zip(energy_p) {
+        pair.capture_time_s.wilcoxon_p_holm = time;
+        pair.energy_used.wilcoxon_p_holm = energy;
+    }
     let mut seeds: Vec<u64> = rows.iter().map(|r| r.seed).collect();
     seeds.sort_unstable();
     seeds.dedup();
@@ -234,7 +237,30 @@ pub fn summarize(rows: &[TrialResult]) -> ComparisonSummary {
         world: rows.first().map(|r| r.world.clone()).unwrap_or_default(),
         seeds: seeds.len(),
         algorithms,
+        reference: reference.to_owned(),
         paired,
+    }
+}
+
+/// `first - second` on the seeds both captured.
+fn paired_summary(rows: &[TrialResult], first: &str, second: &str) -> PairedSummary {
+    let mut time_differences = Vec::new();
+    let mut energy_differences = Vec::new();
+    for a in rows.iter().filter(|r| r.algorithm == first) {
+        if let Some(b) = rows
+            .iter()
+            .find(|r| r.algorithm == second && r.seed == a.seed)
+            && let (Some(ta), Some(tb)) = (a.capture_time_s, b.capture_time_s)
+        {
+            time_differences.push(ta - tb);
+            energy_differences.push(a.energy_used - b.energy_used);
+        }
+    }
+    PairedSummary {
+        first: first.to_owned(),
+        second: second.to_owned(),
+        capture_time_s: paired_difference(&time_differences),
+        energy_used: paired_difference(&energy_differences),
     }
 }
 
@@ -244,7 +270,7 @@ fn opt(value: Option<f64>, scale: f64, digits: usize) -> String {
 
 /// The table `corral compare` prints.
 pub fn table(summary: &ComparisonSummary) -> String {
-    let mut text = format!("{} over {} seeds\n", summary.world, summary.seeds);
+    let mut text = format!("{} over {}\n", summary.world, plural(summary.seeds, "seed"));
     // Wide enough for the longest name (your own controller's, say).
     let width = summary
         .algorithms
@@ -283,33 +309,70 @@ pub fn table(summary: &ComparisonSummary) -> String {
             },
         ));
     }
-    if let Some(p) = &summary.paired {
+    let family = summary.paired.len();
+    for p in &summary.paired {
         let line = |name: &str, d: &PairedDifference, scale: f64, unit: &str| {
+            let p_text = |p: Option<f64>| p.map_or_else(|| "-".to_owned(), |p| format!("{p:.2e}"));
+            let holm = if family > 1 {
+                format!(", Holm {}", p_text(d.wilcoxon_p_holm))
+            } else {
+                String::new()
+            };
             format!(
-                "paired {} - {} {name}: {} {unit} (95% CI {} .. {}; Wilcoxon p = {}) over the {} seeds both captured\n",
+                "paired {} - {} {name}: {} {unit} (95% CI {} .. {}; Wilcoxon p = {}{holm}) over the {} both captured\n",
                 p.first,
                 p.second,
                 opt(d.mean_difference, scale, 2),
                 opt(d.ci95_low, scale, 2),
                 opt(d.ci95_high, scale, 2),
-                d.wilcoxon_p
-                    .map_or_else(|| "-".to_owned(), |p| format!("{p:.2e}")),
-                d.pairs
+                p_text(d.wilcoxon_p),
+                plural(d.pairs, "seed"),
             )
         };
         text.push_str(&line("capture time", &p.capture_time_s, 1.0, "s"));
         text.push_str(&line("energy used", &p.energy_used, 100.0, "% of budget"));
     }
+    if family > 1 {
+        text.push_str(&format!(
+            "Holm: p-values adjusted by Holm's step-down method over the {family} pairs with {}, per quantity\n",
+            summary.reference
+        ));
+    }
     text
 }
 
-/// Write `trials.csv`, `summary.json`, `time.svg` and `energy.svg` into `dir`.
-/// Every file is a function of the rows alone, so merged shards match an unsharded run byte for byte.
-pub fn write_outputs(dir: &Path, rows: &[TrialResult]) -> Result<ComparisonSummary> {
+/// `1 seed`, `2 seeds`: a count and its noun.
+pub(crate) fn plural(count: usize, noun: &str) -> String {
+    if count == 1 {
+        format!("1 {noun}")
+    } else {
+        format!("{count} {noun}s")
+    }
+}
+
+/// `summary.json`: the study's provenance, then its summary.
+#[derive(Serialize)]
+struct SummaryFile<'a> {
+    provenance: &'a Provenance,
+    #[serde(flatten)]
+    summary: &'a ComparisonSummary,
+}
+
+/// Write `trials.csv`, `summary.json` and the `time` and `energy` figures
+/// (SVG, PNG, PDF) into `dir`, contenders in the order `provenance` gives.
+/// Every file is a function of the rows and the study's provenance alone,
+/// so merged shards match an unsharded run byte for byte.
+pub fn write_outputs(
+    dir: &Path,
+    rows: &[TrialResult],
+    provenance: &Provenance,
+    figures: &FigureOptions,
+) -> Result<ComparisonSummary> {
     let write_error = |path: &Path, source: std::io::Error| CorralError::Write {
         path: path.to_owned(),
         source,
     };
+    let order = ContenderOrder::new(&provenance.algorithms, Some(&provenance.reference))?;
     std::fs::create_dir_all(dir).map_err(|e| write_error(dir, e))?;
     // The completion mark goes first, so an output that fails half-way
     // is never taken for a finished one.
@@ -320,7 +383,7 @@ pub fn write_outputs(dir: &Path, rows: &[TrialResult]) -> Result<ComparisonSumma
         }
         _ => {}
     }
-    let rows = canonical(rows.to_vec());
+    let rows = canonical(rows.to_vec(), &order);
     let mut csv = String::from(CSV_HEADER);
     csv.push('\n');
     for row in &rows {
@@ -328,10 +391,14 @@ pub fn write_outputs(dir: &Path, rows: &[TrialResult]) -> Result<ComparisonSumma
         csv.push('\n');
     }
     write_atomically(&dir.join("trials.csv"), csv.as_bytes())?;
-    let summary = summarize(&rows);
-    let json = serde_json::to_string_pretty(&summary).expect("summary serialises") + "\n";
+    let summary = summarize(&rows, &order);
+    let file = SummaryFile {
+        provenance,
+        summary: &summary,
+    };
+    let json = serde_json::to_string_pretty(&file).expect("summary serialises") + "\n";
     write_atomically(&dir.join("summary.json"), json.as_bytes())?;
-    crate::experiments::plots::draw(dir, &rows)?;
+    crate::experiments::plots::draw(dir, &rows, &order, figures, &provenance.one_line())?;
     Ok(summary)
 }
 
@@ -382,6 +449,10 @@ mod tests {
             hunters: 8,
             contained: capture_time_s.map(|_| seed != 2),
             capture_clearance_cm: capture_time_s.map(|_| 10.0 * seed as f64),
+            collisions_robot_obstacle: 0,
+            collisions_hunter_hunter: 0,
+            collisions_hunter_target: 0,
+            collisions_target_target: 0,
         }
     }
 
@@ -396,8 +467,10 @@ mod tests {
             row("adaptive", 3, Some(9.0), 0.10),
             row("rigid", 3, Some(13.0), 0.30),
         ];
-        let summary = summarize(&rows);
-        let paired = summary.paired.expect("two algorithms");
+        let order =
+            ContenderOrder::new(&["adaptive".to_owned(), "rigid".to_owned()], None).unwrap();
+        let summary = summarize(&rows, &order);
+        let paired = summary.paired[0].clone();
         assert_eq!(paired.capture_time_s.pairs, 2);
         assert_eq!(paired.energy_used.pairs, 2);
         assert!((paired.energy_used.mean_difference.unwrap() + 0.15).abs() < 1e-12);
@@ -410,27 +483,56 @@ mod tests {
         // Seeds 1, 2 and 3 were captured 10, 20 and 30 cm from a wall.
         assert_eq!(adaptive.captured_near_wall, 3);
         assert_eq!(adaptive.hunters, 8);
-        assert!(table(&summarize(&rows)).contains("over the 2 seeds both captured"));
+        assert!(table(&summarize(&rows, &order)).contains("over the 2 seeds both captured"));
     }
 
     #[test]
-    fn adaptive_and_rigid_are_paired_whatever_the_other_contenders_are_named() {
-        let rows = vec![
-            row("nearest-chase", 1, Some(5.0), 0.1),
-            row("rigid", 1, Some(12.0), 0.2),
-            row("adaptive", 1, Some(10.0), 0.1),
-        ];
-        let summary = summarize(&rows);
-        let names: Vec<&str> = summary
+    fn the_order_given_and_the_reference_decide_the_pairs_and_holm_adjusts_them() {
+        let mut rows = Vec::new();
+        for seed in 1..=6 {
+            let t = seed as f64;
+            rows.push(row("nearest-chase", seed, Some(5.0 + t), 0.1));
+            rows.push(row("rigid", seed, Some(12.0 + t), 0.2));
+            rows.push(row("adaptive", seed, Some(10.0 + 1.1 * t), 0.1));
+        }
+        let names = |list: &[&str]| list.iter().map(|s| (*s).to_owned()).collect::<Vec<_>>();
+        let order = ContenderOrder::new(
+            &names(&["rigid", "nearest-chase", "adaptive"]),
+            Some("adaptive"),
+        )
+        .unwrap();
+        let summary = summarize(&rows, &order);
+        let listed: Vec<&str> = summary
             .algorithms
             .iter()
             .map(|a| a.algorithm.as_str())
             .collect();
-        assert_eq!(names, ["adaptive", "rigid", "nearest-chase"]);
-        let paired = summary.paired.unwrap();
+        assert_eq!(listed, ["rigid", "nearest-chase", "adaptive"]);
+        let pairs: Vec<(&str, &str)> = summary
+            .paired
+            .iter()
+            .map(|p| (p.first.as_str(), p.second.as_str()))
+            .collect();
         assert_eq!(
-            (paired.first.as_str(), paired.second.as_str()),
-            ("adaptive", "rigid")
+            pairs,
+            [("adaptive", "rigid"), ("adaptive", "nearest-chase")]
         );
+        // Both pairs differ on every seed in one direction: p = 2/64 each,
+        // so Holm makes both 2 x 2/64 (the second is max(2p, p)).
+        for pair in &summary.paired {
+            let p = pair.capture_time_s.wilcoxon_p.unwrap();
+            assert!((p - 2.0 / 64.0).abs() < 1e-12, "{p}");
+            assert!((pair.capture_time_s.wilcoxon_p_holm.unwrap() - 4.0 / 64.0).abs() < 1e-12);
+        }
+        let text = table(&summary);
+        assert!(text.contains("Holm"), "{text}");
+        assert!(
+            text.contains("paired adaptive - rigid capture time"),
+            "{text}"
+        );
+        // Rows come by seed, then in the order given.
+        let canonical_rows = canonical(rows.clone(), &order);
+        assert_eq!(canonical_rows[0].algorithm, "rigid");
+        assert_eq!(canonical_rows[2].algorithm, "adaptive");
     }
 }

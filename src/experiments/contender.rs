@@ -4,6 +4,7 @@ use rayon::prelude::*;
 
 use crate::error::Result;
 use crate::experiments::comparison::thread_pool;
+use crate::experiments::contender_order::ContenderOrder;
 use crate::experiments::trial_result::TrialResult;
 use crate::simulation::Simulation;
 use crate::simulation_builder::NamedFactory;
@@ -42,10 +43,20 @@ impl Contender {
     }
 }
 
+/// The order `contenders` are given in, for [`summarize`](super::summarize):
+/// paired against `reference` (default: the first).
+pub fn contender_order(
+    contenders: &[Contender],
+    reference: Option<&str>,
+) -> Result<ContenderOrder> {
+    let names: Vec<String> = contenders.iter().map(Contender::name).collect();
+    ContenderOrder::new(&names, reference)
+}
+
 /// Run every contender on seeds `seed_base .. seed_base + trials` (the same
 /// spawn for all in a trial) on `jobs` threads, one run per thread at a
 /// time. Rows come seed-major, contenders in the order given, whatever
-/// `jobs` is; pass them to [`summarize`](super::summarize) and
+/// `jobs` is; pass them with [`contender_order`] to [`summarize`](super::summarize) and
 /// [`table`](super::table) for the comparison `corral compare` prints.
 pub fn run_contenders(
     spec: &WorldSpec,

@@ -143,7 +143,7 @@ pub fn step_convergence(
             Some(summary.collisions.robot_wall as f64),
             Some(summary.max_impact_speed_cm_s),
             Some(summary.hunter_energy_used_mean),
-            Some(summary.robots.iter().map(|r| r.distance).sum::<f64>()),
+            Some(summary.robots.iter().map(|r| r.distance_cm).sum::<f64>()),
             Some(
                 summary
                     .robots

@@ -3,12 +3,15 @@
 mod baseline;
 mod comparison;
 mod contender;
+mod contender_order;
 mod convergence;
+mod pdf_backend;
 mod plots;
 mod shard;
 mod shard_manifest;
 mod statistics;
 mod sweep;
+mod sweep_summary;
 mod trial_result;
 
 pub use baseline::{
@@ -18,14 +21,17 @@ pub use comparison::{
     AlgorithmSummary, ComparisonSummary, PairedSummary, TrialSpec, canonical, plan_trials,
     read_trials, run_trial, run_trials, summarize, table, write_outputs,
 };
-pub use contender::{Contender, run_contenders};
+pub use contender::{Contender, contender_order, run_contenders};
+pub use contender_order::ContenderOrder;
 pub use convergence::{
     CONVERGED_RELATIVE, ConvergedQuantity, ConvergenceReport, step_convergence, step_convergence_of,
 };
+pub use plots::FigureOptions;
 pub use shard::Shard;
 pub use shard_manifest::{MANIFEST_FILE, MAX_TRIALS, ShardManifest, world_hash};
 pub use statistics::{
-    Describe, PairedDifference, describe, paired_difference, wilcoxon_signed_rank_p,
+    Describe, PairedDifference, describe, holm_adjusted, paired_difference, wilcoxon_signed_rank_p,
 };
 pub use sweep::{SweepAxis, combinations, with_setting};
+pub use sweep_summary::{SweepPoint, sweep_table, write_sweep_outputs};
 pub use trial_result::{CSV_HEADER, TrialResult};

@@ -1,13 +1,15 @@
-//! What a `compare` output holds, written last as its completion mark: which world, algorithms, seeds and shard.
+//! What a `compare` output holds, written last as its completion mark: the study's provenance and the shard.
 
 use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
 use crate::error::{CorralError, Result};
+use crate::experiments::contender_order::ContenderOrder;
 use crate::experiments::shard::Shard;
 use crate::experiments::trial_result::TrialResult;
 use crate::files::{read_regular_text, write_atomically};
+use crate::provenance::Provenance;
 
 /// The most trials per algorithm a run (and so a manifest) may hold.
 pub const MAX_TRIALS: usize = 1_000_000;
@@ -18,13 +20,8 @@ pub const MAX_TRIALS: usize = 1_000_000;
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ShardManifest {
-    /// The world file's name and a hash of its text (FNV-1a, 64 bits).
-    pub world: String,
-    pub world_hash: String,
-    pub algorithms: Vec<String>,
-    pub seed_base: u64,
-    /// Trials per algorithm over all shards.
-    pub trials: usize,
+    /// The study the shard belongs to: world, contenders, seeds, faults, build.
+    pub provenance: Provenance,
     pub shard_index: usize,
     pub shard_count: usize,
     /// Rows this shard's trials.csv holds.
@@ -42,21 +39,9 @@ pub fn world_hash(text: &str) -> String {
 }
 
 impl ShardManifest {
-    pub fn new(
-        world: &str,
-        world_text: &str,
-        algorithms: &[String],
-        seed_base: u64,
-        trials: usize,
-        shard: Shard,
-        rows: usize,
-    ) -> Self {
+    pub fn new(provenance: Provenance, shard: Shard, rows: usize) -> Self {
         Self {
-            world: world.to_owned(),
-            world_hash: world_hash(world_text),
-            algorithms: algorithms.to_vec(),
-            seed_base,
-            trials,
+            provenance,
             shard_index: shard.index,
             shard_count: shard.count,
             rows,
@@ -82,16 +67,17 @@ impl ShardManifest {
         };
         let manifest: Self = serde_json::from_str(&text)
             .map_err(|e| bad(format!("not a corral shard manifest: {e}")))?;
-        if manifest.trials == 0 || manifest.trials > MAX_TRIALS {
+        let study = &manifest.provenance;
+        if study.trials == 0 || study.trials > MAX_TRIALS {
             return Err(bad(format!(
                 "trials {} is outside 1..={MAX_TRIALS}",
-                manifest.trials
+                study.trials
             )));
         }
-        if manifest.shard_count == 0 || manifest.shard_count > manifest.trials {
+        if manifest.shard_count == 0 || manifest.shard_count > study.trials {
             return Err(bad(format!(
                 "shard_count {} is outside 1..={} (its trials)",
-                manifest.shard_count, manifest.trials
+                manifest.shard_count, study.trials
             )));
         }
         if manifest.shard_index >= manifest.shard_count {
@@ -100,15 +86,11 @@ impl ShardManifest {
                 manifest.shard_index, manifest.shard_count
             )));
         }
-        if manifest.algorithms.is_empty() {
-            return Err(bad("names no algorithm".to_owned()));
+        if let Err(error) = ContenderOrder::new(&study.algorithms, Some(&study.reference)) {
+            return Err(bad(format!("its contenders: {error}")));
         }
-        if manifest
-            .seed_base
-            .checked_add(manifest.trials as u64)
-            .is_none()
-        {
-            return Err(bad(format!("seed_base {} overflows", manifest.seed_base)));
+        if study.seed_base.checked_add(study.trials as u64).is_none() {
+            return Err(bad(format!("seed_base {} overflows", study.seed_base)));
         }
         Ok(Some(manifest))
     }
@@ -128,32 +110,33 @@ impl ShardManifest {
     pub fn check_rows(&self, rows: &[TrialResult], file: &Path) -> Result<()> {
         let bad = |what: String, problem: String| CorralError::Argument { what, problem };
         let shard = self.shard();
+        let study = &self.provenance;
         let mut seen = std::collections::BTreeSet::new();
         for (k, row) in rows.iter().enumerate() {
             let at = format!("{}: row {}", file.display(), k + 2);
-            if row.world != self.world {
+            if row.world != study.world {
                 return Err(bad(
                     at,
-                    format!("world `{}`, not the shard's `{}`", row.world, self.world),
+                    format!("world `{}`, not the shard's `{}`", row.world, study.world),
                 ));
             }
-            if !self.algorithms.contains(&row.algorithm) {
+            if !study.algorithms.contains(&row.algorithm) {
                 return Err(bad(
                     at,
                     format!(
                         "algorithm `{}` is not one of {}",
                         row.algorithm,
-                        self.algorithms.join(", ")
+                        study.algorithms.join(", ")
                     ),
                 ));
             }
-            let offset = row.seed.checked_sub(self.seed_base).map(|o| o as usize);
-            if !offset.is_some_and(|o| o < self.trials && shard.contains(o)) {
+            let offset = row.seed.checked_sub(study.seed_base).map(|o| o as usize);
+            if !offset.is_some_and(|o| o < study.trials && shard.contains(o)) {
                 return Err(bad(
                     at,
                     format!(
                         "seed {} is not one of shard {}/{}'s seeds (from {}, {} trials)",
-                        row.seed, self.shard_index, self.shard_count, self.seed_base, self.trials
+                        row.seed, self.shard_index, self.shard_count, study.seed_base, study.trials
                     ),
                 ));
             }
@@ -165,7 +148,7 @@ impl ShardManifest {
             }
         }
         let expected =
-            (0..self.trials).filter(|&k| shard.contains(k)).count() * self.algorithms.len();
+            (0..study.trials).filter(|&k| shard.contains(k)).count() * study.algorithms.len();
         if rows.len() != expected || self.rows != expected {
             return Err(bad(
                 file.display().to_string(),
@@ -175,23 +158,20 @@ impl ShardManifest {
                     self.rows,
                     self.shard_index,
                     self.shard_count,
-                    self.trials,
-                    self.algorithms.len()
+                    study.trials,
+                    study.algorithms.len()
                 ),
             ));
         }
         Ok(())
     }
 
-    /// The run the shard belongs to, without the shard's own place in it.
-    pub fn run_key(&self) -> (String, String, Vec<String>, u64, usize, usize) {
-        (
-            self.world.clone(),
-            self.world_hash.clone(),
-            self.algorithms.clone(),
-            self.seed_base,
-            self.trials,
-            self.shard_count,
+    /// The contenders in their order, with the reference.
+    pub fn order(&self) -> ContenderOrder {
+        ContenderOrder::new(
+            &self.provenance.algorithms,
+            Some(&self.provenance.reference),
         )
+        .expect("checked when read")
     }
 }

@@ -128,6 +128,10 @@ pub struct PairedDifference {
     pub ci95_low: Option<f64>,
     pub ci95_high: Option<f64>,
     pub wilcoxon_p: Option<f64>,
+    /// `wilcoxon_p` adjusted by Holm's step-down method over the
+    /// comparison's family (the reference against each other contender);
+    /// equal to `wilcoxon_p` when the family holds one test.
+    pub wilcoxon_p_holm: Option<f64>,
 }
 
 pub fn paired_difference(differences: &[f64]) -> PairedDifference {
@@ -142,7 +146,27 @@ pub fn paired_difference(differences: &[f64]) -> PairedDifference {
         ci95_low: d.mean.zip(half).map(|(m, h)| m - h),
         ci95_high: d.mean.zip(half).map(|(m, h)| m + h),
         wilcoxon_p: wilcoxon_signed_rank_p(differences),
+        wilcoxon_p_holm: None,
     }
+}
+
+/// Holm's step-down adjustment of a family of p-values (tests without a
+/// p-value are not in the family): the i-th smallest of m is multiplied
+/// by m - i + 1, then made monotone and capped at 1. It controls the
+/// family-wise error rate at any dependence between the tests.
+pub fn holm_adjusted(p_values: &[Option<f64>]) -> Vec<Option<f64>> {
+    let mut order: Vec<usize> = (0..p_values.len())
+        .filter(|&k| p_values[k].is_some())
+        .collect();
+    order.sort_by(|&a, &b| p_values[a].unwrap().total_cmp(&p_values[b].unwrap()));
+    let m = order.len();
+    let mut adjusted = vec![None; p_values.len()];
+    let mut running = 0.0_f64;
+    for (i, &k) in order.iter().enumerate() {
+        running = running.max(((m - i) as f64 * p_values[k].unwrap()).min(1.0));
+        adjusted[k] = Some(running);
+    }
+    adjusted
 }
 
 #[cfg(test)]
@@ -199,6 +223,24 @@ mod tests {
         let p = wilcoxon_signed_rank_p(&shifted).unwrap();
         assert!(p < 0.001, "{p}");
         assert_eq!(wilcoxon_signed_rank_p(&[0.0, 0.0]), None);
+    }
+
+    #[test]
+    fn holm_matches_r_p_adjust() {
+        // R: p.adjust(c(0.01, 0.04, 0.03, 0.005), "holm") = 0.03 0.06 0.06 0.02
+        let adjusted = holm_adjusted(&[Some(0.01), Some(0.04), None, Some(0.03), Some(0.005)]);
+        let expected = [Some(0.03), Some(0.06), None, Some(0.06), Some(0.02)];
+        for (a, e) in adjusted.iter().zip(expected) {
+            assert_eq!(a.is_some(), e.is_some());
+            if let (Some(a), Some(e)) = (a, e) {
+                assert!((a - e).abs() < 1e-12, "{adjusted:?}");
+            }
+        }
+        assert_eq!(
+            holm_adjusted(&[Some(0.7), Some(0.6)]),
+            [Some(1.0), Some(1.0)]
+        );
+        assert_eq!(holm_adjusted(&[Some(0.2)]), [Some(0.2)]);
     }
 
     #[test]

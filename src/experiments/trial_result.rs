@@ -15,6 +15,8 @@ pub struct TrialResult {
     /// Mean hunter energy used, as a fraction of the budget: up to the
     /// capture when the run went on after it.
     pub energy_used: f64,
+    /// Contact starts: robot-robot (all kinds), robot-wall, and the
+    /// split of the robot pairs and of obstacles (the last four columns).
     pub collisions_robot_robot: u64,
     pub collisions_robot_wall: u64,
     /// Mean distance driven by a hunter, cm.
@@ -29,12 +31,16 @@ pub struct TrialResult {
     /// The captured targets' mean distance to the nearest wall or obstacle
     /// at capture, cm (`None` without a capture).
     pub capture_clearance_cm: Option<f64>,
+    pub collisions_robot_obstacle: u64,
+    pub collisions_hunter_hunter: u64,
+    pub collisions_hunter_target: u64,
+    pub collisions_target_target: u64,
 }
 
-pub const CSV_HEADER: &str = "world,algorithm,seed,outcome,capture_time_s,sim_time_s,energy_used,collisions_robot_robot,collisions_robot_wall,hunter_distance_cm,max_impact_speed_cm_s,hunters,contained,capture_clearance_cm";
+pub const CSV_HEADER: &str = "world,algorithm,seed,outcome,capture_time_s,sim_time_s,energy_used,collisions_robot_robot,collisions_robot_wall,hunter_distance_cm,max_impact_speed_cm_s,hunters,contained,capture_clearance_cm,collisions_robot_obstacle,collisions_hunter_hunter,collisions_hunter_target,collisions_target_target";
 
 /// Fields in a row of [`CSV_HEADER`].
-const CSV_FIELDS: usize = 14;
+const CSV_FIELDS: usize = 18;
 
 impl TrialResult {
     pub fn from_summary(world: &str, summary: &RunSummary) -> Self {
@@ -42,7 +48,7 @@ impl TrialResult {
             .robots
             .iter()
             .filter(|r| r.kind == "hunter")
-            .map(|r| r.distance)
+            .map(|r| r.distance_cm)
             .collect();
         Self {
             world: world.to_owned(),
@@ -79,6 +85,10 @@ impl TrialResult {
                 (!clearances.is_empty())
                     .then(|| clearances.iter().sum::<f64>() / clearances.len() as f64)
             },
+            collisions_robot_obstacle: summary.collisions.robot_obstacle,
+            collisions_hunter_hunter: summary.collisions.hunter_hunter,
+            collisions_hunter_target: summary.collisions.hunter_target,
+            collisions_target_target: summary.collisions.target_target,
         }
     }
 
@@ -86,7 +96,7 @@ impl TrialResult {
     /// and re-writing a row gives the same bytes (what `merge` relies on).
     pub fn to_csv(&self) -> String {
         format!(
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
             self.world,
             self.algorithm,
             self.seed,
@@ -103,6 +113,10 @@ impl TrialResult {
             self.contained.map_or_else(String::new, |c| c.to_string()),
             self.capture_clearance_cm
                 .map_or_else(String::new, |c| c.to_string()),
+            self.collisions_robot_obstacle,
+            self.collisions_hunter_hunter,
+            self.collisions_hunter_target,
+            self.collisions_target_target,
         )
     }
 
@@ -158,6 +172,10 @@ impl TrialResult {
             } else {
                 Some(float(13, "capture_clearance_cm")?)
             },
+            collisions_robot_obstacle: int(14, "collisions_robot_obstacle")?,
+            collisions_hunter_hunter: int(15, "collisions_hunter_hunter")?,
+            collisions_hunter_target: int(16, "collisions_hunter_target")?,
+            collisions_target_target: int(17, "collisions_target_target")?,
         })
     }
 }
@@ -183,6 +201,10 @@ mod tests {
             hunters: 10,
             contained: Some(false),
             capture_clearance_cm: Some(37.5),
+            collisions_robot_obstacle: 2,
+            collisions_hunter_hunter: 2,
+            collisions_hunter_target: 1,
+            collisions_target_target: 0,
         };
         let row = trial.to_csv();
         let back = TrialResult::from_csv(&row, "t.csv", 2).unwrap();

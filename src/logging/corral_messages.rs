@@ -105,6 +105,7 @@ pub struct Metrics {
     pub energy_used_total: f64,
     pub collisions_robot_robot: u64,
     pub collisions_robot_wall: u64,
+    pub collisions_robot_obstacle: u64,
     pub captured_targets: u32,
     pub messages_sent: u64,
     pub messages_dropped: u64,

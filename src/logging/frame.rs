@@ -146,6 +146,7 @@ impl Frame {
             energy_used_total: robots.iter().map(|r| r.energy_used).sum(),
             collisions_robot_robot: collisions.robot_robot,
             collisions_robot_wall: collisions.robot_wall,
+            collisions_robot_obstacle: collisions.robot_obstacle,
             captured_targets: (0..sim.robot_count())
                 .filter(|&i| sim.is_captured(i))
                 .count() as u32,

@@ -60,6 +60,20 @@ impl LogFile {
     }
 
     fn summary(&self) -> Result<mcap::Summary> {
+        if !self.bytes.starts_with(mcap::MAGIC) {
+            let looks_like_toml = self.path.extension().is_some_and(|e| e == "toml")
+                || std::str::from_utf8(&self.bytes).ok().is_some_and(|text| {
+                    !text.trim().is_empty() && text.parse::<toml::Table>().is_ok()
+                });
+            return Err(CorralError::Argument {
+                what: self.path.display().to_string(),
+                problem: if looks_like_toml {
+                    "is a TOML file (a world file?), not an MCAP log; give a log a run wrote (corral run WORLD --out LOG)".to_owned()
+                } else {
+                    "is not an MCAP log (it does not start with MCAP's magic bytes)".to_owned()
+                },
+            });
+        }
         if self.is_unfinished() {
             return Err(self.error(format!(
                 "an unfinished log (it stops before its end, as a run cut short or a full disk leaves it); `corral recover {} --out LOG` rewrites what it holds as a finished log",

@@ -1,5 +1,6 @@
 //! Logging: runs recorded through the Foxglove SDK as protobuf MCAP (scene, robots, formation, events, plots), and served live.
 
+mod contact_table;
 mod corral_messages;
 mod encoded_channel;
 mod frame;
@@ -15,6 +16,7 @@ mod run_recorder;
 mod scene_encoder;
 mod subprotocol_relay;
 
+pub use contact_table::{CONTACT_CSV_HEADER, ContactRow, contact_csv, contact_rows};
 pub use corral_messages::{
     Contact, ContactOther, ContactPhase, Kind, Metrics, RobotState, RobotStates, Role,
 };

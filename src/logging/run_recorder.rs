@@ -132,6 +132,31 @@ pub fn run_info(sim: &Simulation) -> RunInfo {
     );
     metadata.insert("physics_dt_s".to_owned(), spec.dt_s().to_string());
     metadata.insert("build".to_owned(), build_name().to_owned());
+    let provenance = crate::provenance::RunProvenance::of(sim);
+    metadata.insert(
+        "git_commit".to_owned(),
+        provenance
+            .git_commit
+            .clone()
+            .unwrap_or_else(|| "not built from git".to_owned()),
+    );
+    metadata.insert(
+        "build_features".to_owned(),
+        if provenance.build_features.is_empty() {
+            "default".to_owned()
+        } else {
+            provenance.build_features.join("+")
+        },
+    );
+    metadata.insert("world_hash".to_owned(), provenance.world_hash.clone());
+    metadata.insert(
+        "faults".to_owned(),
+        serde_json::to_string(&provenance.faults).expect("strings serialise"),
+    );
+    metadata.insert(
+        "command_line".to_owned(),
+        serde_json::to_string(&provenance.command_line).expect("strings serialise"),
+    );
     // The run's time limit, which `--duration` may have changed from the world file's.
     metadata.insert(
         "max_time_s".to_owned(),

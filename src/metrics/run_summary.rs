@@ -29,9 +29,21 @@ pub struct RunSummary {
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+/// Contact starts in a run, by what touched what.
 pub struct CollisionSummary {
+    /// Robot against robot, of any kinds (the sum of the three below).
     pub robot_robot: u64,
+    /// Robot against an arena wall.
     pub robot_wall: u64,
+    /// Robot against an obstacle.
+    #[serde(default)]
+    pub robot_obstacle: u64,
+    #[serde(default)]
+    pub hunter_hunter: u64,
+    #[serde(default)]
+    pub hunter_target: u64,
+    #[serde(default)]
+    pub target_target: u64,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -57,10 +69,16 @@ pub struct TargetSummary {
 pub struct RobotSummary {
     pub id: usize,
     pub kind: String,
-    /// Fraction of the energy budget drawn (may exceed 1 by the last step's draw).
-    pub energy_used: f64,
-    pub distance: f64,
-    pub max_speed_seen: f64,
+    /// Fraction of the energy budget drawn (may exceed 1 by the last
+    /// step's draw). Named `energy_used` before corral 0.2 (still read).
+    #[serde(alias = "energy_used")]
+    pub energy_used_fraction: f64,
+    /// Distance driven, cm (`distance` before corral 0.2, still read).
+    #[serde(alias = "distance")]
+    pub distance_cm: f64,
+    /// The fastest the robot went, cm/s (`max_speed_seen` before 0.2).
+    #[serde(alias = "max_speed_seen")]
+    pub max_speed_seen_cm_s: f64,
     pub energy_exhausted_at_s: Option<f64>,
     pub role: String,
     /// Contacts this robot took part in (with robots, walls and obstacles).

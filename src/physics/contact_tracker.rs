@@ -13,6 +13,7 @@ use crate::physics::physics_scene::{ColliderRole, RobotBody};
 pub struct CollisionCounts {
     pub robot_robot: u64,
     pub robot_wall: u64,
+    pub robot_obstacle: u64,
 }
 
 /// Contacts that started and ended in the last step, with their numbers in
@@ -246,7 +247,8 @@ impl ContactTracker {
                 }
                 match record.other {
                     ContactParty::Robot(_) => counts.robot_robot += 1,
-                    _ => counts.robot_wall += 1,
+                    ContactParty::Wall => counts.robot_wall += 1,
+                    ContactParty::Obstacle => counts.robot_obstacle += 1,
                 }
                 let id = self.next_id;
                 self.next_id += 1;

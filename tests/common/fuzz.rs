@@ -290,7 +290,7 @@ fn case_dir(name: &str) -> std::path::PathBuf {
 
 /// A real shard's files: (trials.csv, shard.json) of a 4-seed tiny compare.
 pub fn shard_files() -> (String, String) {
-    use corral::experiments::{Shard, ShardManifest, plan_trials, run_trials};
+    use corral::experiments::{ContenderOrder, Shard, ShardManifest, plan_trials, run_trials};
     use corral::world::Algorithm;
     let spec = WorldSpec::load(Path::new("worlds/tiny.toml")).unwrap();
     let algorithms = [Algorithm::Adaptive, Algorithm::Rigid];
@@ -298,19 +298,20 @@ pub fn shard_files() -> (String, String) {
     let plan = plan_trials(&algorithms, 1, 4, shard);
     let rows = run_trials(&spec, "tiny.toml", &plan, 1, &|| {}).unwrap();
     let mut csv = String::from(corral::experiments::CSV_HEADER) + "\n";
-    for row in corral::experiments::canonical(rows.clone()) {
+    let names = ["adaptive".to_owned(), "rigid".to_owned()];
+    let order = ContenderOrder::new(&names, None).unwrap();
+    for row in corral::experiments::canonical(rows.clone(), &order) {
         csv.push_str(&row.to_csv());
         csv.push('\n');
     }
-    let manifest = ShardManifest::new(
-        "tiny.toml",
-        &spec.source,
-        &["adaptive".to_owned(), "rigid".to_owned()],
-        1,
-        4,
-        shard,
-        rows.len(),
-    );
+    let provenance = corral::provenance::Provenance {
+        algorithms: names.to_vec(),
+        reference: names[0].clone(),
+        seed_base: 1,
+        trials: 4,
+        ..corral::provenance::Provenance::of_this_build("tiny.toml", &spec.source)
+    };
+    let manifest = ShardManifest::new(provenance, shard, rows.len());
     (csv, serde_json::to_string_pretty(&manifest).unwrap())
 }
 
