@@ -22,6 +22,10 @@ pub mod simulation_builder;
 pub mod world;
 
 pub use error::{CorralError, Result};
+/// The vector and point types of corral's API (positions in cm, world frame).
+pub use nalgebra;
+/// The run's RNG, as [`control::DecisionContext`] hands it to controllers.
+pub use rand_chacha;
 pub use simulation::Simulation;
 pub use simulation_builder::{ControllerFactory, ControllerSetup, NamedFactory, SimulationBuilder};
 pub use world::WorldSpec;

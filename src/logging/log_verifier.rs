@@ -75,10 +75,15 @@ pub fn verify(log: &LogFile, world_override: Option<&Path>) -> Result<Verificati
         .get("seed")
         .and_then(|s| s.parse().ok())
         .ok_or_else(|| missing("seed"))?;
-    let algorithm = corral
+    let named = corral
         .get("algorithm")
-        .and_then(|a| parse_algorithm(a))
         .ok_or_else(|| missing("algorithm"))?;
+    let algorithm = parse_algorithm(named).ok_or_else(|| CorralError::Log {
+        path: log.path.clone(),
+        message: format!(
+            "its hunters ran `{named}`, a controller from outside corral's built-ins (your own, or Python's), which corral cannot re-run; verify replays logs of adaptive, rigid, patrol and scripted hunters"
+        ),
+    })?;
     let mut spec = match world_override {
         Some(path) => WorldSpec::load(path)?,
         None => {

@@ -1,0 +1,190 @@
+"""A corral world as a PettingZoo ``ParallelEnv``.
+
+Agents are the controlled robots (``controlled="hunters"`` or
+``"targets"``); the others keep their built-in controllers (targets their
+escape policy, hunters the world's algorithm or ``algorithm=``). With
+``controlled="none"`` nobody is driven from Python and the run is the same
+as ``corral run`` with that world and seed, bit for bit.
+
+One ``step`` is one control period of the world (0.1 s in the shipped
+worlds, ``timing.control_period_s``). The action of an agent, a ``Box(-1, 1,
+(2,))``, is its twist (v, omega) as fractions of the robot's speed and turn
+limits; it drives from the physics step after the observation it answers,
+through the next control tick. The drive, grip, energy meter and contacts
+are exactly those of ``corral run``.
+
+The observation is a ``float32`` vector of ``obs_dim`` slots, built only
+from the robot's own sensing and radio at the last control tick
+(``slot_names()`` lists them):
+
+- ``self.v_forward_m_s``, ``self.v_left_m_s``: its velocity in its own frame;
+  ``self.cos_heading``, ``self.sin_heading``; ``self.x_fraction``,
+  ``self.y_fraction``: its position over the arena's width and height;
+  ``self.energy_left_fraction`` of its budget.
+- ``hunter{k}.*`` for the ``k_hunters`` nearest sensed hunters and
+  ``target{k}.*`` for the ``k_targets`` nearest sensed targets: ``present``
+  (1, or 0 for an empty entry), ``dx_m``, ``dy_m`` (relative position in its
+  own frame, x forward, y left), ``dvx_m_s``, ``dvy_m_s`` (their velocity,
+  own frame), and for targets ``declared_captured``.
+- ``surface{k}.*`` for the ``k_surfaces`` nearest wall or obstacle points:
+  ``present``, ``dx_m``, ``dy_m``, ``is_boundary_wall``.
+- ``message{k}.*`` for the ``k_messages`` latest radio messages it heard:
+  ``present``, ``kind`` (1 sighting, 2 recruit, 3 join, 4 assign, 5 ack,
+  6 claim, 7 dismiss), ``sender_dx_m``, ``sender_dy_m`` (where the sender
+  was, own frame), ``age_s``.
+- with ``global_state=True`` only: ``global.robot{r}.*`` for every robot
+  (x and y fractions, heading cos and sin, kind 1 hunter / -1 target),
+  which no robot senses.
+
+The reward (``rewards=`` overrides any of ``DEFAULT_REWARDS``), per step:
+``capture`` per newly captured target to every hunter and minus it to the
+captured target; ``time`` taken from each hunter and given to each free
+target; ``energy`` times the fraction of its budget the agent drew; and
+``collision`` times the impact speed (cm/s) of each contact it took part in,
+taken. ``terminations`` are set when every target is captured (or one
+escapes), ``truncations`` at the world's time limit. ``infos[agent]``
+holds ``contacts``, ``max_impact_speed_cm_s``, ``energy_used_fraction`` and
+the step's ``events`` (time, kind, text).
+
+``render_mode="mcap"`` writes each episode's log to
+``<log_stem>-seed<N>.mcap``, which ``corral inspect`` and Foxglove open (and
+``corral verify`` re-runs, when nobody was driven from Python).
+"""
+
+from __future__ import annotations
+
+import functools
+import json
+from typing import Any, Dict, Optional
+
+import numpy as np
+from gymnasium import spaces
+from pettingzoo import ParallelEnv
+
+from corral._corral import CoreEnv
+
+DEFAULT_REWARDS: Dict[str, float] = {
+    "capture": 10.0,
+    "time": 0.01,
+    "energy": 10.0,
+    "collision": 0.01,
+}
+
+
+def _reward_tuple(rewards: Optional[Dict[str, float]]):
+    merged = dict(DEFAULT_REWARDS)
+    for key, value in (rewards or {}).items():
+        if key not in DEFAULT_REWARDS:
+            raise ValueError(f"rewards: unknown term {key!r} (capture, time, energy, collision)")
+        merged[key] = float(value)
+    return (merged["capture"], merged["time"], merged["energy"], merged["collision"])
+
+
+class CorralParallelEnv(ParallelEnv):
+    """See the module's documentation."""
+
+    metadata = {"render_modes": ["mcap"], "name": "corral_v0", "is_parallelizable": True}
+
+    def __init__(
+        self,
+        world: str = "worlds/paper.toml",
+        controlled: str = "hunters",
+        seed: Optional[int] = None,
+        algorithm: Optional[str] = None,
+        k_hunters: int = 4,
+        k_targets: int = 2,
+        k_surfaces: int = 2,
+        k_messages: int = 4,
+        global_state: bool = False,
+        rewards: Optional[Dict[str, float]] = None,
+        render_mode: Optional[str] = None,
+        log_stem: str = "runs/python",
+    ):
+        if render_mode not in (None, "mcap"):
+            raise ValueError(f"render_mode: {render_mode!r} is not None or 'mcap'")
+        self.render_mode = render_mode
+        self._log_stem = log_stem if render_mode == "mcap" else None
+        self._core = CoreEnv(
+            world, controlled, algorithm, k_hunters, k_targets, k_surfaces, k_messages,
+            global_state, _reward_tuple(rewards), self._log_stem,
+        )
+        self._next_seed = 0 if seed is None else int(seed)
+        self._seed = self._next_seed
+        # The agents are the robots Python drives, as a built world has them.
+        indices, self._obs_dim = self._core.probe()
+        self._kind = {"hunters": "hunter", "targets": "target", "none": "robot"}[controlled]
+        self.possible_agents = [f"{self._kind}_{i}" for i in indices]
+        self.agents = []
+
+    @functools.lru_cache(maxsize=None)
+    def observation_space(self, agent):
+        return spaces.Box(-np.inf, np.inf, shape=(self._obs_dim,), dtype=np.float32)
+
+    @functools.lru_cache(maxsize=None)
+    def action_space(self, agent):
+        return spaces.Box(-1.0, 1.0, shape=(2,), dtype=np.float32)
+
+    def slot_names(self):
+        """The observation vector's slot names, in order."""
+        return self._core.slot_names()
+
+    def reset(self, seed: Optional[int] = None, options: Optional[dict] = None):
+        if seed is not None:
+            self._next_seed = int(seed)
+        self._seed = self._next_seed
+        self._next_seed += 1
+        _, observations = self._core.reset(self._seed)
+        self.agents = list(self.possible_agents)
+        obs = {a: observations[k] for k, a in enumerate(self.agents)}
+        infos = {a: {"seed": self._seed} for a in self.agents}
+        return obs, infos
+
+    def step(self, actions: Dict[str, Any]):
+        if not self.agents:
+            return {}, {}, {}, {}, {}
+        batch = np.zeros((len(self.possible_agents), 2), dtype=np.float32)
+        for k, agent in enumerate(self.possible_agents):
+            if agent in actions and actions[agent] is not None:
+                batch[k] = np.asarray(actions[agent], dtype=np.float32).reshape(2)
+        observations, rewards, terminated, truncated, info = self._core.step(batch)
+        agents = self.agents
+        obs = {a: observations[k] for k, a in enumerate(agents)}
+        rew = {a: float(rewards[k]) for k, a in enumerate(agents)}
+        terms = {a: bool(terminated) for a in agents}
+        truncs = {a: bool(truncated) for a in agents}
+        infos = {a: dict(info["agents"][k], events=info["events"]) for k, a in enumerate(agents)}
+        if terminated or truncated:
+            self.agents = []
+        return obs, rew, terms, truncs, infos
+
+    def step_without_agents(self):
+        """One control period when nobody is driven (``controlled="none"``):
+        (terminated, truncated, events)."""
+        _, _, terminated, truncated, info = self._core.step(np.zeros((0, 2), dtype=np.float32))
+        return bool(terminated), bool(truncated), info["events"]
+
+    def summary(self) -> dict:
+        """The episode's summary, as ``corral run --summary-json`` writes it."""
+        return json.loads(self._core.summary_json())
+
+    @property
+    def time_s(self) -> float:
+        return self._core.time_s()
+
+    @property
+    def control_period_s(self) -> float:
+        return self._core.control_period_s()
+
+    def render(self):
+        """With ``render_mode="mcap"``: the path of this episode's log."""
+        if self.render_mode == "mcap":
+            return f"{self._log_stem}-seed{self._seed}.mcap"
+        return None
+
+    def close(self):
+        self._core.close()
+
+
+def parallel_env(**kwargs) -> CorralParallelEnv:
+    """``corral.parallel_env(world="worlds/paper.toml", controlled="hunters", seed=1)``."""
+    return CorralParallelEnv(**kwargs)

@@ -1,0 +1,186 @@
+"""corral from Python, through the built package: PettingZoo's own API and
+seed tests, bit-identical runs against the `corral` binary, observations
+from the robot's own sensing, batched stepping, logs and their arrays.
+
+Run from the repository root: `pytest python/tests` (it finds worlds/ and
+target/release/corral there)."""
+
+import json
+import os
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+from pettingzoo.test import parallel_api_test, parallel_seed_test
+
+import corral
+
+ROOT = Path(__file__).resolve().parents[2]
+CORRAL = os.environ.get("CORRAL_BIN", str(ROOT / "target" / "release" / "corral"))
+PAPER = str(ROOT / "worlds" / "paper.toml")
+TINY = str(ROOT / "worlds" / "tiny.toml")
+
+
+def corral_cli(*args):
+    return subprocess.run([CORRAL, *args], capture_output=True, text=True)
+
+
+def test_pettingzoo_parallel_api_and_seed_tests_pass():
+    parallel_api_test(corral.parallel_env(world=TINY, controlled="hunters", seed=1), num_cycles=60)
+    parallel_api_test(corral.parallel_env(world=TINY, controlled="targets", seed=1), num_cycles=60)
+    parallel_seed_test(lambda: corral.parallel_env(world=TINY, controlled="hunters"), num_cycles=30)
+
+
+def test_the_same_seed_and_actions_give_bit_identical_observations():
+    def rollout(seed):
+        env = corral.parallel_env(world=PAPER, controlled="hunters")
+        obs, _ = env.reset(seed=seed)
+        rng = np.random.default_rng(7)
+        seen = [np.stack([obs[a] for a in env.possible_agents])]
+        for _ in range(60):
+            actions = {a: rng.uniform(-1, 1, 2).astype(np.float32) for a in env.agents}
+            obs, *_ = env.step(actions)
+            seen.append(np.stack([obs[a] for a in env.possible_agents]))
+        return np.stack(seen)
+
+    a, b, c = rollout(4), rollout(4), rollout(5)
+    assert a.dtype == np.float32
+    assert np.array_equal(a.view(np.uint32), b.view(np.uint32))
+    assert not np.array_equal(a, c), "another seed is another run"
+
+
+def test_a_python_stepped_adaptive_hunt_is_corral_run_bit_for_bit(tmp_path):
+    stem = tmp_path / "py"
+    env = corral.parallel_env(world=PAPER, controlled="none", render_mode="mcap", log_stem=str(stem))
+    env.reset(seed=3)
+    while True:
+        terminated, truncated, _ = env.step_without_agents()
+        if terminated or truncated:
+            break
+    env.close()
+    python_summary = env.summary()
+    cli_log = tmp_path / "cli.mcap"
+    cli_json = tmp_path / "cli.json"
+    done = corral_cli("run", PAPER, "--seed", "3", "--out", str(cli_log), "--summary-json", str(cli_json))
+    assert done.returncode == 0, done.stderr
+    cli_summary = json.loads(cli_json.read_text())
+    assert python_summary["outcome"] == cli_summary["outcome"] == "captured"
+    assert python_summary["capture_time_s"] == cli_summary["capture_time_s"]
+    # Final poses: the two logs agree bit for bit, frame by frame.
+    diff = corral_cli("diff", str(stem) + "-seed3.mcap", str(cli_log), "--tolerance-cm", "0")
+    assert diff.returncode == 0, diff.stdout + diff.stderr
+    verify = corral_cli("verify", str(stem) + "-seed3.mcap")
+    assert verify.returncode == 0, verify.stdout + verify.stderr
+
+
+def test_observations_hold_only_what_the_robot_senses():
+    env = corral.parallel_env(world=PAPER, controlled="hunters", global_state=True, k_targets=1)
+    names = env.slot_names()
+    index = {name: k for k, name in enumerate(names)}
+    obs, _ = env.reset(seed=2)
+    sensing_radius_m = 0.33  # the paper world's detection radius (worlds/paper.toml)
+    checked_far = checked_near = 0
+    rng = np.random.default_rng(1)
+    for _ in range(150):
+        for agent in env.agents:
+            o = obs[agent]
+            robot = int(agent.split("_")[1])
+            me = np.array([o[index[f"global.robot{robot}.x_fraction"]] * 6.0, o[index[f"global.robot{robot}.y_fraction"]] * 2.8])
+            target = np.array([o[index["global.robot10.x_fraction"]] * 6.0, o[index["global.robot10.y_fraction"]] * 2.8])
+            distance = np.linalg.norm(target - me)
+            present = o[index["target0.present"]]
+            if distance > sensing_radius_m + 0.2:
+                assert present == 0.0, f"{agent} senses a target {distance:.2f} m away"
+                checked_far += 1
+            elif present == 1.0:
+                sensed = np.hypot(o[index["target0.dx_m"]], o[index["target0.dy_m"]])
+                assert abs(sensed - distance) < 0.15, (sensed, distance)
+                checked_near += 1
+        actions = {a: rng.uniform(-1, 1, 2).astype(np.float32) for a in env.agents}
+        obs, _, terms, truncs, _ = env.step(actions)
+        if not env.agents:
+            break
+    assert checked_far > 100 and checked_near > 0, (checked_far, checked_near)
+
+
+def test_batched_environments_match_single_ones_and_reset_themselves():
+    vec = corral.VectorEnv(world=TINY, num_envs=4, controlled="hunters")
+    obs, info = vec.reset(seed=10)
+    assert obs.shape == (4, vec.num_agents, vec.obs_dim) and obs.dtype == np.float32
+    singles = []
+    for k in range(4):
+        env = corral.parallel_env(world=TINY, controlled="hunters")
+        o, _ = env.reset(seed=10 + k)
+        singles.append((env, np.stack([o[a] for a in env.possible_agents])))
+    for k, (_, first) in enumerate(singles):
+        assert np.array_equal(obs[k].view(np.uint32), first.view(np.uint32))
+    rng = np.random.default_rng(3)
+    ended = np.zeros(4, dtype=bool)
+    for _ in range(700):
+        actions = rng.uniform(-1, 1, (4, vec.num_agents, 2)).astype(np.float32)
+        obs, rewards, terminated, truncated, info = vec.step(actions)
+        assert rewards.shape == (4, vec.num_agents)
+        for k, (env, _) in enumerate(singles):
+            if ended[k]:
+                continue
+            o, r, te, tr, _ = env.step({a: actions[k, j] for j, a in enumerate(env.possible_agents)})
+            expected = np.stack([o[a] for a in env.possible_agents])
+            if terminated[k] or truncated[k]:
+                assert info["_final_observation"][k]
+                assert np.array_equal(info["final_observation"][k], expected)
+                ended[k] = True
+            else:
+                assert np.array_equal(obs[k], expected)
+                assert np.allclose(rewards[k], [r[a] for a in env.possible_agents])
+        if ended.all():
+            break
+    assert ended.any(), "the tiny world's 60 s limit ends episodes within 700 steps"
+
+
+def test_a_log_written_from_python_opens_and_reads_as_arrays(tmp_path):
+    stem = tmp_path / "hunt"
+    env = corral.parallel_env(world=PAPER, controlled="hunters", render_mode="mcap", log_stem=str(stem))
+    env.reset(seed=5)
+    rng = np.random.default_rng(5)
+    for _ in range(200):
+        env.step({a: rng.uniform(-1, 1, 2).astype(np.float32) for a in env.agents})
+    path = env.render()
+    env.close()
+    inspect = corral_cli("inspect", path)
+    assert inspect.returncode == 0, inspect.stderr
+    assert "/robot_states" in inspect.stdout
+    tables = corral.read_log(path, frames=False)
+    states = tables["robot_states"]
+    robots = 11
+    assert len(states["time_s"]) % robots == 0 and len(states["time_s"]) > 100 * robots
+    assert {"id", "x_cm", "y_cm"} <= set(states)
+    contacts = corral_cli("contacts", path)
+    assert len(tables["contacts"]["id"]) == len(contacts.stdout.strip().splitlines()) - 1
+    assert len(tables["metrics"]["time_s"]) == len(states["time_s"]) // robots
+    try:
+        import pandas  # noqa: F401
+    except ImportError:
+        return
+    frames = corral.read_log(path)
+    assert "x_cm" in frames["robot_states"].columns
+
+
+def test_bad_input_is_a_clear_error():
+    with pytest.raises(ValueError, match="controlled"):
+        corral.parallel_env(world=TINY, controlled="everyone")
+    with pytest.raises(ValueError, match="nowhere.toml"):
+        corral.parallel_env(world="nowhere.toml")
+    env = corral.VectorEnv(world=TINY, num_envs=2)
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match="shape"):
+        env.step(np.zeros((3, env.num_agents, 2), dtype=np.float32))
+
+
+def test_the_readme_example_runs_and_writes_a_log_corral_reads():
+    example = ROOT / "python" / "examples" / "random_hunters.py"
+    done = subprocess.run([os.sys.executable, str(example)], cwd=ROOT, capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    log = done.stdout.strip().split("log: ")[1]
+    inspect = corral_cli("inspect", str(ROOT / log))
+    assert inspect.returncode == 0 and "outcome" in inspect.stdout, inspect.stdout + inspect.stderr
