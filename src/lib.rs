@@ -5,6 +5,26 @@
 //! force-limited differential drive. Modules follow the step's stages:
 //! [`world`] loading, [`physics`] and actuation, [`sensing`], [`mission`]
 //! logic, [`control`], [`metrics`], [`logging`] and [`experiments`].
+//!
+//! # Quick start
+//!
+//! Load a world, run it to its end, and read how it went:
+//!
+//! ```
+//! use corral::{Simulation, WorldSpec};
+//!
+//! let spec = WorldSpec::load(std::path::Path::new("worlds/paper.toml"))?;
+//! let mut sim = Simulation::builder(&spec).seed(3).build()?;
+//! let summary = sim.run_to_end(None);
+//! assert_eq!(summary.outcome.name(), "captured");
+//! println!("captured at {:.2} s", summary.capture_time_s.unwrap());
+//! # Ok::<(), corral::CorralError>(())
+//! ```
+//!
+//! Your own hunters implement [`control::Controller`] and go in through
+//! [`SimulationBuilder::hunter_factory`]; `docs/controllers.md` has a
+//! complete one (it is compiled and run as a doctest), and
+//! [`experiments::run_contenders`] compares it with the built-ins.
 
 pub mod control;
 pub mod error;
@@ -29,3 +49,8 @@ pub use rand_chacha;
 pub use simulation::Simulation;
 pub use simulation_builder::{ControllerFactory, ControllerSetup, NamedFactory, SimulationBuilder};
 pub use world::WorldSpec;
+
+/// `docs/controllers.md`, whose code is compiled and run with the doctests.
+#[cfg(doctest)]
+#[doc = include_str!("../docs/controllers.md")]
+pub struct ControllersGuide;

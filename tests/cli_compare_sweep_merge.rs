@@ -371,16 +371,16 @@ fn a_compare_killed_mid_run_leaves_no_shard_that_looks_finished() {
 }
 
 #[test]
-fn the_readme_shows_the_slurm_script_ci_runs() {
-    let readme = std::fs::read_to_string("README.md").unwrap();
+fn the_docs_show_the_slurm_script_ci_runs() {
+    let readme = std::fs::read_to_string("docs/experiments.md").unwrap();
     let script = std::fs::read_to_string("scripts/slurm/compare-array.sbatch").unwrap();
     let block = readme
         .split("```sh\n")
         .filter_map(|rest| rest.split_once("```").map(|(body, _)| body))
         .find(|body| body.contains("#SBATCH"))
-        .expect("a Slurm script in the README");
+        .expect("a Slurm script in docs/experiments.md");
     assert_eq!(
         block, script,
-        "README's job array differs from scripts/slurm/compare-array.sbatch"
+        "docs/experiments.md's job array differs from scripts/slurm/compare-array.sbatch"
     );
 }

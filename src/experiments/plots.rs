@@ -281,7 +281,7 @@ fn draw_figure<DB: DrawingBackend>(
         .margin_top(px(4.0))
         .margin_left(px(3.0))
         .margin_right(px(6.0))
-        .x_label_area_size(px(2.6 * TICK_PX))
+        .x_label_area_size(px(3.1 * TICK_PX))
         .y_label_area_size(px(4.4 * TICK_PX))
         .build_cartesian_2d(0.5..(figure.trials as f64 + 0.5), 0.0..y_max)
         .map_err(err)?;
@@ -338,7 +338,7 @@ fn draw_figure<DB: DrawingBackend>(
     let mut boxes = ChartBuilder::on(&right)
         .margin_top(px(4.0))
         .margin_right(px(4.0))
-        .x_label_area_size(px(2.6 * TICK_PX))
+        .x_label_area_size(px(3.1 * TICK_PX))
         .y_label_area_size(px(0.5 * TICK_PX))
         .build_cartesian_2d(-0.5..(figure.data.len() as f64 - 0.5), 0.0..y_max)
         .map_err(err)?;

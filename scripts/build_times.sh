@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# The figures of docs/build-times.md: a fresh clone of this checkout's HEAD,
+# timed through the README's two commands' builds and an incremental
+# rebuild, and the check that the test build rebuilds no dependency of the
+# first. Takes about 7 minutes on 2 cores.
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+git clone -q "$root" "$work/corral"
+cd "$work/corral"
+export CARGO_TARGET_DIR="$work/corral/target"
+timed() {
+  local started=$SECONDS
+  "$@" > "$work/log" 2>&1
+  echo "$((SECONDS - started)) s"
+}
+echo "first cargo build --release:        $(timed cargo build --release)"
+grep Compiling "$work/log" | awk '{print $2}' | sort -u > "$work/first"
+echo "then cargo test --release --no-run: $(timed cargo test --release --no-run)"
+grep Compiling "$work/log" | awk '{print $2}' | sort -u > "$work/second"
+touch src/lib.rs
+echo "incremental build after a touch:    $(timed cargo build --release)"
+again=$(comm -12 "$work/first" "$work/second" | grep -v '^corral$' || true)
+if [ -n "$again" ]; then
+  echo "built twice: $again"
+  exit 1
+fi
+echo "no dependency of the first build was built again for the tests"
