@@ -21,7 +21,8 @@
 //! # Ok::<(), corral::CorralError>(())
 //! ```
 //!
-//! Your own hunters implement [`control::Controller`] and go in through
+//! [`prelude`] holds what a controller or an experiment needs. Your own
+//! hunters implement [`control::Controller`] and go in through
 //! [`SimulationBuilder::hunter_factory`]; `docs/controllers.md` has a
 //! complete one (it is compiled and run as a doctest), and
 //! [`experiments::run_contenders`] compares it with the built-ins.
@@ -35,6 +36,7 @@ pub mod math;
 pub mod metrics;
 pub mod mission;
 pub mod physics;
+pub mod prelude;
 pub mod provenance;
 pub mod sensing;
 pub mod simulation;
