@@ -28,6 +28,11 @@ impl Default for ArenaExtent {
 /// Above this many robots the labels start hidden (they would cover the
 /// view); the 3D panel's topic list shows them again.
 const LABELLED_ROBOTS_MAX: usize = 100;
+/// Up to this many robots the 3D panel reads every /tf message when the
+/// log opens (smooth scrubbing); above it, only the latest before the
+/// playhead: preloading 1,101 frames x 10 Hz held the swarm's first
+/// render back.
+const PRELOADED_ROBOTS_MAX: usize = 100;
 
 /// How far the orthographic camera stands per metre of arena width, and per
 /// metre of height: measured in the Foxglove app with the layout's panel
@@ -48,6 +53,7 @@ pub fn foxglove_layout(arena: ArenaExtent) -> Value {
     let center_y_m = 0.5 * h_m - below_m;
     let distance = (DISTANCE_PER_WIDTH * w_m).max(DISTANCE_PER_HEIGHT * h_m);
     let labels_visible = arena.robot_count <= LABELLED_ROBOTS_MAX;
+    let preload_transforms = arena.robot_count <= PRELOADED_ROBOTS_MAX;
     let plot_path = |value: &str, label: &str| json!({ "value": value, "enabled": true, "timestampMethod": "receiveTime", "label": label });
     let plot = |title: &str, paths: Vec<Value>, unit: &str| {
         json!({
@@ -67,7 +73,12 @@ pub fn foxglove_layout(arena: ArenaExtent) -> Value {
                 "scene": {
                     "enableStats": false,
                     "backgroundColor": "#f4f4f0",
-                    "transforms": { "showLabel": false, "axisScale": 0.0, "editable": false }
+                    "transforms": {
+                        "showLabel": false,
+                        "axisScale": 0.0,
+                        "editable": false,
+                        "enablePreloading": preload_transforms
+                    }
                 },
                 "cameraState": {
                     "perspective": false,
@@ -179,4 +190,26 @@ pub fn plotted_paths(layout: &Value) -> Vec<String> {
         }
     }
     paths
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_swarm_layout_neither_labels_nor_preloads_every_robot() {
+        let panel = |robots: usize| {
+            let layout = foxglove_layout(ArenaExtent {
+                robot_count: robots,
+                ..ArenaExtent::default()
+            });
+            layout["configById"]["3D!corral"].clone()
+        };
+        let paper = panel(11);
+        assert_eq!(paper["scene"]["transforms"]["enablePreloading"], true);
+        assert_eq!(paper["topics"]["/labels"]["visible"], true);
+        let swarm = panel(1_100);
+        assert_eq!(swarm["scene"]["transforms"]["enablePreloading"], false);
+        assert_eq!(swarm["topics"]["/labels"]["visible"], false);
+    }
 }
