@@ -1,7 +1,9 @@
 """Agent-steps per second of corral's Python environments on one core, and
 what Python costs against corral's own binary on the same worlds.
 
-    taskset -c 0 env RAYON_NUM_THREADS=1 python python/bench/bench_env.py [--vmas]
+    taskset -c 0 env RAYON_NUM_THREADS=1 python python/bench/bench_env.py
+
+(python/bench/bench_vmas.py measures VMAS the same way.)
 
 An agent-step is one agent through one control period (0.1 s of simulated
 time, 6 physics steps). Every figure is the median of 3 repetitions.
@@ -65,33 +67,14 @@ def binary(algorithm):
     return BATCH * PERIODS * 10
 
 
-def vmas(agents=10):
-    import torch
-    import vmas as v
-
-    env = v.make_env(scenario="simple_tag", num_envs=BATCH, device="cpu", continuous_actions=True,
-                     num_good_agents=1, num_adversaries=agents, num_landmarks=0, seed=0)
-    env.reset()
-    count = 0
-    for _ in range(PERIODS):
-        actions = [torch.rand(BATCH, 2) * 2 - 1 for _ in env.agents]
-        env.step(actions)
-        count += BATCH * agents
-    return count
-
-
 def main():
-    parser = argparse.ArgumentParser()
-    parser.add_argument("--vmas", action="store_true", help="also VMAS simple_tag (needs vmas and torch)")
-    args = parser.parse_args()
+    argparse.ArgumentParser(description=__doc__).parse_args()
     rows = [
         ("parallel_env, 1 paper world, hunters from Python", median_rate(single)),
         (f"VectorEnv, {BATCH} paper worlds, hunters from Python", median_rate(batched)),
         (f"VectorEnv, {BATCH} paper worlds, built-in patrol (no agents)", median_rate(lambda: batched("none", "patrol"), 3)),
         (f"corral run --no-log, the same {BATCH} worlds, patrol", median_rate(lambda: binary("patrol"), 3)),
     ]
-    if args.vmas:
-        rows.append((f"VMAS simple_tag, {BATCH} worlds, 10 adversaries + 1 agent, CPU", median_rate(vmas)))
     for name, rate in rows:
         print(f"{name:<70} {rate:>12,.0f} agent-steps/s")
 
