@@ -93,6 +93,15 @@ pub struct Provenance {
     pub trials: usize,
 }
 
+/// `items` joined with "; ", or "none".
+fn list(items: &[String]) -> String {
+    if items.is_empty() {
+        "none".to_owned()
+    } else {
+        items.join("; ")
+    }
+}
+
 impl Provenance {
     /// This build's record of a study of `world` (its name and the text that ran).
     pub fn of_this_build(world: &str, world_text: &str) -> Self {
@@ -113,13 +122,6 @@ impl Provenance {
 
     /// The record on one line, for a figure's description.
     pub fn one_line(&self) -> String {
-        let list = |items: &[String]| {
-            if items.is_empty() {
-                "none".to_owned()
-            } else {
-                items.join("; ")
-            }
-        };
         format!(
             "corral {} ({}, features: {}); world {} (hash {}); faults: {}; overrides: {}; contenders {} (reference {}); seeds {} .. {}",
             self.corral_version,
@@ -152,13 +154,6 @@ impl Provenance {
         let mut field = |name: &str, mine: String, theirs: String| {
             if mine != theirs {
                 lines.push(format!("{name}: {mine} -> {theirs}"));
-            }
-        };
-        let list = |items: &[String]| {
-            if items.is_empty() {
-                "none".to_owned()
-            } else {
-                items.join("; ")
             }
         };
         field(

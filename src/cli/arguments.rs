@@ -22,14 +22,7 @@ pub(super) fn parse_algorithm(text: &str) -> Result<Algorithm, String> {
     }
 }
 
-/// `1 seed`, `2 seeds`: a count and its noun.
-pub(super) fn plural(count: usize, noun: &str) -> String {
-    if count == 1 {
-        format!("1 {noun}")
-    } else {
-        format!("{count} {noun}s")
-    }
-}
+pub(super) use corral::experiments::plural;
 
 pub(super) fn world_stem(world: &Path) -> String {
     world

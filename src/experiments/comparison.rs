@@ -342,7 +342,7 @@ pub fn table(summary: &ComparisonSummary) -> String {
 }
 
 /// `1 seed`, `2 seeds`: a count and its noun.
-pub(crate) fn plural(count: usize, noun: &str) -> String {
+pub fn plural(count: usize, noun: &str) -> String {
     if count == 1 {
         format!("1 {noun}")
     } else {
