@@ -27,6 +27,8 @@
 //! complete one (it is compiled and run as a doctest), and
 //! [`experiments::run_contenders`] compares it with the built-ins.
 
+#![warn(missing_docs)]
+
 pub mod control;
 pub mod error;
 pub mod experiments;

@@ -7,6 +7,7 @@
 
 macro_rules! unary {
     ($($name:ident),*) => {$(
+        #[doc = concat!("`f64::", stringify!($name), "`, or `libm::", stringify!($name), "` with `enhanced-determinism`.")]
         #[inline]
         pub fn $name(x: f64) -> f64 {
             #[cfg(feature = "enhanced-determinism")]

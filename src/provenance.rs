@@ -26,15 +26,23 @@ pub fn build_features() -> Vec<String> {
 /// summary, and a log's `corral` metadata holds the same keys.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
 pub struct RunProvenance {
+    /// corral's version.
     pub corral_version: String,
+    /// The commit corral was built from, if known.
     pub git_commit: Option<String>,
+    /// Cargo features of the build.
     pub build_features: Vec<String>,
+    /// The world file, as given.
     pub world_path: String,
+    /// SHA-256 of the world file's text.
     pub world_hash: String,
     /// The run's `[[faults]]` entries (the world's and `--fault`'s), as TOML.
     pub faults: Vec<String>,
+    /// The hunters' contender.
     pub algorithm: String,
+    /// The run's seed.
     pub seed: u64,
+    /// The command line.
     pub command_line: Vec<String>,
 }
 
@@ -73,6 +81,7 @@ impl RunProvenance {
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Provenance {
+    /// corral's version.
     pub corral_version: String,
     /// See [`git_commit`].
     pub git_commit: Option<String>,
@@ -80,6 +89,7 @@ pub struct Provenance {
     pub build_features: Vec<String>,
     /// The world file's name and a hash of the text that ran (FNV-1a, 64 bits).
     pub world: String,
+    /// SHA-256 of the world file's text.
     pub world_hash: String,
     /// `--fault` entries added to the world's own, as given.
     pub faults: Vec<String>,
@@ -87,9 +97,11 @@ pub struct Provenance {
     pub overrides: Vec<String>,
     /// The contenders in the order given, and the one the others are paired against.
     pub algorithms: Vec<String>,
+    /// The contender every other is paired against.
     pub reference: String,
     /// Trials per contender use seeds `seed_base .. seed_base + trials`.
     pub seed_base: u64,
+    /// Trials per contender.
     pub trials: usize,
 }
 

@@ -56,13 +56,16 @@ impl RunLog for NoLog {
 
 /// A whole run. All state is here and passed explicitly; nothing is global.
 pub struct Simulation {
+    /// The world being run.
     pub spec: WorldSpec,
+    /// The run's seed.
     pub seed: u64,
     /// The built-in algorithm, or the world's own when a custom controller
     /// drives the hunters (see [`SimulationBuilder`](crate::SimulationBuilder)).
     pub algorithm: Algorithm,
     /// What drives the hunters, as summaries and logs name it.
     pub algorithm_name: String,
+    /// Rapier's world and every robot's body and drive.
     pub scene: PhysicsScene,
     controllers: Vec<Box<dyn Controller>>,
     commands: Vec<Command>,
@@ -272,26 +275,32 @@ impl Simulation {
         &self.events
     }
 
+    /// Simulated time, s.
     pub fn time_s(&self) -> f64 {
         self.step_index as f64 * self.spec.dt_s()
     }
 
+    /// Physics steps taken.
     pub fn steps(&self) -> u64 {
         self.step_index
     }
 
+    /// How and when the run ended, once it has.
     pub fn outcome(&self) -> Option<(Outcome, f64)> {
         self.outcome
     }
 
+    /// Robots in the run (hunters, then targets).
     pub fn robot_count(&self) -> usize {
         self.scene.robots.len()
     }
 
+    /// Robot `index`'s distance, top speed and last position.
     pub fn stats(&self, index: usize) -> &RobotStats {
         &self.stats[index]
     }
 
+    /// The command robot `index` is driving.
     pub fn command(&self, index: usize) -> Command {
         self.commands[index]
     }
@@ -310,10 +319,12 @@ impl Simulation {
         }
     }
 
+    /// Energy robot `index` has used, fraction of its budget.
     pub fn energy_used(&self, index: usize) -> f64 {
         self.stats[index].energy_drawn / self.energy_budget
     }
 
+    /// Contact starts so far, by what touched what.
     pub fn collisions(&self) -> CollisionSummary {
         self.collisions
     }
@@ -736,10 +747,12 @@ impl Simulation {
         &self.events
     }
 
+    /// Robot `index`'s controller.
     pub fn controller(&self, index: usize) -> &dyn Controller {
         self.controllers[index].as_ref()
     }
 
+    /// The radio and its counts.
     pub fn radio(&self) -> &Radio {
         &self.radio
     }
@@ -921,7 +934,7 @@ fn hunter_controller(
     let patrol_speed = PATROL_SPEED_FRACTION * map.max_speed_cm_s;
     match algorithm {
         Algorithm::Scripted => Box::new(Scripted::new(spec.file.scripted.segments.clone())),
-        Algorithm::Patrol => Box::new(Patrol::new(patrol_speed, true)),
+        Algorithm::Patrol => Box::new(Patrol::spreading_out(patrol_speed)),
         Algorithm::Adaptive => Box::new(Hunter::new(AdaptiveFormation, hunt_settings(spec, map))),
         Algorithm::Rigid => Box::new(Hunter::new(
             RigidFormation::default(),
@@ -935,7 +948,7 @@ fn target_controller(spec: &WorldSpec, map: &MapKnowledge) -> Box<dyn Controller
     match targets.policy {
         TargetPolicy::Still => Box::new(Scripted::new(Vec::new())),
         TargetPolicy::Scripted => Box::new(Scripted::new(spec.file.scripted.segments.clone())),
-        TargetPolicy::Wander => Box::new(Patrol::new(map.max_speed_cm_s, false)),
+        TargetPolicy::Wander => Box::new(Patrol::wandering(map.max_speed_cm_s)),
         TargetPolicy::Escape => {
             Box::new(WallAwareEscape::new(map.max_speed_cm_s, targets.alliance))
         }

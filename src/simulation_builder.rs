@@ -7,7 +7,6 @@
 //!
 //! struct StandStill;
 //! impl Controller for StandStill {
-//!     fn name(&self) -> &'static str { "stand-still" }
 //!     fn decide(&mut self, _: &Observation, _: &mut DecisionContext<'_>) -> Command {
 //!         Command::STOP
 //!     }
@@ -35,7 +34,9 @@ use crate::world::{Algorithm, WorldSpec};
 pub struct ControllerSetup<'a> {
     /// The robot's index (hunters first, then targets).
     pub index: usize,
+    /// Hunter or target.
     pub kind: RobotKind,
+    /// The world being run.
     pub spec: &'a WorldSpec,
     /// What the robot knows of the map and of its own limits.
     pub map: &'a MapKnowledge,
@@ -49,8 +50,23 @@ pub type ControllerFactory = Arc<dyn Fn(&ControllerSetup<'_>) -> Box<dyn Control
 /// A hunter factory and the name summaries, tables and logs give it.
 #[derive(Clone)]
 pub struct NamedFactory {
+    /// The name rows, tables and logs give these controllers.
     pub name: String,
+    /// Builds one controller per robot.
     pub factory: ControllerFactory,
+}
+
+impl NamedFactory {
+    /// `factory`'s controllers, called `name` in rows, tables and logs.
+    pub fn new(
+        name: &str,
+        factory: impl Fn(&ControllerSetup<'_>) -> Box<dyn Controller> + Send + Sync + 'static,
+    ) -> Self {
+        Self {
+            name: name.to_owned(),
+            factory: Arc::new(factory),
+        }
+    }
 }
 
 /// Builds a [`Simulation`], optionally with your own controllers.
@@ -96,10 +112,7 @@ impl<'a> SimulationBuilder<'a> {
         name: &str,
         factory: impl Fn(&ControllerSetup<'_>) -> Box<dyn Controller> + Send + Sync + 'static,
     ) -> Self {
-        self.hunters = Some(NamedFactory {
-            name: name.to_owned(),
-            factory: Arc::new(factory),
-        });
+        self.hunters = Some(NamedFactory::new(name, factory));
         self
     }
 
@@ -119,6 +132,7 @@ impl<'a> SimulationBuilder<'a> {
         self
     }
 
+    /// Build the simulation, with the robots spawned and nothing stepped.
     pub fn build(self) -> Result<Simulation> {
         Simulation::build(
             self.spec,

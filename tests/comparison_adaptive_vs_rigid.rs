@@ -17,7 +17,7 @@ fn compare(spec: &WorldSpec, seeds: usize) -> corral::experiments::ComparisonSum
         seeds,
         Shard::WHOLE,
     );
-    let rows = run_trials(spec, "test", &plan, 2, &|| {}).unwrap();
+    let rows = run_trials(spec, &plan, 2, &|| {}).unwrap();
     let names = ["adaptive".to_owned(), "rigid".to_owned()];
     summarize(
         &rows,

@@ -32,7 +32,7 @@ fn a_third_contender_sorting_before_between_or_after_the_built_ins_changes_nothi
             Contender::BuiltIn(Algorithm::Rigid),
             custom(name),
         ];
-        let rows = run_contenders(&spec, "paper.toml", &contenders, 1, 6, 2).unwrap();
+        let rows = run_contenders(&spec, &contenders, 1, 6, 2).unwrap();
         let summary = summarize(&rows, &contender_order(&contenders, None).unwrap());
         let listed: Vec<&str> = summary
             .algorithms
@@ -80,7 +80,7 @@ fn the_reference_is_paired_with_every_other_contender_in_the_order_given() {
         Contender::BuiltIn(Algorithm::Rigid),
         Contender::BuiltIn(Algorithm::Adaptive),
     ];
-    let rows = run_contenders(&spec, "paper.toml", &contenders, 1, 4, 2).unwrap();
+    let rows = run_contenders(&spec, &contenders, 1, 4, 2).unwrap();
     let order = contender_order(&contenders, Some("rigid")).unwrap();
     let summary = summarize(&rows, &order);
     let listed: Vec<&str> = summary

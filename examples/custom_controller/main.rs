@@ -9,7 +9,6 @@
 mod ring_pursuit;
 
 use std::path::Path;
-use std::sync::Arc;
 
 use corral::experiments::{Contender, contender_order, run_contenders, summarize, table};
 use corral::world::Algorithm;
@@ -22,17 +21,14 @@ fn main() -> corral::Result<()> {
         .and_then(|a| a.parse().ok())
         .unwrap_or(20);
     let spec = WorldSpec::load(Path::new("worlds/paper.toml"))?;
-    let ring_pursuit = NamedFactory {
-        name: "ring-pursuit".to_owned(),
-        factory: Arc::new(|setup| Box::new(RingPursuit::new(setup))),
-    };
+    let ring_pursuit = NamedFactory::new("ring-pursuit", |setup| Box::new(RingPursuit::new(setup)));
     let contenders = [
         Contender::BuiltIn(Algorithm::Adaptive),
         Contender::BuiltIn(Algorithm::Rigid),
         Contender::Custom(ring_pursuit),
     ];
     let jobs = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let rows = run_contenders(&spec, "paper.toml", &contenders, 1, trials, jobs)?;
+    let rows = run_contenders(&spec, &contenders, 1, trials, jobs)?;
     let order = contender_order(&contenders, None)?;
     print!("{}", table(&summarize(&rows, &order)));
     Ok(())

@@ -31,17 +31,13 @@ impl RingPursuit {
         Self {
             slots: formation.min_hunters_center.max(3),
             ring_radius_cm: formation.radius_cm,
-            search: Patrol::new(0.6 * setup.map.max_speed_cm_s, true),
+            search: Patrol::spreading_out(0.6 * setup.map.max_speed_cm_s),
             last_seen: None,
         }
     }
 }
 
 impl Controller for RingPursuit {
-    fn name(&self) -> &'static str {
-        "ring-pursuit"
-    }
-
     fn role(&self) -> &'static str {
         if self.last_seen.is_some() {
             "follower"

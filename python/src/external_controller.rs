@@ -28,10 +28,6 @@ pub struct ExternalController {
 }
 
 impl Controller for ExternalController {
-    fn name(&self) -> &'static str {
-        "python"
-    }
-
     fn decide(&mut self, observation: &Observation, context: &mut DecisionContext<'_>) -> Command {
         let mut slot = self.slot.lock().expect("an agent slot is never poisoned");
         let mut vector = std::mem::take(&mut slot.observation);

@@ -290,7 +290,7 @@ pub(super) fn compare(args: CompareArgs) -> anyhow::Result<ExitCode> {
     );
     let bar = progress(plan.len());
     let started = Instant::now();
-    let rows = run_trials(&spec, &name, &plan, jobs, &|| bar.inc(1))?;
+    let rows = run_trials(&spec, &plan, jobs, &|| bar.inc(1))?;
     bar.finish_and_clear();
     let wall = started.elapsed().as_secs_f64();
     let figures = FigureOptions {
@@ -534,7 +534,6 @@ pub(super) fn sweep(args: SweepArgs) -> anyhow::Result<ExitCode> {
         .map(|s| SweepAxis::parse(s))
         .collect::<corral::Result<Vec<_>>>()?;
     let spec = WorldSpec::load(&args.world)?;
-    let name = world_name(&args.world);
     let point_count = axes
         .iter()
         .try_fold(1_usize, |n, axis| n.checked_mul(axis.values.len()))
@@ -576,7 +575,7 @@ pub(super) fn sweep(args: SweepArgs) -> anyhow::Result<ExitCode> {
     let mut runs = 0;
     let mut swept = Vec::new();
     for (settings, variant) in points.iter().zip(&variants) {
-        let rows = run_trials(variant, &name, &plan, jobs, &|| bar.inc(1))?;
+        let rows = run_trials(variant, &plan, jobs, &|| bar.inc(1))?;
         for row in &rows {
             let values: Vec<&str> = settings.iter().map(|(_, v)| v.as_str()).collect();
             csv.push_str(&format!("{},{}\n", values.join(","), row.to_csv()));

@@ -17,10 +17,6 @@ pub struct AdaptiveFormation;
 const SLOT_CLEARANCE_CM: f64 = 1.0;
 
 impl Formation for AdaptiveFormation {
-    fn name(&self) -> &'static str {
-        "adaptive"
-    }
-
     fn slots(
         &mut self,
         center_cm: Point2<f64>,

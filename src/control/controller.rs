@@ -12,8 +12,11 @@ use crate::sensing::Observation;
 /// What a controller may use besides its observation: the run's single RNG
 /// stream, what it knows of the map, and its radio.
 pub struct DecisionContext<'a> {
+    /// The run's single RNG stream: draw from it, never from a generator of your own.
     pub rng: &'a mut ChaCha8Rng,
+    /// What every robot knows of the arena and of its own body.
     pub map: &'a MapKnowledge,
+    /// This robot's radio: messages heard since the last tick, and messages to send.
     pub mailbox: &'a mut Mailbox,
     /// Notable moments, for the event log.
     pub events: &'a mut Vec<MissionEvent>,
@@ -23,10 +26,15 @@ pub struct DecisionContext<'a> {
 /// know the platform has borders) and its own body.
 #[derive(Debug, Clone)]
 pub struct MapKnowledge {
+    /// Platform width, cm.
     pub width_cm: f64,
+    /// Platform height, cm.
     pub height_cm: f64,
+    /// This robot's body radius, cm.
     pub robot_radius_cm: f64,
+    /// This robot's top ground speed (its wheel-speed limit), cm/s.
     pub max_speed_cm_s: f64,
+    /// This robot's top turn rate (both wheels at the limit, opposite ways), rad/s.
     pub max_omega_rad_s: f64,
     /// Walls and obstacles, for virtual-slot checks.
     pub static_map: Arc<StaticMap>,
@@ -35,6 +43,7 @@ pub struct MapKnowledge {
 /// Which hunt a hunter is part of: its target and, for followers, its leader.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct HuntStatus {
+    /// The target the hunt is after (robot index).
     pub target: usize,
     /// `None` when the hunter is the leader itself.
     pub leader: Option<usize>,
@@ -42,7 +51,7 @@ pub struct HuntStatus {
 
 /// Maps one robot's observation to a drive command once per control period.
 pub trait Controller: Send {
-    fn name(&self) -> &'static str;
+    /// The command for the next control period, from this tick's observation.
     fn decide(&mut self, observation: &Observation, context: &mut DecisionContext<'_>) -> Command;
     /// Role and phase, for logs and summaries ("patrolling", "leader", ...).
     fn role(&self) -> &'static str {

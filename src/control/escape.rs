@@ -12,7 +12,9 @@ use crate::sensing::Observation;
 /// allied target also keeps close to the other targets it senses.
 #[derive(Debug, Clone)]
 pub struct Escape {
+    /// Top speed the target flees at, cm/s.
     pub max_speed_cm_s: f64,
+    /// Targets flee together (the paper's alliance) instead of each alone.
     pub alliance: bool,
     wander: Patrol,
 }
@@ -23,11 +25,12 @@ const STROLL_FRACTION: f64 = 0.5;
 const WALL_RANGE_RADII: f64 = 4.0;
 
 impl Escape {
+    /// A target fleeing at up to `max_speed_cm_s`, together with the other targets when `alliance` is set.
     pub fn new(max_speed_cm_s: f64, alliance: bool) -> Self {
         Self {
             max_speed_cm_s,
             alliance,
-            wander: Patrol::new(STROLL_FRACTION * max_speed_cm_s, false),
+            wander: Patrol::wandering(STROLL_FRACTION * max_speed_cm_s),
         }
     }
 
@@ -64,10 +67,6 @@ impl Escape {
 }
 
 impl Controller for Escape {
-    fn name(&self) -> &'static str {
-        "paper_escape"
-    }
-
     fn decide(&mut self, observation: &Observation, context: &mut DecisionContext<'_>) -> Command {
         let me = observation.position_cm();
         let radius = context.map.robot_radius_cm;

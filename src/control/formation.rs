@@ -10,6 +10,7 @@ use crate::world::FormationFile;
 pub struct Slot {
     /// Polar angle around the target (world frame).
     pub angle_rad: f64,
+    /// Where the slot is, world frame, cm.
     pub position_cm: Point2<f64>,
     /// Blocked by a wall or obstacle: no hunter is sent there.
     pub is_virtual: bool,
@@ -20,9 +21,11 @@ pub struct Slot {
 pub struct FormationLayout {
     /// k * rho: the radius of the slot circle.
     pub radius_cm: f64,
+    /// A hunter's body radius, cm (slots must fit one).
     pub hunter_radius_cm: f64,
     /// Slots on a full circle in open space (the Center team, 8 in the paper).
     pub full_count: usize,
+    /// The smallest team for each kind of location.
     pub minimum_team: MinimumTeam,
 }
 
@@ -45,8 +48,6 @@ impl FormationLayout {
 /// A formation strategy. The adaptive and the rigid formation implement it;
 /// [`crate::control::Hunter`] turns either into a controller.
 pub trait Formation: Send {
-    fn name(&self) -> &'static str;
-
     /// The slots around `center_cm` for a team of `team_size` hunters led
     /// by the hunter at `leader_cm`.
     fn slots(

@@ -28,6 +28,7 @@ struct CenterState {
 }
 
 impl CenterController {
+    /// A center that converges on the target as `exp(-t / time_constant_s)`.
     pub fn new(time_constant_s: f64) -> Self {
         Self {
             time_constant_s,
@@ -81,6 +82,7 @@ impl CenterController {
         self.state.map(|s| s.target_cm)
     }
 
+    /// Forget the center, so the next update starts again at the target.
     pub fn reset(&mut self) {
         self.state = None;
     }

@@ -15,7 +15,9 @@ use crate::sensing::Observation;
 /// it instead of keeping its course (the paper's 3.1: to widen the search).
 #[derive(Debug, Clone)]
 pub struct Patrol {
+    /// Walking speed, cm/s.
     pub speed_cm_s: f64,
+    /// Turn away from other hunters met on the way (the paper's spreading out).
     pub avoid_hunters: bool,
     heading_rad: Option<f64>,
     next_turn_s: f64,
@@ -25,7 +27,18 @@ pub struct Patrol {
 const WALL_MARGIN_RADII: f64 = 3.0;
 
 impl Patrol {
-    pub fn new(speed_cm_s: f64, avoid_hunters: bool) -> Self {
+    /// The paper's hunter patrol: a walk at `speed_cm_s` that turns away
+    /// from other hunters, so the team spreads over the arena.
+    pub fn spreading_out(speed_cm_s: f64) -> Self {
+        Self::walk(speed_cm_s, true)
+    }
+
+    /// A walk at `speed_cm_s` that ignores other robots (a wandering target).
+    pub fn wandering(speed_cm_s: f64) -> Self {
+        Self::walk(speed_cm_s, false)
+    }
+
+    fn walk(speed_cm_s: f64, avoid_hunters: bool) -> Self {
         Self {
             speed_cm_s,
             avoid_hunters,
@@ -91,14 +104,6 @@ impl Patrol {
 }
 
 impl Controller for Patrol {
-    fn name(&self) -> &'static str {
-        if self.avoid_hunters {
-            "patrol"
-        } else {
-            "wander"
-        }
-    }
-
     fn decide(&mut self, observation: &Observation, context: &mut DecisionContext<'_>) -> Command {
         let heading = self.wanted_heading(observation, context);
         Command::Drive(steer_to_heading(

@@ -5,9 +5,13 @@ use nalgebra::{Point2, Vector2};
 /// A time-stamped sighting of a target.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TargetTrack {
+    /// The tracked target (robot index).
     pub target: usize,
+    /// Its position when last seen or heard of, world frame, cm.
     pub position_cm: Point2<f64>,
+    /// Its velocity then, world frame, cm/s.
     pub velocity_cm_s: Vector2<f64>,
+    /// When that was, simulated s.
     pub stamp_s: f64,
 }
 

@@ -18,10 +18,6 @@ pub struct RigidFormation {
 }
 
 impl Formation for RigidFormation {
-    fn name(&self) -> &'static str {
-        "rigid"
-    }
-
     fn slots(
         &mut self,
         center_cm: Point2<f64>,

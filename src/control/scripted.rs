@@ -12,10 +12,12 @@ pub struct Scripted {
 }
 
 impl Scripted {
+    /// A robot that plays `segments` from t = 0, then holds still.
     pub fn new(segments: Vec<ScriptSegmentFile>) -> Self {
         Self { segments }
     }
 
+    /// The command the script gives at `time_s`.
     pub fn command_at(&self, time_s: f64) -> Command {
         let mut start = 0.0;
         for segment in &self.segments {
@@ -36,10 +38,6 @@ impl Scripted {
 }
 
 impl Controller for Scripted {
-    fn name(&self) -> &'static str {
-        "scripted"
-    }
-
     fn decide(&mut self, observation: &Observation, _context: &mut DecisionContext<'_>) -> Command {
         self.command_at(observation.time_s)
     }

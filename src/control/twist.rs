@@ -3,7 +3,9 @@
 /// Body-frame velocity command: forward speed and yaw rate.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Twist {
+    /// Forward speed, cm/s (negative: backwards).
     pub v_cm_s: f64,
+    /// Turn rate, rad/s (positive: counter-clockwise).
     pub omega_rad_s: f64,
 }
 
@@ -17,11 +19,13 @@ pub enum Command {
 }
 
 impl Command {
+    /// Stand still: both wheels brake to zero.
     pub const STOP: Command = Command::Drive(Twist {
         v_cm_s: 0.0,
         omega_rad_s: 0.0,
     });
 
+    /// The twist, for a driving command; `None` when the motors are off.
     pub fn twist(self) -> Option<Twist> {
         match self {
             Command::Drive(twist) => Some(twist),

@@ -68,6 +68,7 @@ fn ray_to_disc(
 }
 
 impl WallAwareEscape {
+    /// A target fleeing at up to `max_speed_cm_s` that keeps off walls and corners, together with the other targets when `alliance` is set.
     pub fn new(max_speed_cm_s: f64, alliance: bool) -> Self {
         Self {
             fallback: Escape::new(max_speed_cm_s, alliance),
@@ -158,10 +159,6 @@ impl WallAwareEscape {
 }
 
 impl Controller for WallAwareEscape {
-    fn name(&self) -> &'static str {
-        "escape"
-    }
-
     fn decide(&mut self, observation: &Observation, context: &mut DecisionContext<'_>) -> Command {
         if observation.hunters.is_empty() {
             return self.fallback.decide(observation, context);

@@ -13,7 +13,9 @@ pub const SIGNIFICANCE: f64 = 0.05;
 /// One quantity before and after: medians (or the rate) and the paired test.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Change {
+    /// The baseline's value (`None`: it has none, e.g. no capture).
     pub before: Option<f64>,
+    /// This run's value.
     pub after: Option<f64>,
     /// Mean of the paired differences (after - before) over the seeds both
     /// runs share, with its test; for the capture rate, the change in rate
@@ -22,6 +24,7 @@ pub struct Change {
 }
 
 impl Change {
+    /// Beyond noise: the paired test's p-value is below 0.05.
     pub fn significant(&self) -> bool {
         self.paired.wilcoxon_p.is_some_and(|p| p < SIGNIFICANCE)
     }
@@ -30,12 +33,17 @@ impl Change {
 /// One algorithm's changes against the baseline.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BaselineChange {
+    /// The contender compared.
     pub algorithm: String,
     /// Seeds present in both runs.
     pub matched_seeds: usize,
+    /// Share of trials captured.
     pub capture_rate: Change,
+    /// Median capture time, s.
     pub capture_time_s: Change,
+    /// Median hunter energy used, fraction of the budget.
     pub energy_used: Change,
+    /// Mean robot-robot contacts per run.
     pub contacts: Change,
 }
 

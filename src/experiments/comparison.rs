@@ -19,7 +19,9 @@ use crate::world::{Algorithm, WorldSpec};
 /// One run to make.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct TrialSpec {
+    /// The hunters' algorithm.
     pub algorithm: Algorithm,
+    /// The run's seed.
     pub seed: u64,
 }
 
@@ -43,8 +45,8 @@ pub fn plan_trials(
 }
 
 /// Run one trial to its end (single-threaded and deterministic).
-pub fn run_trial(spec: &WorldSpec, world_name: &str, trial: TrialSpec) -> Result<TrialResult> {
-    Contender::BuiltIn(trial.algorithm).run(spec, world_name, trial.seed)
+pub fn run_trial(spec: &WorldSpec, trial: TrialSpec) -> Result<TrialResult> {
+    Contender::BuiltIn(trial.algorithm).run(spec, trial.seed)
 }
 
 /// A pool of `jobs` threads (at least one) for runs side by side.
@@ -62,7 +64,6 @@ pub(crate) fn thread_pool(jobs: usize) -> Result<rayon::ThreadPool> {
 /// plan's order whatever `jobs` is; `tick` is called as runs finish.
 pub fn run_trials(
     spec: &WorldSpec,
-    world_name: &str,
     trials: &[TrialSpec],
     jobs: usize,
     tick: &(dyn Fn() + Sync),
@@ -71,7 +72,7 @@ pub fn run_trials(
         trials
             .par_iter()
             .map(|&trial| {
-                let result = run_trial(spec, world_name, trial);
+                let result = run_trial(spec, trial);
                 tick();
                 result
             })
@@ -90,10 +91,15 @@ pub fn canonical(mut rows: Vec<TrialResult>, order: &ContenderOrder) -> Vec<Tria
     rows
 }
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+/// One contender's results over a comparison's trials.
 pub struct AlgorithmSummary {
+    /// The contender's name.
     pub algorithm: String,
+    /// Trials run.
     pub trials: usize,
+    /// Trials captured within the time limit.
     pub captured: usize,
+    /// `captured / trials`.
     pub capture_rate: f64,
     /// Over captured trials only.
     pub capture_time_s: Describe,
@@ -101,6 +107,7 @@ pub struct AlgorithmSummary {
     /// budget, over captured trials only (a timeout's energy is its time
     /// limit's, not a capture's).
     pub energy_used: Describe,
+    /// Mean robot-robot contacts per run.
     pub collisions_robot_robot_mean: f64,
     /// Contact starts (robot-robot, robot-wall and robot-obstacle) per run.
     pub contacts_mean: f64,
@@ -112,6 +119,7 @@ pub struct AlgorithmSummary {
     /// that kept escaping, and how many captures were watched that long
     /// (both 0 when targets stop at capture).
     pub contained: usize,
+    /// Trials whose capture was watched for containment (targets that keep escaping).
     pub containment_watched: usize,
     /// Captures with the target's centre within [`NEAR_WALL_CM`] of a wall
     /// or obstacle.
@@ -123,9 +131,11 @@ pub struct AlgorithmSummary {
 pub const NEAR_WALL_CM: f64 = 40.0;
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+/// The paired comparison of the reference with one other contender, on the seeds both captured.
 pub struct PairedSummary {
     /// `first - second`, per seed: `first` is the reference contender.
     pub first: String,
+    /// The other contender.
     pub second: String,
     /// Over the seeds where both captured only, so a timeout is never set
     /// against a capture; `pairs` says how many.
@@ -135,8 +145,11 @@ pub struct PairedSummary {
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+/// What `corral compare` prints: each contender, then each pair against the reference.
 pub struct ComparisonSummary {
+    /// The world's file name.
     pub world: String,
+    /// Distinct seeds in the rows.
     pub seeds: usize,
     /// In the order given.
     pub algorithms: Vec<AlgorithmSummary>,

@@ -13,6 +13,7 @@ use crate::world::{Algorithm, WorldSpec};
 /// What drives the hunters in one arm of a comparison.
 #[derive(Clone)]
 pub enum Contender {
+    /// One of corral's algorithms.
     BuiltIn(Algorithm),
     /// Your own controller (see [`SimulationBuilder`](crate::SimulationBuilder)).
     Custom(NamedFactory),
@@ -36,10 +37,10 @@ impl Contender {
     }
 
     /// One trial on `seed`, run to its end (single-threaded and deterministic).
-    pub fn run(&self, spec: &WorldSpec, world_name: &str, seed: u64) -> Result<TrialResult> {
+    pub fn run(&self, spec: &WorldSpec, seed: u64) -> Result<TrialResult> {
         let mut sim = self.simulation(spec, seed)?;
         let summary = sim.run_to_end(None);
-        Ok(TrialResult::from_summary(world_name, &summary))
+        Ok(TrialResult::from_summary(&spec.name(), &summary))
     }
 }
 
@@ -60,7 +61,6 @@ pub fn contender_order(
 /// [`table`](super::table) for the comparison `corral compare` prints.
 pub fn run_contenders(
     spec: &WorldSpec,
-    world_name: &str,
     contenders: &[Contender],
     seed_base: u64,
     trials: usize,
@@ -71,7 +71,7 @@ pub fn run_contenders(
         .collect();
     thread_pool(jobs)?.install(|| {
         plan.par_iter()
-            .map(|(contender, seed)| contender.run(spec, world_name, *seed))
+            .map(|(contender, seed)| contender.run(spec, *seed))
             .collect()
     })
 }

@@ -14,6 +14,7 @@ pub const CONVERGED_RELATIVE: f64 = 0.10;
 /// One summary quantity at every step tried.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ConvergedQuantity {
+    /// What was measured.
     pub name: &'static str,
     /// The value at each step, coarsest (the world's own) first; `None`
     /// where the run has none (no capture).
@@ -47,6 +48,7 @@ impl ConvergedQuantity {
 pub struct ConvergenceReport {
     /// The physics steps tried, s, coarsest first.
     pub steps_s: Vec<f64>,
+    /// Every quantity, each with its values at each step size.
     pub quantities: Vec<ConvergedQuantity>,
 }
 

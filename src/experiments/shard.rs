@@ -3,12 +3,16 @@
 use crate::error::{CorralError, Result};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// Shard `index` of `count`: the trials whose position in the plan is `index` modulo `count`.
 pub struct Shard {
+    /// This shard, from 0.
     pub index: usize,
+    /// How many shards the study has.
     pub count: usize,
 }
 
 impl Shard {
+    /// The whole study as one shard.
     pub const WHOLE: Shard = Shard { index: 0, count: 1 };
 
     /// Parse `I/N` with 0 <= I < N.

@@ -22,12 +22,15 @@ pub const MAX_TRIALS: usize = 1_000_000;
 pub struct ShardManifest {
     /// The study the shard belongs to: world, contenders, seeds, faults, build.
     pub provenance: Provenance,
+    /// The shard's index, from 0.
     pub shard_index: usize,
+    /// How many shards the study has.
     pub shard_count: usize,
     /// Rows this shard's trials.csv holds.
     pub rows: usize,
 }
 
+/// The manifest's file name in a compare output directory.
 pub const MANIFEST_FILE: &str = "shard.json";
 
 /// FNV-1a over the world file's text: enough to tell two worlds apart.
@@ -39,6 +42,7 @@ pub fn world_hash(text: &str) -> String {
 }
 
 impl ShardManifest {
+    /// The manifest of `shard` of the study `provenance` describes, holding `rows` trials.
     pub fn new(provenance: Provenance, shard: Shard, rows: usize) -> Self {
         Self {
             provenance,
@@ -48,6 +52,7 @@ impl ShardManifest {
         }
     }
 
+    /// Write it as `dir/shard.json`, atomically.
     pub fn write(&self, dir: &Path) -> Result<()> {
         let text = serde_json::to_string_pretty(self).expect("manifest serialises") + "\n";
         write_atomically(&dir.join(MANIFEST_FILE), text.as_bytes())

@@ -3,16 +3,23 @@
 use serde::{Deserialize, Serialize};
 
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+/// Summary statistics of a sample.
 pub struct Describe {
+    /// Sample size.
     pub n: usize,
+    /// Median (`None` for an empty sample).
     pub median: Option<f64>,
+    /// Mean.
     pub mean: Option<f64>,
     /// Sample standard deviation (n - 1).
     pub std: Option<f64>,
+    /// Smallest value.
     pub min: Option<f64>,
+    /// Largest value.
     pub max: Option<f64>,
 }
 
+/// Median, mean, standard deviation, minimum and maximum of `values`.
 pub fn describe(values: &[f64]) -> Describe {
     let n = values.len();
     if n == 0 {
@@ -123,10 +130,15 @@ pub fn wilcoxon_signed_rank_p(differences: &[f64]) -> Option<f64> {
 /// Wilcoxon signed-rank p-value.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct PairedDifference {
+    /// Pairs compared.
     pub pairs: usize,
+    /// Mean of the differences.
     pub mean_difference: Option<f64>,
+    /// Lower end of its 95% confidence interval (Student's t).
     pub ci95_low: Option<f64>,
+    /// Upper end of that interval.
     pub ci95_high: Option<f64>,
+    /// Two-sided Wilcoxon signed-rank p-value (exact for small samples).
     pub wilcoxon_p: Option<f64>,
     /// `wilcoxon_p` adjusted by Holm's step-down method over the
     /// comparison's family (the reference against each other contender);
@@ -134,6 +146,7 @@ pub struct PairedDifference {
     pub wilcoxon_p_holm: Option<f64>,
 }
 
+/// The mean, 95% interval and Wilcoxon test of paired `differences`.
 pub fn paired_difference(differences: &[f64]) -> PairedDifference {
     let d = describe(differences);
     let half = match (d.std, d.n) {

@@ -10,10 +10,12 @@ use crate::world::WorldSpec;
 pub struct SweepAxis {
     /// Dotted world-file key, e.g. `hunters.count`.
     pub key: String,
+    /// The values it takes, as written on the command line.
     pub values: Vec<String>,
 }
 
 impl SweepAxis {
+    /// Parse one `--set key=v1,v2,...`.
     pub fn parse(text: &str) -> Result<Self> {
         let bad = |problem: &str| CorralError::Argument {
             what: format!("--set {text}"),

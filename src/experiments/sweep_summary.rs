@@ -20,7 +20,9 @@ use crate::provenance::Provenance;
 /// One combination of the swept keys and its trials.
 #[derive(Debug, Clone)]
 pub struct SweepPoint {
+    /// The `--set` values of this point.
     pub settings: Vec<(String, String)>,
+    /// Its trials.
     pub rows: Vec<TrialResult>,
 }
 

@@ -6,11 +6,17 @@ use crate::metrics::{Outcome, RunSummary};
 /// What a comparison keeps of one run.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TrialResult {
+    /// The world's file name.
     pub world: String,
+    /// The contender's name.
     pub algorithm: String,
+    /// The run's seed.
     pub seed: u64,
+    /// How the run ended.
     pub outcome: Outcome,
+    /// When the last target was captured, s (`None`: not captured).
     pub capture_time_s: Option<f64>,
+    /// Simulated time at the end of the run, s.
     pub sim_time_s: f64,
     /// Mean hunter energy used, as a fraction of the budget: up to the
     /// capture when the run went on after it.
@@ -18,6 +24,7 @@ pub struct TrialResult {
     /// Contact starts: robot-robot (all kinds), robot-wall, and the
     /// split of the robot pairs and of obstacles (the last four columns).
     pub collisions_robot_robot: u64,
+    /// Contacts of a robot with an arena wall.
     pub collisions_robot_wall: u64,
     /// Mean distance driven by a hunter, cm.
     pub hunter_distance_cm: f64,
@@ -31,18 +38,24 @@ pub struct TrialResult {
     /// The captured targets' mean distance to the nearest wall or obstacle
     /// at capture, cm (`None` without a capture).
     pub capture_clearance_cm: Option<f64>,
+    /// Contacts of a robot with an obstacle.
     pub collisions_robot_obstacle: u64,
+    /// Contacts between two hunters.
     pub collisions_hunter_hunter: u64,
+    /// Contacts between a hunter and a target.
     pub collisions_hunter_target: u64,
+    /// Contacts between two targets.
     pub collisions_target_target: u64,
 }
 
+/// The first line of `trials.csv`: the columns, in order.
 pub const CSV_HEADER: &str = "world,algorithm,seed,outcome,capture_time_s,sim_time_s,energy_used,collisions_robot_robot,collisions_robot_wall,hunter_distance_cm,max_impact_speed_cm_s,hunters,contained,capture_clearance_cm,collisions_robot_obstacle,collisions_hunter_hunter,collisions_hunter_target,collisions_target_target";
 
 /// Fields in a row of [`CSV_HEADER`].
 const CSV_FIELDS: usize = 18;
 
 impl TrialResult {
+    /// The row of one finished run of `world`.
     pub fn from_summary(world: &str, summary: &RunSummary) -> Self {
         let hunters: Vec<f64> = summary
             .robots
@@ -120,6 +133,7 @@ impl TrialResult {
         )
     }
 
+    /// Parse line `line_number` of `file` (a `trials.csv`).
     pub fn from_csv(line: &str, file: &str, line_number: usize) -> Result<Self> {
         let bad = |what: &str| CorralError::Argument {
             what: format!("{file}: line {line_number}"),

@@ -10,20 +10,31 @@ pub const CONTACT_CSV_HEADER: &str = "id,start_time_s,duration_s,robot,other,oth
 /// its totals (how long, the peak force, the impulse).
 #[derive(Debug, Clone, PartialEq)]
 pub struct ContactRow {
+    /// The contact's id, as on `/contacts`.
     pub id: u64,
+    /// When it started, s.
     pub start_time_s: f64,
+    /// How long it lasted, s.
     pub duration_s: f64,
+    /// The robot (index).
     pub robot: u64,
     /// `robot`, `wall` or `obstacle`.
     pub other: &'static str,
+    /// The other robot, for a robot-robot contact.
     pub other_robot: Option<u64>,
+    /// Where the first touch was, world frame, cm.
     pub x_cm: f64,
+    /// The same, y.
     pub y_cm: f64,
     /// Unit normal from `robot` towards `other`, world frame.
     pub normal_x: f64,
+    /// The contact normal's y component.
     pub normal_y: f64,
+    /// Closing speed along the normal when it started, cm/s.
     pub impact_speed_cm_s: f64,
+    /// The largest normal force during the contact, N.
     pub peak_force_n: f64,
+    /// The normal impulse summed over the contact, N s.
     pub total_impulse_n_s: f64,
     /// `ended`, `open` (still touching when the run ended) or `started`
     /// (the log stops before the contact's totals).

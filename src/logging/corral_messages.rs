@@ -11,7 +11,9 @@ use crate::physics::{ContactParty, ContactRecord};
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Encode)]
 #[repr(i32)]
 pub enum Kind {
+    /// A hunter.
     Hunter = 0,
+    /// A target.
     Target = 1,
 }
 
@@ -20,13 +22,17 @@ pub enum Kind {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Encode)]
 #[repr(i32)]
 pub enum Role {
+    /// Searching for a target.
     Patrolling = 0,
+    /// Leading a hunt.
     Leader = 1,
+    /// Following a leader to a slot.
     Follower = 2,
     /// A target not (yet) captured.
     Free = 3,
     /// A captured target.
     Captured = 4,
+    /// Stopped by a fault.
     Failed = 5,
 }
 
@@ -43,6 +49,7 @@ impl Role {
         }
     }
 
+    /// The role's name in logs and layouts.
     pub fn name(self) -> &'static str {
         match self {
             Self::Patrolling => "patrolling",
@@ -60,23 +67,35 @@ impl Role {
 /// quantities are f32 too (seven digits, far below what a plot shows).
 #[derive(Debug, Clone, PartialEq, Encode)]
 pub struct RobotState {
+    /// Robot index (hunters first, then targets).
     pub id: u32,
+    /// Hunter or target.
     pub kind: Kind,
+    /// What it is doing.
     pub role: Role,
+    /// Position, world frame, cm.
     pub x_cm: f32,
+    /// The same, y.
     pub y_cm: f32,
+    /// Heading from +x, rad.
     pub heading_rad: f32,
+    /// Ground speed, cm/s.
     pub speed_cm_s: f32,
+    /// Turn rate, rad/s.
     pub omega_rad_s: f32,
     /// The commanded twist; absent while the robot is not driving.
     pub cmd_v_cm_s: Option<f32>,
+    /// Commanded turn rate, rad/s (absent when the motors are off).
     pub cmd_omega_rad_s: Option<f32>,
+    /// Left wheel's ground speed, cm/s.
     pub wheel_left_cm_s: f32,
+    /// Right wheel's ground speed, cm/s.
     pub wheel_right_cm_s: f32,
     /// Energy used, as a fraction of the robot's budget.
     pub energy_used: f64,
     /// The target this hunter hunts, and its leader.
     pub target: Option<u32>,
+    /// Its leader, for a follower (robot index).
     pub leader: Option<u32>,
 }
 
@@ -84,30 +103,44 @@ pub struct RobotState {
 /// `/robot_states.robots[:]{id==3}.energy_used`).
 #[derive(Debug, Clone, PartialEq, Encode)]
 pub struct RobotStates {
+    /// Simulated time, s.
     pub time_s: f64,
+    /// Every robot, in index order.
     pub robots: Vec<RobotState>,
 }
 
 /// `/metrics`: per-frame totals. Errors are absent while no formation exists.
 #[derive(Debug, Clone, PartialEq, Encode)]
+/// Run-wide measures at one moment (`/metrics`).
 pub struct Metrics {
+    /// Simulated time, s.
     pub time_s: f64,
     /// The paper's capture criterion |l_avg - l_tar|: the team's mean
     /// position against its target, averaged over formations.
     pub formation_center_error_cm: Option<f64>,
     /// |c - l_tar|: the f1 formation center against the target.
     pub center_controller_error_cm: Option<f64>,
+    /// Slot circle radius against the formation's, averaged over formations, cm.
     pub radius_error_cm: Option<f64>,
+    /// Hunters' angular spacing against their slots', averaged over formations, rad.
     pub angle_error_rad: Option<f64>,
+    /// Mean energy used by hunters, fraction of the budget.
     pub hunter_energy_used_mean: f64,
     /// The most any hunter has used, fraction of its budget.
     pub hunter_energy_used_max: f64,
+    /// Energy used by all robots, summed fractions of their budgets.
     pub energy_used_total: f64,
+    /// Robot-robot contacts so far.
     pub collisions_robot_robot: u64,
+    /// Robot-wall contacts so far.
     pub collisions_robot_wall: u64,
+    /// Robot-obstacle contacts so far.
     pub collisions_robot_obstacle: u64,
+    /// Targets captured so far.
     pub captured_targets: u32,
+    /// Message copies sent so far.
     pub messages_sent: u64,
+    /// Message copies lost so far.
     pub messages_dropped: u64,
 }
 
@@ -127,32 +160,49 @@ pub enum ContactPhase {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Encode)]
 #[repr(i32)]
 pub enum ContactOther {
+    /// Another robot.
     Robot = 0,
+    /// An arena wall.
     Wall = 1,
+    /// An obstacle.
     Obstacle = 2,
 }
 
 /// `/contacts`: a contact when it starts, and again with its totals when it ends.
 #[derive(Debug, Clone, PartialEq, Encode)]
 pub struct Contact {
+    /// The contact's id, the same in its start and end messages.
     pub id: u64,
+    /// Whether this is its start, its end or its state at the end of the run.
     pub phase: ContactPhase,
+    /// When it started, s.
     pub start_time_s: f64,
+    /// How long it has lasted, s.
     pub duration_s: f64,
+    /// The robot (index).
     pub robot: u32,
+    /// What it touched.
     pub other: ContactOther,
     /// The other robot's id, absent for walls and obstacles.
     pub other_robot: Option<u32>,
+    /// Where the first touch was, world frame, cm.
     pub x_cm: f64,
+    /// The same, y.
     pub y_cm: f64,
+    /// The contact normal's x component.
     pub normal_x: f64,
+    /// The contact normal's y component.
     pub normal_y: f64,
+    /// Closing speed along the normal when it started, cm/s.
     pub impact_speed_cm_s: f64,
+    /// The largest normal force so far, N.
     pub peak_force_n: f64,
+    /// The normal impulse summed so far, N s.
     pub total_impulse_n_s: f64,
 }
 
 impl Contact {
+    /// The message for contact `id` at `now_s` in `phase`.
     pub fn new(id: usize, contact: &ContactRecord, now_s: f64, phase: ContactPhase) -> Self {
         let (other, other_robot) = match contact.other {
             ContactParty::Robot(j) => (ContactOther::Robot, Some(j as u32)),

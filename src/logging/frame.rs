@@ -11,12 +11,19 @@ use crate::simulation::Simulation;
 /// Everything one logged frame shows.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Frame {
+    /// Simulated time, ns (the log's clock).
     pub time_ns: u64,
+    /// Every robot's state.
     pub states: RobotStates,
+    /// Every robot's body radius, cm.
     pub radii_cm: Vec<f64>,
+    /// Every formation, one per leader.
     pub formations: Vec<FormationView>,
+    /// Run-wide measures.
     pub metrics: Metrics,
+    /// The hunters' detection radius r, cm.
     pub detection_radius_cm: f64,
+    /// The radio range R, cm.
     pub communication_range_cm: f64,
 }
 
@@ -47,6 +54,7 @@ fn mean(values: &[f64]) -> Option<f64> {
 }
 
 impl Frame {
+    /// A snapshot of `sim` now.
     pub fn capture(sim: &Simulation) -> Self {
         let mut robots = Vec::with_capacity(sim.robot_count());
         let mut radii_cm = Vec::with_capacity(sim.robot_count());

@@ -7,9 +7,13 @@ use crate::logging::role_legend::legend_depth_cm;
 /// The arena the 3D view is fitted to, cm, and how many robots it holds.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ArenaExtent {
+    /// Platform width, cm.
     pub width_cm: f64,
+    /// Platform height, cm.
     pub height_cm: f64,
+    /// Wall thickness, cm.
     pub wall_thickness_cm: f64,
+    /// Robots in the world.
     pub robot_count: usize,
 }
 

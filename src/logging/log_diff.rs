@@ -10,7 +10,9 @@ use crate::logging::log_reader::LogFile;
 /// The largest difference of one quantity and when it happened.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct LargestDifference {
+    /// The largest difference.
     pub value: f64,
+    /// When it was, s.
     pub time_s: f64,
 }
 
@@ -25,30 +27,42 @@ impl LargestDifference {
 /// One robot's largest differences over the common frames.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct RobotDifference {
+    /// The robot (index).
     pub robot: u32,
+    /// Position, cm.
     pub position_cm: LargestDifference,
+    /// Heading, rad.
     pub heading_rad: LargestDifference,
+    /// Energy used, fraction of the budget.
     pub energy_used: LargestDifference,
 }
 
 /// One row of the deviation over time.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Deviation {
+    /// When, s.
     pub time_s: f64,
+    /// Which robot (index).
     pub robot: u32,
+    /// Position difference, cm.
     pub position_cm: f64,
+    /// Heading difference, rad.
     pub heading_rad: f64,
+    /// Energy difference, fraction of the budget.
     pub energy_used: f64,
 }
 
 /// How the two runs ended: (outcome, capture time) of each.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Endings {
+    /// Log a's outcome and capture time.
     pub a: (String, String),
+    /// Log b's.
     pub b: (String, String),
 }
 
 impl Endings {
+    /// Both ended the same way at the same time.
     pub fn agree(&self) -> bool {
         self.a == self.b
     }
@@ -57,16 +71,21 @@ impl Endings {
 /// What `corral diff` found.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LogDiff {
+    /// Frames both logs have, compared.
     pub frames: usize,
+    /// Each robot's largest differences.
     pub robots: Vec<RobotDifference>,
     /// The first frame where a robot's pose differs beyond the tolerance
     /// (any bit, at tolerance 0): (time, robot, position difference).
     pub first_divergence: Option<(f64, u32, f64)>,
+    /// How each run ended.
     pub endings: Endings,
+    /// Frames where a robot differs beyond the tolerance.
     pub deviations: Vec<Deviation>,
     /// Frames one log has and the other does not: (count, first time s),
     /// for a and for b. Two logs of different lengths differ.
     pub only_in_a: (usize, Option<f64>),
+    /// The same for b.
     pub only_in_b: (usize, Option<f64>),
 }
 

@@ -11,11 +11,15 @@ use crate::logging::corral_messages::{Kind, RobotState, Role};
 /// What `corral inspect` shows of a log.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LogOverview {
+    /// The library that wrote it (the MCAP header's).
     pub library: String,
     /// (topic, schema name, message count) per channel, by topic.
     pub channels: Vec<(String, String, u64)>,
+    /// Messages in the log.
     pub message_count: u64,
+    /// First message's time, ns.
     pub start_ns: u64,
+    /// Last message's time, ns.
     pub end_ns: u64,
     /// Metadata records by name.
     pub metadata: BTreeMap<String, BTreeMap<String, String>>,
@@ -25,11 +29,13 @@ pub struct LogOverview {
 
 /// A log file in memory.
 pub struct LogFile {
+    /// Where it was read from.
     pub path: PathBuf,
     bytes: Vec<u8>,
 }
 
 impl LogFile {
+    /// Read and map the log at `path`, checking it is an MCAP file.
     pub fn open(path: &Path) -> Result<Self> {
         let bytes = crate::files::read_regular_file(path)?;
         Ok(Self {
@@ -85,6 +91,7 @@ impl LogFile {
             .ok_or_else(|| self.error("no summary section (the file was not finished)"))
     }
 
+    /// Its header, channels, counts and time range.
     pub fn overview(&self) -> Result<LogOverview> {
         let summary = self.summary()?;
         let stats = summary

@@ -10,10 +10,15 @@ use crate::error::{CorralError, Result};
 /// What a recovery kept.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Recovery {
+    /// Schemas copied.
     pub schemas: usize,
+    /// Channels copied.
     pub channels: usize,
+    /// Messages copied.
     pub messages: u64,
+    /// Metadata records copied.
     pub metadata: usize,
+    /// Attachments copied.
     pub attachments: usize,
     /// Log time of the last message kept, ns.
     pub last_log_time_ns: Option<u64>,

@@ -14,11 +14,19 @@ use crate::world::{Algorithm, WorldSpec};
 #[derive(Debug, Clone, PartialEq)]
 pub enum Verification {
     /// Every logged pose matched: how many frames and pose records were compared.
-    Identical { frames: usize, poses: usize },
+    Identical {
+        /// Frames compared.
+        frames: usize,
+        /// Pose records compared.
+        poses: usize,
+    },
     /// The first logged pose that the replay does not reproduce.
     Diverged {
+        /// Simulated time of the first divergence, s.
         time_s: f64,
+        /// The robot that diverged (index).
         robot: usize,
+        /// What differed.
         detail: String,
         /// Why bits may differ beyond the simulation: the log was written
         /// by another build, or one without enhanced determinism.
@@ -27,7 +35,10 @@ pub enum Verification {
     /// The log does not hold what a verification needs: no robot states, a
     /// frame without every robot, or frames that stop before the run's
     /// recorded end.
-    Incomplete { detail: String },
+    Incomplete {
+        /// What is missing.
+        detail: String,
+    },
 }
 
 fn parse_algorithm(name: &str) -> Option<Algorithm> {

@@ -30,6 +30,7 @@ pub struct RunInfo {
     pub metadata: BTreeMap<String, String>,
     /// Name and text of the world file, attached verbatim.
     pub world_name: String,
+    /// The world file's text, embedded as an attachment.
     pub world_text: String,
 }
 
@@ -164,10 +165,7 @@ pub fn run_info(sim: &Simulation) -> RunInfo {
     );
     RunInfo {
         metadata,
-        world_name: spec.path.file_name().map_or_else(
-            || "world.toml".to_owned(),
-            |n| n.to_string_lossy().into_owned(),
-        ),
+        world_name: spec.name(),
         world_text: spec.source.clone(),
     }
 }

@@ -18,16 +18,23 @@ pub const OVERLAP_TOLERANCE_CM: f64 = 0.5;
 /// a wheel faster than its motor, and the motor needs a step or two to
 /// brake what the push gave.
 pub const WHEEL_SPEED_TOLERANCE: f64 = 0.02;
+/// Slack on the wheel-speed limit beyond the 2% tolerance, cm/s.
 pub const WHEEL_SPEED_SLACK_CM_S: f64 = 0.1;
+/// A robot in contact, and for this long after, may outrun its motors, s.
 pub const CONTACT_GRACE_S: f64 = 0.1;
 
 /// The first broken invariant: when, who, what, how much, against what.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Violation {
+    /// Simulated time, s.
     pub time_s: f64,
+    /// The robot (index).
     pub robot: usize,
+    /// What was out of bounds.
     pub quantity: String,
+    /// Its value.
     pub value: f64,
+    /// The bound it crossed.
     pub limit: f64,
 }
 
@@ -56,6 +63,7 @@ pub struct InvariantCheck {
 }
 
 impl InvariantCheck {
+    /// A check that has seen no step yet.
     pub fn new() -> Self {
         Self::default()
     }
@@ -72,6 +80,7 @@ impl InvariantCheck {
         }
     }
 
+    /// Steps checked so far.
     pub fn steps_checked(&self) -> u64 {
         self.steps_checked
     }

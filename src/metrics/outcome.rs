@@ -4,6 +4,7 @@ use serde::{Deserialize, Serialize};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
+/// How a run ended.
 pub enum Outcome {
     /// Every target was enclosed for the hold time.
     Captured,
@@ -14,6 +15,7 @@ pub enum Outcome {
 }
 
 impl Outcome {
+    /// Its name in summaries and tables: `captured`, `escaped`, `timed_out`, ...
     pub fn name(self) -> &'static str {
         match self {
             Outcome::Captured => "captured",

@@ -7,14 +7,18 @@ use nalgebra::Point2;
 pub struct RobotStats {
     /// Energy drawn by the motors, internal units (kg*cm^2/s^2).
     pub energy_drawn: f64,
+    /// Distance driven, cm.
     pub distance_cm: f64,
+    /// Fastest ground speed seen, cm/s.
     pub max_speed_cm_s: f64,
+    /// Where it was at the last step, world frame, cm.
     pub last_position_cm: Point2<f64>,
     /// When the robot ran out of energy, if it did.
     pub exhausted_at_s: Option<f64>,
 }
 
 impl RobotStats {
+    /// A robot starting at `position_cm`.
     pub fn new(position_cm: Point2<f64>) -> Self {
         Self {
             energy_drawn: 0.0,

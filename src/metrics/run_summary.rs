@@ -6,15 +6,25 @@ use crate::metrics::outcome::Outcome;
 use crate::mission::BreakOut;
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+/// How one run went: its outcome, contacts, energy and every robot.
 pub struct RunSummary {
+    /// The world's file name.
     pub world: String,
+    /// The run's seed.
     pub seed: u64,
+    /// The hunters' contender name.
     pub algorithm: String,
+    /// How it ended.
     pub outcome: Outcome,
+    /// When the last target was captured, s.
     pub capture_time_s: Option<f64>,
+    /// Simulated time at the end, s.
     pub sim_time_s: f64,
+    /// Wall-clock time the run took, s.
     pub wall_time_s: f64,
+    /// Physics steps taken.
     pub steps: u64,
+    /// Contact starts, by what touched what.
     pub collisions: CollisionSummary,
     /// The fastest impact of the run (closing speed along the normal), cm/s.
     pub max_impact_speed_cm_s: f64,
@@ -24,7 +34,9 @@ pub struct RunSummary {
     /// that keep escaping): what the capture itself cost.
     #[serde(default)]
     pub hunter_energy_used_at_capture_mean: Option<f64>,
+    /// Each target.
     pub targets: Vec<TargetSummary>,
+    /// Each robot, in index order.
     pub robots: Vec<RobotSummary>,
 }
 
@@ -39,18 +51,26 @@ pub struct CollisionSummary {
     #[serde(default)]
     pub robot_obstacle: u64,
     #[serde(default)]
+    /// Hunter against hunter.
     pub hunter_hunter: u64,
     #[serde(default)]
+    /// Hunter against target.
     pub hunter_target: u64,
     #[serde(default)]
+    /// Target against target.
     pub target_target: u64,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+/// One target's fate.
 pub struct TargetSummary {
+    /// The target (robot index).
     pub id: usize,
+    /// Captured by the end of the run.
     pub captured: bool,
+    /// When, s.
     pub capture_time_s: Option<f64>,
+    /// The leader of the team that captured it (robot index).
     pub leader: Option<usize>,
     /// From the target's centre to the nearest wall or obstacle at its
     /// capture, cm.
@@ -66,8 +86,11 @@ pub struct TargetSummary {
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+/// One robot's totals.
 pub struct RobotSummary {
+    /// Robot index.
     pub id: usize,
+    /// `hunter` or `target`.
     pub kind: String,
     /// Fraction of the energy budget drawn (may exceed 1 by the last
     /// step's draw). Named `energy_used` before corral 0.2 (still read).
@@ -79,7 +102,9 @@ pub struct RobotSummary {
     /// The fastest the robot went, cm/s (`max_speed_seen` before 0.2).
     #[serde(alias = "max_speed_seen")]
     pub max_speed_seen_cm_s: f64,
+    /// When its energy ran out, s (`None`: it did not).
     pub energy_exhausted_at_s: Option<f64>,
+    /// Its role at the end.
     pub role: String,
     /// Contacts this robot took part in (with robots, walls and obstacles).
     pub contacts: usize,

@@ -37,6 +37,7 @@ impl TrajectoryHash {
         format!("{:016x}", self.hash)
     }
 
+    /// (simulated s, hash so far) once per simulated second.
     pub fn checkpoints(&self) -> &[(f64, u64)] {
         &self.checkpoints
     }

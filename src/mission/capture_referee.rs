@@ -30,16 +30,20 @@ pub struct BreakOut {
 /// Keeps the referee's view of each target.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct CaptureReferee {
+    /// How long an enclosure must hold, s.
     pub hold_s: f64,
     enclosed_since_s: Vec<Option<f64>>,
+    /// When each target was captured, s.
     pub captured_at_s: Vec<Option<f64>>,
     /// Since when a captured target's enclosure has been open, and the gap
     /// it was heading for when it opened.
     open_since: Vec<Option<BreakOut>>,
+    /// Each captured target's break-out, if it broke out.
     pub broke_out: Vec<Option<BreakOut>>,
 }
 
 impl CaptureReferee {
+    /// A referee for `target_count` targets, with enclosures held for `hold_s`.
     pub fn new(target_count: usize, hold_s: f64) -> Self {
         Self {
             hold_s,
@@ -112,6 +116,7 @@ impl CaptureReferee {
         }
     }
 
+    /// Every target is captured.
     pub fn all_captured(&self) -> bool {
         !self.captured_at_s.is_empty() && self.captured_at_s.iter().all(Option::is_some)
     }

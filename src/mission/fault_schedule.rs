@@ -8,9 +8,13 @@ use crate::world::{FaultFile, FaultKind, FaultRobot, fault_name};
 /// One fault with its start resolved (random starts drawn at build).
 #[derive(Debug, Clone, PartialEq)]
 pub struct ScheduledFault {
+    /// The fault as the world file gives it.
     pub file: FaultFile,
+    /// When it starts, s (drawn for a random start).
     pub start_s: f64,
+    /// When it ends, s (infinity: never).
     pub end_s: f64,
+    /// It has started (and been logged).
     pub started: bool,
     /// The robot a stop or weak-motor fault hit, once it started.
     pub robot: Option<usize>,
@@ -25,6 +29,7 @@ pub struct RadioConditions {
     pub blackout_regions: Vec<[f64; 4]>,
     /// Loss probability to use instead of the configured one, if higher.
     pub drop_probability: Option<f64>,
+    /// Delay added to every message, s.
     pub extra_latency_s: f64,
 }
 
@@ -45,6 +50,7 @@ impl RadioConditions {
 /// The run's faults.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct FaultSchedule {
+    /// Every fault, in the world file's order.
     pub faults: Vec<ScheduledFault>,
 }
 
@@ -103,6 +109,7 @@ impl FaultSchedule {
         })
     }
 
+    /// What the radio faults active at `time_s` do.
     pub fn radio(&self, time_s: f64) -> RadioConditions {
         let mut conditions = RadioConditions::default();
         for fault in self.active(time_s, FaultKind::Blackout) {

@@ -5,12 +5,16 @@ use nalgebra::Point2;
 /// The paper's three target locations (section 3, Fig. 4).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Location {
+    /// Away from the walls.
     Center,
+    /// Against one wall.
     Border,
+    /// In a corner, against two walls.
     Corner,
 }
 
 impl Location {
+    /// Its name in logs: `center`, `border`, `corner`.
     pub fn name(self) -> &'static str {
         match self {
             Location::Center => "center",
@@ -43,12 +47,16 @@ pub fn classify(
 /// The minimum team for a location (the paper's 8, 5, 3 by default).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct MinimumTeam {
+    /// Minimum team at the center (also the adaptive formation's slot count).
     pub center: usize,
+    /// Minimum team at a border.
     pub border: usize,
+    /// Minimum team in a corner.
     pub corner: usize,
 }
 
 impl MinimumTeam {
+    /// The smallest team for `location`.
     pub fn for_location(&self, location: Location) -> usize {
         match location {
             Location::Center => self.center,

@@ -13,14 +13,20 @@ use crate::mission::spatial_grid::SpatialGrid;
 /// `latency_s` later, and each copy is lost with `drop_probability`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Radio {
+    /// R: messages reach hunters within this of the sender, cm.
     pub range_cm: f64,
+    /// Delivery delay, s.
     pub latency_s: f64,
+    /// Chance each message copy is lost.
     pub drop_probability: f64,
     in_flight: Vec<(f64, usize, Message)>,
     /// An empty list that lends its memory to the next delivery's messages still in flight.
     spare_in_flight: Vec<(f64, usize, Message)>,
+    /// Message copies sent.
     pub sent: u64,
+    /// Message copies delivered.
     pub delivered: u64,
+    /// Message copies lost.
     pub dropped: u64,
     /// Who has a radio, bucketed by position once per transmission.
     grid: SpatialGrid,
@@ -29,6 +35,7 @@ pub struct Radio {
 }
 
 impl Radio {
+    /// A radio of range `range_cm`, delay `latency_s` and loss `drop_probability`.
     pub fn new(range_cm: f64, latency_s: f64, drop_probability: f64) -> Self {
         Self {
             range_cm,

@@ -13,7 +13,9 @@ use crate::world::{ShapeIndex, WorldSpec, obstacle_shape};
 /// referee judges targets every control tick.
 #[derive(Clone)]
 pub struct StaticMap {
+    /// Platform width, cm.
     pub width_cm: f64,
+    /// Platform height, cm.
     pub height_cm: f64,
     /// Each fixed shape with its pose in the world; walls first.
     shapes: ShapeIndex,
@@ -66,6 +68,7 @@ impl StaticMap {
         }
     }
 
+    /// The walls and obstacles of `spec`.
     pub fn from_spec(spec: &WorldSpec) -> Self {
         let arena = &spec.file.arena;
         Self::new(

@@ -7,12 +7,16 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum ContactParty {
+    /// Another robot (index).
     Robot(usize),
+    /// An arena wall.
     Wall,
+    /// An obstacle.
     Obstacle,
 }
 
 impl ContactParty {
+    /// Its name in logs and tables (`robot 3`, `wall`, `obstacle`).
     pub fn name(self) -> String {
         match self {
             ContactParty::Robot(i) => format!("robot {i}"),
@@ -30,15 +34,19 @@ impl ContactParty {
 /// over the contact's steps.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ContactRecord {
+    /// When it started, s.
     pub start_s: f64,
     /// `None` while the contact lasts.
     pub end_s: Option<f64>,
+    /// The robot (index).
     pub robot: usize,
+    /// What it touched.
     pub other: ContactParty,
     /// Where the bodies touch, world frame.
     pub point_cm: Point2<f64>,
     /// Unit normal from `robot` towards `other`, world frame.
     pub normal: Vector2<f64>,
+    /// Closing speed along the normal when it started, cm/s.
     pub impact_speed_cm_s: f64,
     /// The largest normal force in one step of the contact, N.
     pub peak_force_n: f64,

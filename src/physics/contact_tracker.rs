@@ -11,8 +11,11 @@ use crate::physics::physics_scene::{ColliderRole, RobotBody};
 /// Contact starts counted during one physics step.
 #[derive(Debug, Default, Clone, Copy, PartialEq, Eq)]
 pub struct CollisionCounts {
+    /// Robot against robot.
     pub robot_robot: u64,
+    /// Robot against an arena wall.
     pub robot_wall: u64,
+    /// Robot against an obstacle.
     pub robot_obstacle: u64,
 }
 
@@ -20,7 +23,9 @@ pub struct CollisionCounts {
 /// the run (from 0, in the order they started).
 #[derive(Debug, Default, Clone, PartialEq)]
 pub struct ContactChanges {
+    /// Contacts that started this step: (id, record).
     pub started: Vec<(usize, ContactRecord)>,
+    /// Contacts that ended this step: (id, record).
     pub ended: Vec<(usize, ContactRecord)>,
 }
 
@@ -28,8 +33,11 @@ pub struct ContactChanges {
 /// normal impulse it received.
 #[derive(Debug, Default, Clone, Copy, PartialEq)]
 pub struct ContactTotals {
+    /// Contacts.
     pub count: usize,
+    /// The fastest impact, cm/s.
     pub max_impact_speed_cm_s: f64,
+    /// Normal impulse summed, N s.
     pub impulse_n_s: f64,
 }
 

@@ -9,23 +9,34 @@ use crate::world::{EnergyMeter, RobotModelFile};
 /// The physical limits of one robot's drive, in internal units.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DriveLimits {
+    /// Body radius, cm.
     pub radius_cm: f32,
+    /// Mass, kg.
     pub mass_kg: f32,
+    /// Distance between the wheels, cm.
     pub wheel_base_cm: f32,
+    /// Wheel speed limit, cm/s.
     pub max_wheel_speed_cm_s: f32,
+    /// Wheel acceleration limit, cm/s^2.
     pub max_wheel_accel_cm_s2: f32,
     /// Per wheel, internal force units.
     pub max_force: f32,
+    /// Tyre-ground friction coefficient.
     pub lateral_grip: f32,
+    /// Rolling-resistance coefficient.
     pub rolling_resistance: f32,
+    /// Share of drawn energy that becomes wheel work (mechanical meter).
     pub drive_efficiency: f32,
     /// How the motors' drawn energy is metered, and the motor model's
     /// constants for the electrical meter.
     pub meter: EnergyMeter,
     /// Amperes per unit of internal wheel force: wheel radius / k_t.
     pub amps_per_force: f64,
+    /// Motor winding resistance R, ohm.
     pub winding_resistance_ohm: f64,
+    /// Constant draw of the electronics, W.
     pub electronics_power_w: f64,
+    /// A braking motor returns its mechanical power.
     pub regenerative_braking: bool,
 }
 
@@ -35,6 +46,7 @@ impl DriveLimits {
         Self::with_meter(model, EnergyMeter::Mechanical)
     }
 
+    /// The limits of `model`, metered by `meter`.
     pub fn with_meter(model: &RobotModelFile, meter: EnergyMeter) -> Self {
         Self {
             radius_cm: model.radius_cm as f32,
@@ -106,9 +118,11 @@ pub struct DriveStep {
 /// The drive state of one robot: wheel-speed setpoints ramped by the acceleration limit.
 #[derive(Debug, Clone, PartialEq)]
 pub struct DiffDrive {
+    /// The robot's limits.
     pub limits: DriveLimits,
     /// Current wheel speed setpoints (left, right), cm/s.
     pub wheel_speed_cm_s: [f32; 2],
+    /// What the last step did: wheel speeds, forces and energy.
     pub last_step: DriveStep,
     /// The speed servo's integral term per wheel (internal force units).
     pub integral_force: [f32; 2],
@@ -215,6 +229,7 @@ fn rolling_impulses(speeds: [f32; 2], own: f32, cross: f32, cap: f32) -> [f32; 2
 }
 
 impl DiffDrive {
+    /// A drive at rest with `limits`.
     pub fn new(limits: DriveLimits) -> Self {
         Self {
             limits,

@@ -12,11 +12,14 @@ use crate::world::{EnergyMeter, RobotModelFile, SpawnPlan, SpawnPose, WorldSpec,
 /// What a robot is in the hunt.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum RobotKind {
+    /// A hunter.
     Hunter,
+    /// A target.
     Target,
 }
 
 impl RobotKind {
+    /// `hunter` or `target`.
     pub fn name(self) -> &'static str {
         match self {
             RobotKind::Hunter => "hunter",
@@ -28,8 +31,11 @@ impl RobotKind {
 /// What a collider stands for, stored in its `user_data`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ColliderRole {
+    /// An arena wall.
     Wall,
+    /// An obstacle.
     Obstacle,
+    /// A robot's body (robot index).
     Robot(usize),
 }
 
@@ -42,6 +48,7 @@ impl ColliderRole {
         }
     }
 
+    /// The role stored in a collider's `user_data`.
     pub fn decode(user_data: u128) -> Self {
         match user_data {
             0 => ColliderRole::Wall,
@@ -54,8 +61,11 @@ impl ColliderRole {
 /// One robot's handles into the rapier sets, and its drive.
 #[derive(Debug, Clone)]
 pub struct RobotBody {
+    /// Hunter or target.
     pub kind: RobotKind,
+    /// Its rigid body in rapier's set.
     pub body: RigidBodyHandle,
+    /// Its disc collider.
     pub collider: ColliderHandle,
     /// The tyres' sideways grip on the floor (see [`PhysicsScene::build`]),
     /// as a joint in rapier's set while it is in the solver.
@@ -64,6 +74,7 @@ pub struct RobotBody {
     /// the robot's entry (read for every robot every step by the drive and
     /// the measure stage) is 112 bytes instead of 304.
     pub grip_joint: Box<GenericJoint>,
+    /// Its differential drive.
     pub drive: DiffDrive,
 }
 
@@ -97,7 +108,9 @@ pub enum GripPolicy {
 
 /// The physics state of a run. Robots are indexed hunters first, then targets.
 pub struct PhysicsScene {
+    /// Rapier's sets and pipelines.
     pub world: PhysicsWorld,
+    /// Every robot, in index order.
     pub robots: Vec<RobotBody>,
     /// Where the grip is solved; set it before the first step.
     pub grip_policy: GripPolicy,
@@ -297,6 +310,7 @@ impl PhysicsScene {
         kind
     }
 
+    /// Robot `index`'s rigid body.
     pub fn body(&self, index: usize) -> &RigidBody {
         &self.world.bodies[self.robots[index].body]
     }

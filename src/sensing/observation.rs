@@ -11,7 +11,9 @@ const SCANNED_HUNTERS: usize = 16;
 /// A pose in the world frame: position in cm, heading in radians from +x.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PoseInWorld {
+    /// Position, world frame, cm.
     pub position_cm: Point2<f64>,
+    /// Heading from +x, rad.
     pub heading_rad: f64,
 }
 
@@ -20,8 +22,11 @@ pub struct PoseInWorld {
 pub struct SensedRobot {
     /// Robot index in the run (hunters first, then targets).
     pub index: usize,
+    /// Hunter or target.
     pub kind: RobotKind,
+    /// Sensed position, world frame, cm.
     pub position_cm: Point2<f64>,
+    /// Sensed velocity, world frame, cm/s.
     pub velocity_cm_s: Vector2<f64>,
     /// A target the mission has declared captured, as a hunter sees it (a
     /// captured target signals it, as a robot would with a light).
@@ -31,7 +36,9 @@ pub struct SensedRobot {
 /// The nearest point of a wall or obstacle within sensing range.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SensedSurface {
+    /// The surface is an arena wall (not an obstacle).
     pub is_boundary_wall: bool,
+    /// Its nearest point, world frame, cm.
     pub closest_point_cm: Point2<f64>,
 }
 
@@ -39,10 +46,15 @@ pub struct SensedSurface {
 /// [`crate::sensing::Sensor`]; controllers see nothing else of the world.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Observation {
+    /// Simulated time, s.
     pub time_s: f64,
+    /// This robot's index.
     pub index: usize,
+    /// Hunter or target.
     pub kind: RobotKind,
+    /// Its own pose (odometry, exact).
     pub pose_in_world: PoseInWorld,
+    /// Its own velocity, world frame, cm/s.
     pub velocity_in_world_cm_s: Vector2<f64>,
     /// Hunters within the sensing radius (not including itself), in index
     /// order (the sensor sorts them; [`Observation::sensed_hunter`] relies on it).
@@ -84,6 +96,7 @@ impl Observation {
         }
     }
 
+    /// Its own position, world frame, cm.
     pub fn position_cm(&self) -> Point2<f64> {
         self.pose_in_world.position_cm
     }

@@ -8,7 +8,9 @@ use crate::physics::PhysicsScene;
 /// (cm, cm/s, f32): the very values its body and collider hold.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RobotState {
+    /// Position, world frame, cm.
     pub position_cm: Vector,
+    /// Velocity, world frame, cm/s.
     pub velocity_cm_s: Vector,
     /// The radius of the robot's disc collider.
     pub radius_cm: f32,
@@ -64,10 +66,12 @@ impl RobotStates {
         &self.states[index]
     }
 
+    /// Robots in the snapshot.
     pub fn len(&self) -> usize {
         self.states.len()
     }
 
+    /// No robots.
     pub fn is_empty(&self) -> bool {
         self.states.is_empty()
     }

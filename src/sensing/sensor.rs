@@ -14,6 +14,7 @@ use crate::sensing::robot_states::RobotStates;
 /// Sensor settings shared by all robots of a kind.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Sensor {
+    /// How far it senses, cm.
     pub radius_cm: f64,
     /// Standard deviation of Gaussian noise on sensed positions (0: exact).
     pub position_noise_cm: f64,

@@ -22,6 +22,7 @@ pub struct ShapeIndex {
 const QUERY_MARGIN_CM: f64 = 1.0;
 
 impl ShapeIndex {
+    /// An index of `shapes`, each at its pose.
     pub fn new(shapes: Vec<(Pose, SharedShape)>) -> Self {
         let boxes: Vec<Aabb> = shapes
             .iter()

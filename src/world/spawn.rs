@@ -12,15 +12,20 @@ use crate::world::world_spec::WorldSpec;
 /// Where one robot starts: position (cm) and heading (rad) in the world frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SpawnPose {
+    /// x, cm.
     pub x_cm: f64,
+    /// y, cm.
     pub y_cm: f64,
+    /// Heading from +x, rad.
     pub heading_rad: f64,
 }
 
 /// Start poses of every robot: targets first are placed, then hunters.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SpawnPlan {
+    /// Hunters' poses, in index order.
     pub hunters: Vec<SpawnPose>,
+    /// Targets' poses.
     pub targets: Vec<SpawnPose>,
 }
 

@@ -18,28 +18,40 @@ pub struct WorldFile {
     #[serde(default)]
     pub algorithm: Algorithm,
     #[serde(default)]
+    /// `[arena]`.
     pub arena: ArenaFile,
     #[serde(default)]
+    /// `[[obstacles]]`.
     pub obstacles: Vec<ObstacleFile>,
     #[serde(default)]
+    /// `[hunters]`.
     pub hunters: HuntersFile,
     #[serde(default)]
+    /// `[targets]`.
     pub targets: TargetsFile,
     #[serde(default)]
+    /// `[sensing]`.
     pub sensing: SensingFile,
     #[serde(default)]
+    /// `[communication]`.
     pub communication: CommunicationFile,
     #[serde(default)]
+    /// `[formation]`.
     pub formation: FormationFile,
     #[serde(default)]
+    /// `[capture]`.
     pub capture: CaptureFile,
     #[serde(default)]
+    /// `[energy]`.
     pub energy: EnergyFile,
     #[serde(default)]
+    /// `[timing]`.
     pub timing: TimingFile,
     #[serde(default)]
+    /// `[physics]`.
     pub physics: PhysicsFile,
     #[serde(default)]
+    /// `[logging]`.
     pub logging: LoggingFile,
     /// Only read when `algorithm = "scripted"`.
     #[serde(default)]
@@ -74,7 +86,9 @@ pub enum FaultKind {
 #[derive(Debug, Clone, PartialEq, Eq, Serialize)]
 #[serde(untagged)]
 pub enum FaultRobot {
+    /// A robot index.
     Index(usize),
+    /// `"leader"` or `"follower"` of the first target.
     Role(String),
 }
 
@@ -113,18 +127,27 @@ impl<'de> Deserialize<'de> for FaultRobot {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct FaultFile {
+    /// What goes wrong.
     pub kind: FaultKind,
+    /// The robot, for `stop` and `weak_motor`.
     pub robot: Option<FaultRobot>,
+    /// When it starts, s.
     pub at_s: Option<f64>,
     #[serde(default, deserialize_with = "crate::world::exact_array::window")]
+    /// A random start in `[from, to]`, s.
     pub random_at_s: Option<[f64; 2]>,
     /// How long the fault lasts (default: to the end of the run).
     pub duration_s: Option<f64>,
     #[serde(default, deserialize_with = "crate::world::exact_array::region")]
+    /// `[x_min, y_min, x_max, y_max]`, cm, for a local blackout.
     pub region_cm: Option<[f64; 4]>,
+    /// For `message_loss`: chance each copy is lost.
     pub drop_probability: Option<f64>,
+    /// For `latency`: extra delay per message, s.
     pub latency_s: Option<f64>,
+    /// For `sensor_miss`: chance a visible target is missed.
     pub probability: Option<f64>,
+    /// For `weak_motor`: the lowered wheel-speed limit, cm/s.
     pub max_wheel_speed_cm_s: Option<f64>,
 }
 
@@ -144,6 +167,7 @@ pub enum Algorithm {
 }
 
 impl Algorithm {
+    /// Its name in world files and tables.
     pub fn name(self) -> &'static str {
         match self {
             Algorithm::Adaptive => "adaptive",
@@ -156,8 +180,11 @@ impl Algorithm {
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
+/// `[arena]`: the platform and its walls.
 pub struct ArenaFile {
+    /// Platform width, cm.
     pub width_cm: f64,
+    /// Platform height, cm.
     pub height_cm: f64,
     /// Thickness of the four boundary walls, outside the arena.
     pub wall_thickness_cm: f64,
@@ -192,14 +219,18 @@ pub const WALL_FRICTION: f64 = 0.3;
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ObstacleFile {
+    /// Box, disc or polygon.
     pub shape: ObstacleShape,
     /// Centre of the obstacle (its local origin for polygons).
     pub x_cm: f64,
+    /// Centre y, cm.
     pub y_cm: f64,
     #[serde(default)]
+    /// Rotation, degrees.
     pub angle_deg: f64,
     /// box: half extents.
     pub half_width_cm: Option<f64>,
+    /// Half height of a box, cm.
     pub half_height_cm: Option<f64>,
     /// disc: radius.
     pub radius_cm: Option<f64>,
@@ -214,9 +245,13 @@ pub struct ObstacleFile {
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
+/// An obstacle's shape.
 pub enum ObstacleShape {
+    /// A box (`half_width_cm`, `half_height_cm`).
     Box,
+    /// A disc (`radius_cm`).
     Disc,
+    /// A convex polygon (`points_cm`).
     Polygon,
 }
 
@@ -226,10 +261,13 @@ pub enum ObstacleShape {
 pub struct RobotModelFile {
     /// Body radius (paper: robot size 10, so radius 5).
     pub radius_cm: f64,
+    /// Mass, kg.
     pub mass_kg: f64,
     /// Distance between the two wheels' ground contacts.
     pub wheel_base_cm: f64,
+    /// Wheel speed limit, cm/s.
     pub max_wheel_speed_cm_s: f64,
+    /// Wheel acceleration limit, cm/s^2.
     pub max_wheel_accel_cm_s2: f64,
     /// Largest traction force one wheel can exert.
     pub max_drive_force_n: f64,
@@ -311,16 +349,22 @@ impl Default for RobotModelFile {
 #[serde(deny_unknown_fields, default)]
 pub struct SpawnFile {
     #[serde(deserialize_with = "crate::world::exact_array::region")]
+    /// `[x_min, y_min, x_max, y_max]`, cm: random poses inside.
     pub region_cm: Option<[f64; 4]>,
     #[serde(deserialize_with = "crate::world::exact_array::poses")]
+    /// `[[x_cm, y_cm, heading_deg], ...]`: one pose per robot.
     pub poses: Option<Vec<[f64; 3]>>,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
+/// `[hunters]`.
 pub struct HuntersFile {
+    /// How many hunters.
     pub count: usize,
+    /// Where they start.
     pub spawn: SpawnFile,
+    /// Their body and drive.
     pub model: RobotModelFile,
 }
 
@@ -357,16 +401,21 @@ pub enum TargetPolicy {
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
+/// `[targets]`.
 pub struct TargetsFile {
+    /// How many targets.
     pub count: usize,
+    /// Where they start.
     pub spawn: SpawnFile,
     /// V_T: the target never commands more than this forward speed.
     pub max_speed_cm_s: f64,
     /// How far the target senses hunters (default: the hunters' detection radius).
     pub sensing_radius_cm: Option<f64>,
+    /// How they flee.
     pub policy: TargetPolicy,
     /// Targets flee together (an escape alliance) instead of separately.
     pub alliance: bool,
+    /// Their body and drive.
     pub model: RobotModelFile,
 }
 
@@ -386,6 +435,7 @@ impl Default for TargetsFile {
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
+/// `[sensing]`.
 pub struct SensingFile {
     /// r: a hunter sees a target whose body lies within this distance.
     pub detection_radius_cm: f64,
@@ -404,6 +454,7 @@ impl Default for SensingFile {
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
+/// `[communication]`.
 pub struct CommunicationFile {
     /// R: messages reach hunters within this distance (the paper needs R >= 2r).
     pub range_cm: f64,
@@ -428,6 +479,7 @@ impl Default for CommunicationFile {
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
+/// `[formation]`.
 pub struct FormationFile {
     /// rho: the preset formation radius.
     pub radius_cm: f64,
@@ -435,7 +487,9 @@ pub struct FormationFile {
     pub radius_factor: f64,
     /// Minimum team for a target in the Center, at a Border, in a Corner.
     pub min_hunters_center: usize,
+    /// Minimum team against a border.
     pub min_hunters_border: usize,
+    /// Minimum team in a corner.
     pub min_hunters_corner: usize,
     /// Targets closer than this to each other are hunted as one group.
     pub group_distance_cm: f64,
@@ -460,6 +514,7 @@ impl Default for FormationFile {
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
+/// `[capture]`.
 pub struct CaptureFile {
     /// A hunter blocks a direction when its body is within this distance of the target's.
     pub distance_cm: f64,
@@ -498,6 +553,7 @@ pub enum CapturedTarget {
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
+/// `[energy]`.
 pub struct EnergyFile {
     /// Energy each robot may draw, in energy units (paper: 100).
     pub budget: f64,
@@ -533,10 +589,13 @@ pub enum EnergyMeter {
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
+/// `[timing]`.
 pub struct TimingFile {
+    /// Physics step, s.
     pub physics_dt_s: f64,
     /// Sensing and controllers run once per control period (a multiple of dt).
     pub control_period_s: f64,
+    /// Time limit, s.
     pub max_time_s: f64,
 }
 
@@ -585,6 +644,7 @@ impl Default for PhysicsFile {
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
+/// `[logging]`.
 pub struct LoggingFile {
     /// Frames per simulated second written to the MCAP log.
     pub rate_hz: f64,
@@ -601,16 +661,21 @@ impl Default for LoggingFile {
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ScriptedFile {
+    /// Played in order from t = 0.
     pub segments: Vec<ScriptSegmentFile>,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
+/// One segment of a script.
 pub struct ScriptSegmentFile {
+    /// How long it lasts, s.
     pub duration_s: f64,
     #[serde(default)]
+    /// Forward speed, cm/s.
     pub v_cm_s: f64,
     #[serde(default)]
+    /// Turn rate, rad/s.
     pub omega_rad_s: f64,
     /// false: motors off, the robot coasts (no drive force, no energy).
     #[serde(default = "default_true")]

@@ -24,13 +24,25 @@ pub fn fault_name(kind: FaultKind) -> &'static str {
 /// both parse, then validate, so every later stage may trust the numbers.
 #[derive(Debug, Clone)]
 pub struct WorldSpec {
+    /// Where it was read from.
     pub path: PathBuf,
     /// The file's text, kept so a log can embed exactly what was run.
     pub source: String,
+    /// The parsed file.
     pub file: WorldFile,
 }
 
 impl WorldSpec {
+    /// The world file's name (`paper.toml`), which rows and logs give the
+    /// world.
+    pub fn name(&self) -> String {
+        self.path.file_name().map_or_else(
+            || self.path.display().to_string(),
+            |n| n.to_string_lossy().into_owned(),
+        )
+    }
+
+    /// Read, parse and validate the world file at `path`.
     pub fn load(path: &Path) -> Result<Self> {
         let bytes = crate::files::read_regular_file(path)?;
         let source = String::from_utf8(bytes).map_err(|_| CorralError::Read {
@@ -86,6 +98,7 @@ impl WorldSpec {
         Self::from_file(&self.path, file)
     }
 
+    /// Validate `file` as if read from `path`.
     pub fn from_file(path: &Path, file: WorldFile) -> Result<Self> {
         let source = toml::to_string(&file).map_err(|error| CorralError::Parse {
             path: path.to_owned(),
@@ -641,6 +654,7 @@ impl WorldSpec {
         Ok(())
     }
 
+    /// The physics step, s.
     pub fn dt_s(&self) -> f64 {
         self.file.timing.physics_dt_s
     }
@@ -650,6 +664,7 @@ impl WorldSpec {
         ((self.file.timing.control_period_s / self.dt_s()).round() as u64).max(1)
     }
 
+    /// How far targets sense hunters, cm.
     pub fn target_sensing_radius_cm(&self) -> f64 {
         self.file
             .targets

@@ -296,7 +296,7 @@ pub fn shard_files() -> (String, String) {
     let algorithms = [Algorithm::Adaptive, Algorithm::Rigid];
     let shard = Shard { index: 0, count: 1 };
     let plan = plan_trials(&algorithms, 1, 4, shard);
-    let rows = run_trials(&spec, "tiny.toml", &plan, 1, &|| {}).unwrap();
+    let rows = run_trials(&spec, &plan, 1, &|| {}).unwrap();
     let mut csv = String::from(corral::experiments::CSV_HEADER) + "\n";
     let names = ["adaptive".to_owned(), "rigid".to_owned()];
     let order = ContenderOrder::new(&names, None).unwrap();

@@ -28,13 +28,16 @@ use target_group::TargetGroups;
 /// Mission parameters every hunter shares.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct HuntSettings {
+    /// The formation's geometry: slot radius, body size and minimum teams.
     pub layout: FormationLayout,
     /// Targets closer than this to each other are hunted as one group.
     pub group_distance_cm: f64,
+    /// How often a leader re-sends unacknowledged slot tables and recruitments, s.
     pub resend_period_s: f64,
     /// A leader that has not seen its target, or a follower that has not
     /// heard its leader, for this long goes back to patrol.
     pub lost_after_s: f64,
+    /// Speed of the patrol before any target is seen, cm/s.
     pub patrol_speed_cm_s: f64,
     /// f1's convergence time constant (see [`CenterController`]).
     pub center_time_constant_s: f64,
@@ -80,10 +83,11 @@ pub struct Hunter<F: Formation> {
 const MAX_RECRUIT_HOPS: u8 = 3;
 
 impl<F: Formation> Hunter<F> {
+    /// A hunter that closes `formation` around the targets it finds, with `settings`.
     pub fn new(formation: F, settings: HuntSettings) -> Self {
         Self {
             formation,
-            patrol: Patrol::new(settings.patrol_speed_cm_s, true),
+            patrol: Patrol::spreading_out(settings.patrol_speed_cm_s),
             settings,
             role: Role::Patrolling,
             track: None,
@@ -159,10 +163,6 @@ impl<F: Formation> Hunter<F> {
 }
 
 impl<F: Formation> Controller for Hunter<F> {
-    fn name(&self) -> &'static str {
-        self.formation.name()
-    }
-
     fn decide(&mut self, observation: &Observation, context: &mut DecisionContext<'_>) -> Command {
         let me = observation.index;
         let now = observation.time_s;
