@@ -1,6 +1,7 @@
 //! `corral compare --baseline DIR` through the built binary: an identical
 //! rerun reports no change beyond noise; the same world with slower wheels
-//! reports slower captures beyond noise, with paired tests on the seeds.
+//! reports slower captures beyond noise, with paired tests on the seeds,
+//! and docs/regression.md quotes those lines as corral prints them.
 
 use std::path::PathBuf;
 use std::process::Command;
@@ -69,6 +70,7 @@ fn a_rerun_shows_no_change_and_slower_wheels_show_slower_captures() {
     )
     .unwrap();
     let changed = compare(slow.to_str().unwrap(), &dir.join("slow"), Some(&base));
+    let docs = std::fs::read_to_string("docs/regression.md").unwrap();
     for algorithm in ["adaptive", "rigid"] {
         let time = section(&changed, algorithm)
             .into_iter()
@@ -85,6 +87,10 @@ fn a_rerun_shows_no_change_and_slower_wheels_show_slower_captures() {
             .and_then(|v| v.parse().ok())
             .unwrap_or_else(|| panic!("{time}"));
         assert!(paired > 5.0, "captures are slower: {time}");
+        assert!(
+            docs.contains(time.trim()),
+            "docs/regression.md does not quote what corral prints: {time}"
+        );
     }
 }
 

@@ -1,12 +1,12 @@
 //! Your own controller on corral's physics: the example's ring-pursuit
 //! hunters run a comparison next to the built-in formations through the
-//! library API, and a custom target controller replaces the world's policy.
+//! library API (the table docs/controllers.md quotes), and a custom target
+//! controller replaces the world's policy.
 
 #[path = "../examples/custom_controller/ring_pursuit.rs"]
 mod ring_pursuit;
 
 use std::path::Path;
-use std::sync::Arc;
 
 use corral::control::Scripted;
 use corral::experiments::{Contender, contender_order, run_contenders, summarize, table};
@@ -19,17 +19,20 @@ fn the_example_controller_hunts_in_a_comparison_with_the_built_ins() {
     let spec = WorldSpec::load(Path::new("worlds/paper.toml")).unwrap();
     let contenders = [
         Contender::BuiltIn(Algorithm::Adaptive),
-        Contender::Custom(NamedFactory {
-            name: "ring-pursuit".to_owned(),
-            factory: Arc::new(|setup| Box::new(RingPursuit::new(setup))),
-        }),
+        Contender::BuiltIn(Algorithm::Rigid),
+        Contender::Custom(NamedFactory::new("ring-pursuit", |setup| {
+            Box::new(RingPursuit::new(setup))
+        })),
     ];
-    let rows = run_contenders(&spec, "paper.toml", &contenders, 1, 10, 2).unwrap();
-    assert_eq!(rows.len(), 20);
+    let rows = run_contenders(&spec, &contenders, 1, 10, 2).unwrap();
+    assert_eq!(rows.len(), 30);
     let (ours, built_in): (Vec<_>, Vec<_>) =
         rows.iter().partition(|r| r.algorithm == "ring-pursuit");
     assert_eq!(ours.len(), 10);
-    assert!(built_in.iter().all(|r| r.algorithm == "adaptive"));
+    let built_in: Vec<_> = built_in
+        .into_iter()
+        .filter(|r| r.algorithm == "adaptive")
+        .collect();
     // The same seeds give the same spawn, so the arms differ only by controller.
     let seeds = |rows: &[&corral::experiments::TrialResult]| {
         rows.iter().map(|r| r.seed).collect::<Vec<_>>()
@@ -49,6 +52,20 @@ fn the_example_controller_hunts_in_a_comparison_with_the_built_ins() {
     assert!(
         text.lines().any(|l| l.starts_with("ring-pursuit ")),
         "{text}"
+    );
+    // docs/controllers.md quotes what the example prints with 10 trials.
+    let docs = std::fs::read_to_string("docs/controllers.md").unwrap();
+    let quoted = docs
+        .split("```text\n")
+        .nth(1)
+        .and_then(|rest| rest.split("```").next())
+        .expect("docs/controllers.md quotes the example's table");
+    assert_eq!(
+        quoted.lines().collect::<Vec<_>>(),
+        text.lines()
+            .take(quoted.lines().count())
+            .collect::<Vec<_>>(),
+        "docs/controllers.md quotes another table than the example prints with 10 trials"
     );
 }
 
