@@ -21,6 +21,7 @@ echo "then cargo test --release --no-run: $(timed cargo test --release --no-run)
 grep Compiling "$work/log" | awk '{print $2}' | sort -u > "$work/second"
 touch src/lib.rs
 echo "incremental build after a touch:    $(timed cargo build --release)"
+echo "cargo doc --release --no-deps:      $(timed cargo doc --release --no-deps -p corral)"
 again=$(comm -12 "$work/first" "$work/second" | grep -v '^corral$' || true)
 if [ -n "$again" ]; then
   echo "built twice: $again"

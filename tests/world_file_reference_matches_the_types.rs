@@ -69,7 +69,9 @@ fn leaves(prefix: &str, value: &toml::Value, out: &mut BTreeMap<String, toml::Va
                 leaves(&path, value, out);
             }
         }
-        toml::Value::Array(items) if items.iter().all(toml::Value::is_table) && !items.is_empty() => {
+        toml::Value::Array(items)
+            if items.iter().all(toml::Value::is_table) && !items.is_empty() =>
+        {
             out.insert(prefix.to_owned(), value.clone());
             for item in items {
                 leaves(prefix, item, out);
@@ -111,7 +113,14 @@ fn backticked(cell: &str) -> Vec<String> {
 fn documented_rows(docs: &str) -> Vec<Row> {
     let mut tables: Vec<String> = Vec::new();
     let mut rows = Vec::new();
+    // Only tables whose first column is `key` list keys.
+    let mut in_key_table = false;
     for line in docs.lines() {
+        if !line.starts_with('|') {
+            in_key_table = false;
+        } else if line.starts_with("| key |") {
+            in_key_table = true;
+        }
         if line.starts_with("Top level") {
             tables = vec![String::new()];
         } else if line.starts_with("`[") {
@@ -121,7 +130,7 @@ fn documented_rows(docs: &str) -> Vec<Row> {
                 .step_by(2)
                 .map(|t| t.trim_matches(|c| c == '[' || c == ']').to_owned())
                 .collect();
-        } else if line.starts_with("| `") && !tables.is_empty() {
+        } else if line.starts_with("| `") && in_key_table && !tables.is_empty() {
             let cells: Vec<&str> = line.split(" | ").collect();
             rows.push(Row {
                 tables: tables.clone(),
@@ -166,7 +175,11 @@ fn docs() -> String {
 #[test]
 fn every_key_of_the_types_is_documented() {
     let rows = documented_rows(&docs());
-    assert!(rows.len() > 40, "rows parsed from docs/world-files.md: {}", rows.len());
+    assert!(
+        rows.len() > 40,
+        "rows parsed from docs/world-files.md: {}",
+        rows.len()
+    );
     let undocumented: Vec<String> = keys_of(&every_key_set())
         .into_keys()
         .filter(|path| {
@@ -232,9 +245,12 @@ fn documented_defaults_are_the_types_defaults() {
                 continue;
             };
             checked += 1;
-            let same = match (actual.as_float().or(actual.as_integer().map(|i| i as f64)),
-                documented.as_float().or(documented.as_integer().map(|i| i as f64)))
-            {
+            let same = match (
+                actual.as_float().or(actual.as_integer().map(|i| i as f64)),
+                documented
+                    .as_float()
+                    .or(documented.as_integer().map(|i| i as f64)),
+            ) {
                 (Some(a), Some(d)) => a == d,
                 _ => actual == &documented,
             };

@@ -13,7 +13,7 @@ use crate::sensing::Observation;
 /// Flees at up to V_T through the widest open sector of directions. A
 /// direction is open when the target's body, moved along it, meets no
 /// sensed hunter (within sensing range) and no wall or obstacle within
-/// [`WALL_LOOKAHEAD_RADII`] body radii: the hunters grown by the target's
+/// 3 body radii: the hunters grown by the target's
 /// radius and the surfaces, each the half-plane behind its nearest point,
 /// grown by the same. So a gap between a hunter and a wall that the body
 /// fits through is open, and a wall straight ahead is not.

@@ -121,7 +121,7 @@ pub struct AlgorithmSummary {
     pub contained: usize,
     /// Trials whose capture was watched for containment (targets that keep escaping).
     pub containment_watched: usize,
-    /// Captures with the target's centre within [`NEAR_WALL_CM`] of a wall
+    /// Captures with the target's centre within 40 cm of a wall
     /// or obstacle.
     pub captured_near_wall: usize,
 }

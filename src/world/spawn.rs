@@ -36,7 +36,7 @@ const TRIES_PER_ROBOT: usize = 2_000;
 
 /// Place all robots. Explicit poses are taken as given; random ones avoid
 /// walls, obstacles and every robot placed before them, and are numbered
-/// tile by tile (see [`SPAWN_TILE_CM`]).
+/// tile by tile over 10 m tiles.
 pub fn plan_spawn(spec: &WorldSpec, rng: &mut impl Rng) -> Result<SpawnPlan> {
     let file = &spec.file;
     let obstacles = ShapeIndex::new(file.obstacles.iter().map(obstacle_shape).collect());
