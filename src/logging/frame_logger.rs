@@ -1,32 +1,38 @@
 //! Turns frames, events and contacts into SDK messages on a run's channels, and decides what each frame needs to send.
 //!
 //! What is written, and how often:
-//! - `/tf` (robot poses), `/robot_states` (every robot in one message),
-//!   `/metrics` and `/formation`: every frame, at `logging.rate_hz`;
-//! - `/robots` (one entity per robot, locked to its tf frame): every robot
-//!   in one message, when a role changes (at most every
-//!   [`ROBOTS_MIN_INTERVAL_NS`], so a change waits at most that long) and
-//!   once a second;
-//! - `/labels` (one label per robot, locked to its tf frame) and `/arena`
-//!   (floor, walls, obstacles, the legend of role colours): once a second;
+//! - `/robot_states` (every robot in one message), `/metrics` and
+//!   `/formation`: every frame, at `logging.rate_hz`;
+//! - robots drawn as bodies (up to
+//!   [`POINT_DRAWN_ROBOTS_ABOVE`](crate::logging::robot_points::POINT_DRAWN_ROBOTS_ABOVE)
+//!   robots): `/tf` (a frame per robot) every frame; `/robots` (one entity
+//!   per robot, locked to its tf frame), every robot in one message, when a
+//!   role changes (at most every [`ROBOTS_MIN_INTERVAL_NS`], so a change
+//!   waits at most that long) and once a second; `/labels` (one label per
+//!   robot, locked to its tf frame) once a second;
+//! - robots drawn as points (a swarm): `/robot_points`, every robot, every
+//!   frame (see [`robot_points`](crate::logging::robot_points));
+//! - `/arena` (floor, walls, obstacles, the legend of role colours): once a
+//!   second;
 //! - `/events`, `/contacts`: when they happen; `/contact_markers` when a
 //!   contact starts, with every contact that started in the last second.
 //!
 //! After a seek Foxglove draws each scene topic's latest message alone, so
-//! every `/robots` message carries every robot and every `/formation`
-//! message every formation: the scene is whole at any moment. The
+//! every `/robots` and `/robot_points` message carries every robot and
+//! every `/formation` message every formation: the scene is whole at any
+//! moment. The
 //! once-a-second copies show a live viewer the whole scene within a second
 //! of connecting.
 
 use std::sync::Arc;
 
 use foxglove::Context;
-use foxglove::schemas::{FrameTransforms, Log, SceneUpdate};
+use foxglove::schemas::{FrameTransforms, Log, PointCloud, SceneUpdate};
 
 use crate::logging::corral_messages::{Contact, ContactPhase, Metrics, RobotStates, Role};
 use crate::logging::encoded_channel::EncodedChannel;
 use crate::logging::frame::{Frame, time_ns};
-use crate::logging::scene_encoder;
+use crate::logging::{robot_points, scene_encoder};
 use crate::mission::MissionEvent;
 
 /// How often the scenery and every robot entity are sent again.
@@ -34,14 +40,24 @@ const REFRESH_NS: u64 = 1_000_000_000;
 /// The shortest time between two `/robots` messages sent for role changes.
 pub const ROBOTS_MIN_INTERVAL_NS: u64 = 250_000_000;
 
+/// How the robots are drawn, and on which channels.
+enum RobotDrawing {
+    /// A body and a label per robot, each locked to the robot's tf frame.
+    Bodies {
+        robots: EncodedChannel<SceneUpdate>,
+        labels: EncodedChannel<SceneUpdate>,
+        tf: EncodedChannel<FrameTransforms>,
+    },
+    /// One point per robot (a swarm).
+    Points { points: EncodedChannel<PointCloud> },
+}
+
 /// The run's channels, all on its own context.
 struct Channels {
     arena: EncodedChannel<SceneUpdate>,
-    robots: EncodedChannel<SceneUpdate>,
-    labels: EncodedChannel<SceneUpdate>,
+    drawing: RobotDrawing,
     formation: EncodedChannel<SceneUpdate>,
     contact_markers: EncodedChannel<SceneUpdate>,
-    tf: EncodedChannel<FrameTransforms>,
     events: EncodedChannel<Log>,
     robot_states: EncodedChannel<RobotStates>,
     metrics: EncodedChannel<Metrics>,
@@ -79,6 +95,9 @@ pub struct FrameLogger {
     /// The smallest radius a robot is drawn with, cm (see
     /// [`scene_encoder::min_drawn_radius_cm`]).
     min_drawn_radius_cm: f64,
+    /// Centimetres per pixel at the fitted camera (see
+    /// [`scene_encoder::fitted_cm_per_px`]).
+    cm_per_px: f64,
 }
 
 impl FrameLogger {
@@ -86,16 +105,25 @@ impl FrameLogger {
         context: &Arc<Context>,
         arena: SceneUpdate,
         robot_count: usize,
-        min_drawn_radius_cm: f64,
+        arena_width_cm: f64,
     ) -> Self {
+        let drawing = if robot_points::drawn_as_points(robot_count) {
+            RobotDrawing::Points {
+                points: EncodedChannel::foxglove(context, "/robot_points"),
+            }
+        } else {
+            RobotDrawing::Bodies {
+                robots: EncodedChannel::foxglove(context, "/robots"),
+                labels: EncodedChannel::foxglove(context, "/labels"),
+                tf: EncodedChannel::foxglove(context, "/tf"),
+            }
+        };
         Self {
             channels: Channels {
                 arena: EncodedChannel::foxglove(context, "/arena"),
-                robots: EncodedChannel::foxglove(context, "/robots"),
-                labels: EncodedChannel::foxglove(context, "/labels"),
+                drawing,
                 formation: EncodedChannel::foxglove(context, "/formation"),
                 contact_markers: EncodedChannel::foxglove(context, "/contact_markers"),
-                tf: EncodedChannel::foxglove(context, "/tf"),
                 events: EncodedChannel::foxglove(context, "/events"),
                 robot_states: EncodedChannel::corral(context, "/robot_states"),
                 metrics: EncodedChannel::corral(context, "/metrics"),
@@ -111,7 +139,8 @@ impl FrameLogger {
                 .collect(),
             recent_contacts: Vec::new(),
             marker_diameter_m: 0.0,
-            min_drawn_radius_cm,
+            min_drawn_radius_cm: scene_encoder::min_drawn_radius_cm(arena_width_cm),
+            cm_per_px: scene_encoder::fitted_cm_per_px(arena_width_cm),
         }
     }
 
@@ -126,15 +155,43 @@ impl FrameLogger {
 
     fn frame(&mut self, frame: &Frame) {
         let t = frame.time_ns;
-        let channels = &mut self.channels;
         let refresh = t >= self.next_refresh_ns;
         if refresh {
             let stamp = scene_encoder::timestamp(t);
             for entity in &mut self.arena.entities {
                 entity.timestamp = Some(stamp);
             }
-            channels.arena.log(&self.arena, t);
-            let labels = SceneUpdate {
+            self.channels.arena.log(&self.arena, t);
+            self.next_refresh_ns = t.saturating_add(REFRESH_NS);
+        }
+        if self.marker_diameter_m == 0.0 {
+            let widest_cm = frame.radii_cm.iter().copied().fold(0.0, f64::max);
+            self.marker_diameter_m = 2.0 * 0.01 * widest_cm.max(self.min_drawn_radius_cm);
+        }
+        self.robots(frame, refresh);
+        let channels = &mut self.channels;
+        let formation = scene_encoder::formation(frame, &mut self.shown_formations, self.cm_per_px);
+        if !(formation.entities.is_empty() && formation.deletions.is_empty()) {
+            channels.formation.log(&formation, t);
+        }
+        channels.robot_states.log(&frame.states, t);
+        channels.metrics.log(&frame.metrics, t);
+    }
+
+    /// The robots' drawing for this frame: points every frame, or tf every
+    /// frame with bodies and labels when they are due.
+    fn robots(&mut self, frame: &Frame, refresh: bool) {
+        let t = frame.time_ns;
+        let (robots, labels, tf) = match &mut self.channels.drawing {
+            RobotDrawing::Points { points } => {
+                points.log(&robot_points::robot_points(t, &frame.states.robots), t);
+                return;
+            }
+            RobotDrawing::Bodies { robots, labels, tf } => (robots, labels, tf),
+        };
+        let drawn_radius = |radius: &f64| radius.max(self.min_drawn_radius_cm);
+        if refresh {
+            let update = SceneUpdate {
                 deletions: Vec::new(),
                 entities: frame
                     .states
@@ -142,16 +199,11 @@ impl FrameLogger {
                     .iter()
                     .zip(&frame.radii_cm)
                     .map(|(robot, radius)| {
-                        scene_encoder::robot_label(t, robot, radius.max(self.min_drawn_radius_cm))
+                        scene_encoder::robot_label(t, robot, drawn_radius(radius))
                     })
                     .collect(),
             };
-            channels.labels.log(&labels, t);
-            self.next_refresh_ns = t.saturating_add(REFRESH_NS);
-        }
-        if self.marker_diameter_m == 0.0 {
-            let widest_cm = frame.radii_cm.iter().copied().fold(0.0, f64::max);
-            self.marker_diameter_m = 2.0 * 0.01 * widest_cm.max(self.min_drawn_radius_cm);
+            labels.log(&update, t);
         }
         let role_changed = frame
             .states
@@ -171,24 +223,17 @@ impl FrameLogger {
                 .zip(&mut self.shown_roles)
                 .map(|((robot, radius), shown)| {
                     *shown = Some(robot.role);
-                    scene_encoder::robot_entity(t, robot, radius.max(self.min_drawn_radius_cm))
+                    scene_encoder::robot_entity(t, robot, drawn_radius(radius))
                 })
                 .collect();
             let update = SceneUpdate {
                 deletions: Vec::new(),
                 entities,
             };
-            channels.robots.log(&update, t);
+            robots.log(&update, t);
             self.robots_sent_ns = Some(t);
         }
-        let transforms = scene_encoder::transforms(frame, &self.frame_ids);
-        channels.tf.log(&transforms, t);
-        let formation = scene_encoder::formation(frame, &mut self.shown_formations);
-        if !(formation.entities.is_empty() && formation.deletions.is_empty()) {
-            channels.formation.log(&formation, t);
-        }
-        channels.robot_states.log(&frame.states, t);
-        channels.metrics.log(&frame.metrics, t);
+        tf.log(&scene_encoder::transforms(frame, &self.frame_ids), t);
     }
 
     /// Contacts that started (a message and the markers of every contact

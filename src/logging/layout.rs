@@ -2,6 +2,7 @@
 
 use serde_json::{Value, json};
 
+use crate::logging::robot_points::{ROBOT_POINT_PX, drawn_as_points};
 use crate::logging::role_legend::legend_depth_cm;
 
 /// The arena the 3D view is fitted to, cm, and how many robots it holds.
@@ -29,15 +30,6 @@ impl Default for ArenaExtent {
     }
 }
 
-/// Above this many robots the labels start hidden (they would cover the
-/// view); the 3D panel's topic list shows them again.
-const LABELLED_ROBOTS_MAX: usize = 100;
-/// Up to this many robots the 3D panel reads every /tf message when the
-/// log opens (smooth scrubbing); above it, only the latest before the
-/// playhead: preloading 1,101 frames x 10 Hz held the swarm's first
-/// render back.
-const PRELOADED_ROBOTS_MAX: usize = 100;
-
 /// How far the orthographic camera stands per metre of arena width, and per
 /// metre of height: measured in the Foxglove app with the layout's panel
 /// split and the 3D settings sidebar open, with a margin.
@@ -56,8 +48,34 @@ pub fn foxglove_layout(arena: ArenaExtent) -> Value {
     let h_m = arena.height_cm * 0.01 + below_m + above_m;
     let center_y_m = 0.5 * h_m - below_m;
     let distance = (DISTANCE_PER_WIDTH * w_m).max(DISTANCE_PER_HEIGHT * h_m);
-    let labels_visible = arena.robot_count <= LABELLED_ROBOTS_MAX;
-    let preload_transforms = arena.robot_count <= PRELOADED_ROBOTS_MAX;
+    // A swarm's robots are points (see `robot_points`): no tf frames, no
+    // bodies, no labels. Other worlds preload every /tf message when the
+    // log opens, for smooth scrubbing.
+    let points = drawn_as_points(arena.robot_count);
+    let robot_topics = if points {
+        json!({
+            "/robot_points": {
+                "visible": true,
+                "pointSize": ROBOT_POINT_PX,
+                "pointShape": "circle",
+                "colorMode": "rgba",
+                "colorField": "rgba"
+            }
+        })
+    } else {
+        json!({
+            "/robots": { "visible": true },
+            "/labels": { "visible": true }
+        })
+    };
+    let mut topics = json!({
+        "/arena": { "visible": true },
+        "/formation": { "visible": true },
+        "/contact_markers": { "visible": true }
+    });
+    for (topic, settings) in robot_topics.as_object().expect("an object") {
+        topics[topic] = settings.clone();
+    }
     let plot_path = |value: &str, label: &str| json!({ "value": value, "enabled": true, "timestampMethod": "receiveTime", "label": label });
     let plot = |title: &str, paths: Vec<Value>, unit: &str| {
         json!({
@@ -81,7 +99,7 @@ pub fn foxglove_layout(arena: ArenaExtent) -> Value {
                         "showLabel": false,
                         "axisScale": 0.0,
                         "editable": false,
-                        "enablePreloading": preload_transforms
+                        "enablePreloading": !points
                     }
                 },
                 "cameraState": {
@@ -96,13 +114,7 @@ pub fn foxglove_layout(arena: ArenaExtent) -> Value {
                     "near": 0.01,
                     "far": 5000.0
                 },
-                "topics": {
-                    "/arena": { "visible": true },
-                    "/robots": { "visible": true },
-                    "/labels": { "visible": labels_visible },
-                    "/formation": { "visible": true },
-                    "/contact_markers": { "visible": true }
-                },
+                "topics": topics,
                 "layers": {}
             },
             "Plot!energy": plot(
@@ -201,7 +213,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn a_swarm_layout_neither_labels_nor_preloads_every_robot() {
+    fn a_swarm_layout_draws_points_and_other_layouts_bodies() {
         let panel = |robots: usize| {
             let layout = foxglove_layout(ArenaExtent {
                 robot_count: robots,
@@ -211,9 +223,15 @@ mod tests {
         };
         let paper = panel(11);
         assert_eq!(paper["scene"]["transforms"]["enablePreloading"], true);
+        assert_eq!(paper["topics"]["/robots"]["visible"], true);
         assert_eq!(paper["topics"]["/labels"]["visible"], true);
+        assert!(paper["topics"]["/robot_points"].is_null());
         let swarm = panel(1_100);
         assert_eq!(swarm["scene"]["transforms"]["enablePreloading"], false);
-        assert_eq!(swarm["topics"]["/labels"]["visible"], false);
+        assert_eq!(swarm["topics"]["/robot_points"]["visible"], true);
+        assert_eq!(swarm["topics"]["/robot_points"]["colorMode"], "rgba");
+        assert_eq!(swarm["topics"]["/robot_points"]["colorField"], "rgba");
+        assert!(swarm["topics"]["/robots"].is_null());
+        assert!(swarm["topics"]["/labels"].is_null());
     }
 }

@@ -11,6 +11,7 @@ mod log_reader;
 mod log_recovery;
 mod log_verifier;
 mod positioned_writer;
+mod robot_points;
 mod role_legend;
 mod run_recorder;
 mod scene_encoder;
@@ -27,5 +28,6 @@ pub use log_diff::{Deviation, Endings, LargestDifference, LogDiff, RobotDifferen
 pub use log_reader::{LogFile, LogOverview};
 pub use log_recovery::{Recovery, recover};
 pub use log_verifier::{Verification, verify};
+pub use robot_points::{POINT_DRAWN_ROBOTS_ABOVE, ROBOT_POINT_PX, drawn_as_points, robot_points};
 pub use run_recorder::{RunInfo, RunRecorder, build_name, run_info};
 pub use scene_encoder::event_level;

@@ -262,7 +262,7 @@ impl RunRecorder {
             &context,
             scene_encoder::arena(&sim.spec, 0),
             sim.robot_count(),
-            scene_encoder::min_drawn_radius_cm(sim.spec.file.arena.width_cm),
+            sim.spec.file.arena.width_cm,
         );
         let (sender, queue) = sync_channel::<Vec<LogItem>>(QUEUE);
         let thread = std::thread::Builder::new()

@@ -177,6 +177,14 @@ pub fn min_drawn_radius_cm(width_cm: f64) -> f64 {
     width_cm / 250.0
 }
 
+/// Centimetres per screen pixel at the layout's fitted camera in an arena
+/// `width_cm` wide: the width spans about 625 px with the 3D settings
+/// sidebar open (about 1 cm per pixel in the paper's arena, 10 cm in the
+/// 60 m swarm arena). Drawings finer than a pixel are left out.
+pub fn fitted_cm_per_px(width_cm: f64) -> f64 {
+    width_cm / 625.0
+}
+
 /// The tf frame a robot is drawn in.
 pub fn robot_frame(id: u32) -> String {
     format!("robot_{id}")
@@ -252,12 +260,15 @@ pub fn robot_label(time_ns: u64, robot: &RobotState, radius_cm: f64) -> SceneEnt
     entity
 }
 
+/// The smaller slot marker's size, m.
+const REAL_SLOT_M: f64 = 0.035;
+
 /// A slot of a formation: real slots small and green, virtual ones larger and grey.
 fn slot_marker(slot: &Slot) -> CubePrimitive {
     let (color, size) = if slot.is_virtual {
         (rgba(0.6, 0.6, 0.6, 0.35), 0.05)
     } else {
-        (rgba(0.1, 0.7, 0.3, 0.9), 0.035)
+        (rgba(0.1, 0.7, 0.3, 0.9), REAL_SLOT_M)
     };
     CubePrimitive {
         pose: planar(
@@ -327,12 +338,14 @@ fn point(x_cm: f64, y_cm: f64) -> Point3 {
     }
 }
 
-/// Points of a closed circle about the origin.
-fn circle_points(radius_cm: f64) -> Vec<Point3> {
-    const SEGMENTS: usize = 32;
-    (0..=SEGMENTS)
+/// Points of a closed circle about the origin: a segment per 4 px of its
+/// circumference at `cm_per_px`, 8 to 32 of them.
+fn circle_points(radius_cm: f64, cm_per_px: f64) -> Vec<Point3> {
+    let circumference_px = std::f64::consts::TAU * radius_cm / cm_per_px;
+    let segments = ((circumference_px / 4.0).round() as usize).clamp(8, 32);
+    (0..=segments)
         .map(|k| {
-            let a = std::f64::consts::TAU * k as f64 / SEGMENTS as f64;
+            let a = std::f64::consts::TAU * k as f64 / segments as f64;
             point(radius_cm * a.cos(), radius_cm * a.sin())
         })
         .collect()
@@ -351,8 +364,11 @@ pub fn formation_id(target: usize) -> String {
 /// `/formation`: per leader its slot circle, real and virtual slots, each
 /// holder's link to its slot, and the leader's detection radius and
 /// communication range. Formations shown before and gone now are deleted
-/// (`shown` holds the targets shown last time and is updated).
-pub fn formation(frame: &Frame, shown: &mut Vec<usize>) -> SceneUpdate {
+/// (`shown` holds the targets shown last time and is updated). Circles get
+/// as many segments as they are drawn wide at `cm_per_px`, and slot
+/// markers smaller than a pixel are left out (the links still end at the
+/// held slots).
+pub fn formation(frame: &Frame, shown: &mut Vec<usize>, cm_per_px: f64) -> SceneUpdate {
     let time_ns = frame.time_ns;
     let robots = &frame.states.robots;
     // Each target's leader, in one pass over the robots.
@@ -370,7 +386,7 @@ pub fn formation(frame: &Frame, shown: &mut Vec<usize>) -> SceneUpdate {
     let mut entities = Vec::with_capacity(frame.formations.len());
     for view in &frame.formations {
         let leader = leaders.get(view.target).copied().flatten();
-        entities.push(formation_entity(frame, view, time_ns, robots, leader));
+        entities.push(formation_entity(frame, view, time_ns, leader, cm_per_px));
     }
     let deletions = shown
         .iter()
@@ -393,9 +409,10 @@ fn formation_entity(
     frame: &Frame,
     view: &FormationView,
     time_ns: u64,
-    robots: &[RobotState],
     leader: Option<&RobotState>,
+    cm_per_px: f64,
 ) -> SceneEntity {
+    let robots = &frame.states.robots;
     let mut entity = entity(time_ns, formation_id(view.target));
     let center = (scene(view.center_cm.x * CM), scene(view.center_cm.y * CM));
     entity.lines.push(LinePrimitive {
@@ -403,15 +420,18 @@ fn formation_entity(
         pose: planar(center.0, center.1, RING_Z_M, 0.0),
         thickness: RING_PX,
         scale_invariant: true,
-        points: circle_points(view.radius_cm),
+        points: circle_points(view.radius_cm, cm_per_px),
         color: rgba(0.2, 0.2, 0.2, 0.8),
         colors: Vec::new(),
         indices: Vec::new(),
     });
     // Every holder's link to its slot, as one list of segments.
     let mut links = Vec::new();
+    let slots_visible = REAL_SLOT_M / CM >= cm_per_px;
     for (slot, holder) in &view.slots {
-        entity.cubes.push(slot_marker(slot));
+        if slots_visible {
+            entity.cubes.push(slot_marker(slot));
+        }
         if let Some(h) = holder.and_then(|h| robots.get(h)) {
             links.push(point(f64::from(h.x_cm), f64::from(h.y_cm)));
             links.push(point(slot.position_cm.x, slot.position_cm.y));
