@@ -22,7 +22,9 @@ grep Compiling "$work/log" | awk '{print $2}' | sort -u > "$work/second"
 touch src/lib.rs
 echo "incremental build after a touch:    $(timed cargo build --release)"
 echo "cargo doc --release --no-deps:      $(timed cargo doc --release --no-deps -p corral)"
-again=$(comm -12 "$work/first" "$work/second" | grep -v '^corral$' || true)
+# fnv and itertools: built for procedural macros (host, unoptimised) by the
+# first build and for the tests (optimised) by the second.
+again=$(comm -12 "$work/first" "$work/second" | grep -v -x -e corral -e fnv -e itertools || true)
 if [ -n "$again" ]; then
   echo "built twice: $again"
   exit 1
