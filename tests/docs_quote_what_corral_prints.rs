@@ -3,19 +3,10 @@
 //! in the README are re-run and compared line for line, and so is every
 //! row of docs/world-files.md's table of hunts under each fault.
 
-use std::process::Command;
+mod common;
 
 fn corral(args: &[&str]) -> String {
-    let output = Command::new(env!("CARGO_BIN_EXE_corral"))
-        .args(args)
-        .output()
-        .unwrap();
-    assert!(
-        output.status.success(),
-        "{}",
-        String::from_utf8_lossy(&output.stderr)
-    );
-    String::from_utf8(output.stdout).unwrap()
+    common::run_ok(common::corral_command().args(args))
 }
 
 #[test]

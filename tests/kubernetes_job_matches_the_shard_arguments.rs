@@ -8,6 +8,8 @@ use std::process::Command;
 
 use yaml_rust2::{Yaml, YamlLoader};
 
+mod common;
+
 fn manifest() -> Vec<Yaml> {
     let text = std::fs::read_to_string("scripts/kubernetes/compare-job.yaml").unwrap();
     YamlLoader::load_from_str(&text).expect("the manifest is valid YAML")
@@ -94,19 +96,14 @@ fn the_job_runs_one_shard_per_index_into_a_volume_every_pod_can_write() {
     let local = script
         .replace("/results", &results.display().to_string())
         .replacen("corral ", &format!("{} ", env!("CARGO_BIN_EXE_corral")), 1);
-    let output = Command::new("sh")
-        .args(["-c", &local])
-        .env("JOB_COMPLETION_INDEX", "0")
-        .env("WORLD", var("WORLD"))
-        .env("TRIALS", "4")
-        .env("SHARDS", "2")
-        .env("JOBS", "1")
-        .output()
-        .unwrap();
-    assert!(
-        output.status.success(),
-        "{}",
-        String::from_utf8_lossy(&output.stderr)
+    common::run_ok(
+        Command::new("sh")
+            .args(["-c", &local])
+            .env("JOB_COMPLETION_INDEX", "0")
+            .env("WORLD", var("WORLD"))
+            .env("TRIALS", "4")
+            .env("SHARDS", "2")
+            .env("JOBS", "1"),
     );
     let manifest: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(results.join("0/shard.json")).unwrap())

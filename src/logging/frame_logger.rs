@@ -43,13 +43,22 @@ pub const ROBOTS_MIN_INTERVAL_NS: u64 = 250_000_000;
 /// How the robots are drawn, and on which channels.
 enum RobotDrawing {
     /// A body and a label per robot, each locked to the robot's tf frame.
-    Bodies {
-        robots: EncodedChannel<SceneUpdate>,
-        labels: EncodedChannel<SceneUpdate>,
-        tf: EncodedChannel<FrameTransforms>,
-    },
+    Bodies(BodyDrawing),
     /// One point per robot (a swarm).
     Points { points: EncodedChannel<PointCloud> },
+}
+
+/// Bodies, labels and tf frames, and what was last sent of them.
+struct BodyDrawing {
+    robots: EncodedChannel<SceneUpdate>,
+    labels: EncodedChannel<SceneUpdate>,
+    tf: EncodedChannel<FrameTransforms>,
+    /// Per robot: the role its entity was last sent with.
+    shown_roles: Vec<Option<Role>>,
+    /// When `/robots` was last sent, ns.
+    robots_sent_ns: Option<u64>,
+    /// `robot_<id>`, built once.
+    frame_ids: Vec<String>,
 }
 
 /// The run's channels, all on its own context.
@@ -80,14 +89,8 @@ pub struct FrameLogger {
     /// The arena, built once; its timestamps are set when it is sent.
     arena: SceneUpdate,
     next_refresh_ns: u64,
-    /// Per robot: the role its entity was last sent with.
-    shown_roles: Vec<Option<Role>>,
-    /// When `/robots` was last sent, ns.
-    robots_sent_ns: Option<u64>,
     /// Targets whose formation the last frame showed.
     shown_formations: Vec<usize>,
-    /// `robot_<id>`, built once.
-    frame_ids: Vec<String>,
     /// Contacts that started within the last marker lifetime: start ns, contact.
     recent_contacts: Vec<(u64, Contact)>,
     /// How wide a contact marker is drawn: the widest robot as drawn, m.
@@ -112,11 +115,16 @@ impl FrameLogger {
                 points: EncodedChannel::foxglove(context, "/robot_points"),
             }
         } else {
-            RobotDrawing::Bodies {
+            RobotDrawing::Bodies(BodyDrawing {
                 robots: EncodedChannel::foxglove(context, "/robots"),
                 labels: EncodedChannel::foxglove(context, "/labels"),
                 tf: EncodedChannel::foxglove(context, "/tf"),
-            }
+                shown_roles: vec![None; robot_count],
+                robots_sent_ns: None,
+                frame_ids: (0..robot_count as u32)
+                    .map(scene_encoder::robot_frame)
+                    .collect(),
+            })
         };
         Self {
             channels: Channels {
@@ -131,12 +139,7 @@ impl FrameLogger {
             },
             arena,
             next_refresh_ns: 0,
-            shown_roles: vec![None; robot_count],
-            robots_sent_ns: None,
             shown_formations: Vec::new(),
-            frame_ids: (0..robot_count as u32)
-                .map(scene_encoder::robot_frame)
-                .collect(),
             recent_contacts: Vec::new(),
             marker_diameter_m: 0.0,
             min_drawn_radius_cm: scene_encoder::min_drawn_radius_cm(arena_width_cm),
@@ -182,58 +185,12 @@ impl FrameLogger {
     /// frame with bodies and labels when they are due.
     fn robots(&mut self, frame: &Frame, refresh: bool) {
         let t = frame.time_ns;
-        let (robots, labels, tf) = match &mut self.channels.drawing {
+        match &mut self.channels.drawing {
             RobotDrawing::Points { points } => {
                 points.log(&robot_points::robot_points(t, &frame.states.robots), t);
-                return;
             }
-            RobotDrawing::Bodies { robots, labels, tf } => (robots, labels, tf),
-        };
-        let drawn_radius = |radius: &f64| radius.max(self.min_drawn_radius_cm);
-        if refresh {
-            let update = SceneUpdate {
-                deletions: Vec::new(),
-                entities: frame
-                    .states
-                    .robots
-                    .iter()
-                    .zip(&frame.radii_cm)
-                    .map(|(robot, radius)| {
-                        scene_encoder::robot_label(t, robot, drawn_radius(radius))
-                    })
-                    .collect(),
-            };
-            labels.log(&update, t);
+            RobotDrawing::Bodies(bodies) => bodies.log(frame, refresh, self.min_drawn_radius_cm),
         }
-        let role_changed = frame
-            .states
-            .robots
-            .iter()
-            .zip(&self.shown_roles)
-            .any(|(robot, shown)| *shown != Some(robot.role));
-        let due = self
-            .robots_sent_ns
-            .is_none_or(|sent| t >= sent.saturating_add(ROBOTS_MIN_INTERVAL_NS));
-        if refresh || (role_changed && due) {
-            let entities = frame
-                .states
-                .robots
-                .iter()
-                .zip(&frame.radii_cm)
-                .zip(&mut self.shown_roles)
-                .map(|((robot, radius), shown)| {
-                    *shown = Some(robot.role);
-                    scene_encoder::robot_entity(t, robot, drawn_radius(radius))
-                })
-                .collect();
-            let update = SceneUpdate {
-                deletions: Vec::new(),
-                entities,
-            };
-            robots.log(&update, t);
-            self.robots_sent_ns = Some(t);
-        }
-        tf.log(&scene_encoder::transforms(frame, &self.frame_ids), t);
     }
 
     /// Contacts that started (a message and the markers of every contact
@@ -260,5 +217,55 @@ impl FrameLogger {
             let t = time_ns(event.time_s);
             self.channels.events.log(&scene_encoder::event(event, t), t);
         }
+    }
+}
+
+impl BodyDrawing {
+    /// Labels on a refresh; every body on a refresh or a role change (at
+    /// most every [`ROBOTS_MIN_INTERVAL_NS`]); tf every frame. Robots are
+    /// drawn at least `min_drawn_radius_cm` wide.
+    fn log(&mut self, frame: &Frame, refresh: bool, min_drawn_radius_cm: f64) {
+        let t = frame.time_ns;
+        let robots = &frame.states.robots;
+        let drawn_radius = |radius: &f64| radius.max(min_drawn_radius_cm);
+        if refresh {
+            let update = SceneUpdate {
+                deletions: Vec::new(),
+                entities: robots
+                    .iter()
+                    .zip(&frame.radii_cm)
+                    .map(|(robot, radius)| {
+                        scene_encoder::robot_label(t, robot, drawn_radius(radius))
+                    })
+                    .collect(),
+            };
+            self.labels.log(&update, t);
+        }
+        let role_changed = robots
+            .iter()
+            .zip(&self.shown_roles)
+            .any(|(robot, shown)| *shown != Some(robot.role));
+        let due = self
+            .robots_sent_ns
+            .is_none_or(|sent| t >= sent.saturating_add(ROBOTS_MIN_INTERVAL_NS));
+        if refresh || (role_changed && due) {
+            let entities = robots
+                .iter()
+                .zip(&frame.radii_cm)
+                .zip(&mut self.shown_roles)
+                .map(|((robot, radius), shown)| {
+                    *shown = Some(robot.role);
+                    scene_encoder::robot_entity(t, robot, drawn_radius(radius))
+                })
+                .collect();
+            let update = SceneUpdate {
+                deletions: Vec::new(),
+                entities,
+            };
+            self.robots.log(&update, t);
+            self.robots_sent_ns = Some(t);
+        }
+        self.tf
+            .log(&scene_encoder::transforms(frame, &self.frame_ids), t);
     }
 }
