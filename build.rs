@@ -37,8 +37,17 @@ fn main() {
     }
     let commit = if Path::new(".git").exists() {
         git(&["rev-parse", "--short=12", "HEAD"]).map(|commit| {
-            let dirty = git(&["status", "--porcelain", "--untracked-files=no"])
-                .is_some_and(|status| !status.is_empty());
+            // --no-optional-locks: a plain `git status` in a fresh clone
+            // rewrites .git/index (it refreshes the stat data checkout
+            // left), which this script watches: the next cargo command
+            // would then rebuild the whole crate for nothing.
+            let dirty = git(&[
+                "--no-optional-locks",
+                "status",
+                "--porcelain",
+                "--untracked-files=no",
+            ])
+            .is_some_and(|status| !status.is_empty());
             if dirty {
                 format!("{commit}-dirty")
             } else {

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # The figures of docs/build-times.md: a fresh clone of this checkout's HEAD,
 # timed through the README's two commands' builds and an incremental
-# rebuild, and the check that the test build rebuilds no dependency of the
-# first. Takes about 7 minutes on 2 cores.
+# rebuild, and the check that the test build rebuilds neither corral's
+# library nor a dependency of the first build. Takes about 7 minutes on 2 cores.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 work=$(mktemp -d)
@@ -17,7 +17,13 @@ timed() {
 }
 echo "first cargo build --release:        $(timed cargo build --release)"
 grep Compiling "$work/log" | awk '{print $2}' | sort -u > "$work/first"
+library=$(ls target/release/deps/libcorral-*.rlib)
+built=$(stat -c %Y "$library")
 echo "then cargo test --release --no-run: $(timed cargo test --release --no-run)"
+if [ "$(stat -c %Y "$library")" != "$built" ]; then
+  echo "the test build compiled corral's library again"
+  exit 1
+fi
 grep Compiling "$work/log" | awk '{print $2}' | sort -u > "$work/second"
 touch src/lib.rs
 echo "incremental build after a touch:    $(timed cargo build --release)"
