@@ -102,7 +102,7 @@ pub enum GripPolicy {
     InSolverWhenTouching,
     /// Always in rapier's solver, as a joint motor for every robot: slower,
     /// kept to check the closed form against
-    /// (`tests/grip_closed_form_matches_the_solver.rs`).
+    /// (`tests/physics/grip_closed_form_matches_the_solver.rs`).
     AlwaysInSolver,
 }
 

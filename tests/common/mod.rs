@@ -63,8 +63,16 @@ pub fn corral_command() -> std::process::Command {
     std::process::Command::new(env!("CARGO_BIN_EXE_corral"))
 }
 
-/// A fresh directory for one test's files.
+/// A fresh directory for one test's files. Tests of one binary run in one
+/// process at once, so a name may be taken once: a second use would remove
+/// the first test's files under it.
 pub fn fresh_dir(name: &str) -> std::path::PathBuf {
+    static TAKEN: std::sync::Mutex<std::collections::BTreeSet<String>> =
+        std::sync::Mutex::new(std::collections::BTreeSet::new());
+    assert!(
+        TAKEN.lock().unwrap().insert(name.to_owned()),
+        "fresh_dir({name:?}) is taken by another test"
+    );
     let dir = std::env::temp_dir().join(format!("corral-{name}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();

@@ -8,7 +8,7 @@ use std::process::Command;
 
 use yaml_rust2::{Yaml, YamlLoader};
 
-mod common;
+use crate::common;
 
 fn manifest() -> Vec<Yaml> {
     let text = std::fs::read_to_string("scripts/kubernetes/compare-job.yaml").unwrap();

@@ -11,7 +11,7 @@ fn corral() -> Command {
 }
 
 fn temp_dir() -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("corral-baseline-{}", std::process::id()));
+    let dir = std::env::temp_dir().join(format!("corral-compare-baseline-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     dir
 }

@@ -3,16 +3,13 @@
 //! changes what is compared. A custom controller named to sort before,
 //! between and after the built-ins gives the same rows and pairings.
 
-#[path = "../examples/custom_controller/ring_pursuit.rs"]
-mod ring_pursuit;
-
 use std::path::Path;
 use std::sync::Arc;
 
+use crate::ring_pursuit::RingPursuit;
 use corral::experiments::{Contender, contender_order, run_contenders, summarize, table};
 use corral::world::Algorithm;
 use corral::{NamedFactory, WorldSpec};
-use ring_pursuit::RingPursuit;
 
 fn custom(name: &str) -> Contender {
     Contender::Custom(NamedFactory {

@@ -3,7 +3,7 @@
 //! timing, the overlap of heavy robots, and `corral converge` on the golden
 //! impact worlds.
 
-mod common;
+use crate::common;
 
 use std::path::Path;
 

@@ -2,7 +2,7 @@
 //! not at all; inputs are regular files of bounded size whose rows are
 //! checked before anything is written. Each through the binary.
 
-mod common;
+use crate::common;
 
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};

@@ -3,13 +3,26 @@
 //! The suite runs a bounded number of cases; `cargo run --release --example
 //! fuzz_worlds -- SECONDS` runs a long campaign.
 
-mod common;
+use crate::common;
 
 use common::fuzz::{exercise, mutate, shipped_worlds, world_with};
 use proptest::prelude::*;
+use proptest::test_runner::FileFailurePersistence;
+
+/// `cases` cases, with failures kept beside this file (proptest's default
+/// would look for them beside the binary's main.rs).
+fn cases(cases: u32) -> ProptestConfig {
+    ProptestConfig {
+        cases,
+        failure_persistence: Some(Box::new(FileFailurePersistence::WithSource(
+            "proptest-regressions",
+        ))),
+        ..ProptestConfig::default()
+    }
+}
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 300, ..ProptestConfig::default() })]
+    #![proptest_config(cases(300))]
 
     #[test]
     fn generated_hostile_worlds_never_panic(settings in proptest::collection::vec((0usize..64, 0usize..64), 1..8)) {
@@ -38,7 +51,7 @@ fn the_shipped_worlds_themselves_are_accepted() {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 150, ..ProptestConfig::default() })]
+    #![proptest_config(cases(150))]
 
     #[test]
     fn fault_tables_never_panic(picks in proptest::collection::vec((0usize..64, 0usize..64), 1..8)) {
@@ -52,7 +65,7 @@ proptest! {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 100, ..ProptestConfig::default() })]
+    #![proptest_config(cases(100))]
 
     #[test]
     fn mutated_shards_and_baselines_never_panic(

@@ -2,7 +2,7 @@
 //! below its grip limit does not slide, above it slides against kinetic
 //! friction, and neither depends on the physics step.
 
-mod common;
+use crate::common;
 
 use common::{position, simulation, velocity};
 

@@ -6,7 +6,7 @@
 //! sliding against kinetic friction above it, are in
 //! `grip_holds_against_contact_forces.rs`.)
 
-mod common;
+use crate::common;
 
 use common::{forward_speed, position, scripted_world, simulation, velocity};
 

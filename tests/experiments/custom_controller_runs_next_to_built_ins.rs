@@ -3,16 +3,13 @@
 //! library API (the table docs/controllers.md quotes), and a custom target
 //! controller replaces the world's policy.
 
-#[path = "../examples/custom_controller/ring_pursuit.rs"]
-mod ring_pursuit;
-
 use std::path::Path;
 
+use crate::ring_pursuit::RingPursuit;
 use corral::control::Scripted;
 use corral::experiments::{Contender, contender_order, run_contenders, summarize, table};
 use corral::world::Algorithm;
 use corral::{NamedFactory, Simulation, WorldSpec};
-use ring_pursuit::RingPursuit;
 
 #[test]
 fn the_example_controller_hunts_in_a_comparison_with_the_built_ins() {

@@ -3,7 +3,7 @@
 //! push, a ring of braked, lighter hunters with wider gaps does not, and
 //! the break-out is recorded with its time and gap.
 
-mod common;
+use crate::common;
 
 use common::simulation;
 use corral::metrics::Outcome;

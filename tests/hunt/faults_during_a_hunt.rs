@@ -3,7 +3,7 @@
 //! loss, blackouts, sensor misses and a weak motor, each logged as an
 //! event; the adaptive hunt still captures under the first three.
 
-mod common;
+use crate::common;
 
 use corral::Simulation;
 use corral::metrics::Outcome;

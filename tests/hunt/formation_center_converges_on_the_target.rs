@@ -3,7 +3,7 @@
 //! paper's criterion |l_avg - l_tar| (logged on `/metrics`) decays as the
 //! ring closes.
 
-mod common;
+use crate::common;
 
 use corral::logging::Frame;
 

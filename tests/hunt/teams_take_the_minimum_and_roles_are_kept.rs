@@ -2,7 +2,7 @@
 //! target's location and sends the rest back to patrol; every target shows
 //! the role `target` whatever its policy.
 
-mod common;
+use crate::common;
 
 use corral::Simulation;
 use corral::logging::Frame;

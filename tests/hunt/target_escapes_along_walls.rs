@@ -2,7 +2,7 @@
 //! gets out, and it uses a gap between a hunter and a wall that its body
 //! fits through; the paper's policy stays available by name.
 
-mod common;
+use crate::common;
 
 use common::{position, simulation};
 

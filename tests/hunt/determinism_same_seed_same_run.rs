@@ -2,8 +2,6 @@
 //! trajectories and energies; another seed gives another spawn; every
 //! shipped world loads.
 
-mod common;
-
 use std::path::Path;
 
 use corral::{Simulation, WorldSpec};

@@ -6,7 +6,7 @@
 //! A run that no longer matches fails with what moved, by how much, and the
 //! first checkpoint where the trajectory differs. After an intended change:
 //!
-//!     CORRAL_UPDATE_GOLDEN=1 cargo test --release --test golden_runs_match_references
+//!     CORRAL_UPDATE_GOLDEN=1 cargo test --release --test hunt golden_runs_match_references
 //!
 //! (and the same with `--features enhanced-determinism`), then review the
 //! JSON diff and commit it with the change.
@@ -180,7 +180,7 @@ fn golden_runs_match_their_references() {
     }
     assert!(
         failures.is_empty(),
-        "golden runs moved (if intended: CORRAL_UPDATE_GOLDEN=1 cargo test --release --test golden_runs_match_references, then review the diff):\n{}",
+        "golden runs moved (if intended: CORRAL_UPDATE_GOLDEN=1 cargo test --release --test hunt golden_runs_match_references, then review the diff):\n{}",
         failures.join("\n")
     );
 }

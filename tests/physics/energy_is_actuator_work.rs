@@ -1,7 +1,7 @@
 //! Energy is the motors' work: kinetic energy plus the documented losses,
 //! nothing while standing still, and never decreasing.
 
-mod common;
+use crate::common;
 
 use common::{forward_speed, position, scripted_world, simulation};
 

@@ -1,7 +1,7 @@
 //! Sensing through rapier's query pipeline: targets within r are seen, not
 //! beyond it and not behind an obstacle; walls are sensed; noise has the set spread.
 
-mod common;
+use crate::common;
 
 use rand::SeedableRng;
 

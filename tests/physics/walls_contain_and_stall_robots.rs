@@ -1,7 +1,7 @@
 //! Walls are solid: robots driven into them at full speed stay inside, barely
 //! penetrate, and a robot pushing a wall stalls.
 
-mod common;
+use crate::common;
 
 use common::{forward_speed, position, simulation};
 

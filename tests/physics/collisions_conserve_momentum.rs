@@ -1,6 +1,6 @@
 //! Contacts between coasting robots conserve linear momentum.
 
-mod common;
+use crate::common;
 
 use common::{simulation, velocity};
 

@@ -2,7 +2,7 @@
 //! with 5 hunters, in a corner with 3; isolation of two targets; message loss;
 //! sightings reach followers within R and not beyond.
 
-mod common;
+use crate::common;
 
 use std::path::Path;
 

@@ -1,7 +1,7 @@
 //! The differential drive follows commanded twists: circles of radius v/omega,
 //! speed held at the wheel limit, and never more acceleration than allowed.
 
-mod common;
+use crate::common;
 
 use common::{forward_speed, position, scripted_world, simulation};
 

@@ -3,7 +3,7 @@
 //! in the README are re-run and compared line for line, and so is every
 //! row of docs/world-files.md's table of hunts under each fault.
 
-mod common;
+use crate::common;
 
 fn corral(args: &[&str]) -> String {
     common::run_ok(common::corral_command().args(args))

@@ -1,0 +1,17 @@
+//! The command line through the built binary: every subcommand's outputs and inputs, bad input,
+//! provenance, baselines, and the Kubernetes job's arguments.
+//!
+//! One test binary per folder: each binary links the whole library, so
+//! modules named for what they prove share one instead of a binary each.
+
+#[path = "../common/mod.rs"]
+mod common;
+
+mod compare_against_a_baseline;
+mod compare_sweep_merge;
+mod diff_compares_two_logs;
+mod kubernetes_job_matches_the_shard_arguments;
+mod logs_inspect_verify;
+mod outputs_and_inputs_are_checked;
+mod outputs_carry_their_provenance;
+mod rejects_bad_input;
