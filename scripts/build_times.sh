@@ -2,7 +2,8 @@
 # The figures of docs/build-times.md: a fresh clone of this checkout's HEAD,
 # timed through the README's two commands' builds and an incremental
 # rebuild, and the check that the test build rebuilds neither corral's
-# library nor a dependency of the first build. Takes about 7 minutes on 2 cores.
+# library nor a dependency of the first build. Takes about 8 minutes on 2
+# cores.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 work=$(mktemp -d)
@@ -25,6 +26,7 @@ if [ "$(stat -c %Y "$library")" != "$built" ]; then
   exit 1
 fi
 grep Compiling "$work/log" | awk '{print $2}' | sort -u > "$work/second"
+echo "then the tests, cargo test --release: $(timed cargo test --release)"
 touch src/lib.rs
 echo "incremental build after a touch:    $(timed cargo build --release)"
 echo "cargo doc --release --no-deps:      $(timed cargo doc --release --no-deps -p corral)"
