@@ -3,17 +3,13 @@
 //! reports slower captures beyond noise, with paired tests on the seeds,
 //! and docs/regression.md quotes those lines as corral prints them.
 
-use std::path::PathBuf;
-use std::process::Command;
+use crate::common;
+use crate::common::corral_command as corral;
 
-fn corral() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_corral"))
-}
+use std::path::PathBuf;
 
 fn temp_dir() -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("corral-compare-baseline-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+    common::scratch_dir("compare-baseline")
 }
 
 fn compare(world: &str, out: &PathBuf, baseline: Option<&PathBuf>) -> String {

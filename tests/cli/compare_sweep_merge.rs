@@ -2,18 +2,14 @@
 //! agreement with single runs, independence from --jobs, shards that merge
 //! byte for byte, and clear errors for malformed arguments.
 
+use crate::common;
+use crate::common::corral_command as corral;
+
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-fn corral() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_corral"))
-}
-
 fn temp_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("corral-compare-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+    common::fresh_dir(&format!("compare-{name}"))
 }
 
 fn run_ok(command: &mut Command) -> String {

@@ -3,17 +3,14 @@
 //! deviation, a generous tolerance still fails on different captures, and
 //! logs of different worlds are bad input (exit 2, one line).
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use crate::common;
+use crate::common::corral_command as corral;
 
-fn corral() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_corral"))
-}
+use std::path::{Path, PathBuf};
+use std::process::Output;
 
 fn temp_dir() -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("corral-diff-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+    common::scratch_dir("diff")
 }
 
 fn run(world: &str, seed: &str, out: &Path) {

@@ -90,9 +90,7 @@ fn the_job_runs_one_shard_per_index_into_a_volume_every_pod_can_write() {
 
     // The pod's command, as the image's shell runs it, with index 0 of a
     // small study (the Job's own would take hours), writing where the pod would.
-    let results = std::env::temp_dir().join(format!("corral-k8s-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&results);
-    std::fs::create_dir_all(&results).unwrap();
+    let results = common::fresh_dir("k8s");
     let local = script
         .replace("/results", &results.display().to_string())
         .replacen("corral ", &format!("{} ", env!("CARGO_BIN_EXE_corral")), 1);

@@ -1,18 +1,15 @@
 //! Logs through the built binary: default path, inspect, verify (passing on a
 //! fresh log, failing on an edited world), and a SIGINT that still leaves a readable file.
 
+use crate::common;
+use crate::common::corral_command as corral;
+
 use std::path::PathBuf;
 use std::process::Command;
 use std::time::Duration;
 
-fn corral() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_corral"))
-}
-
 fn temp_dir() -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("corral-cli-logs-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+    common::scratch_dir("cli-logs")
 }
 
 #[test]

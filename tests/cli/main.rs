@@ -15,3 +15,12 @@ mod logs_inspect_verify;
 mod outputs_and_inputs_are_checked;
 mod outputs_carry_their_provenance;
 mod rejects_bad_input;
+
+/// The tests of a binary share a process: a directory name one test takes
+/// cannot be handed to another, which would empty it under the first.
+#[test]
+#[should_panic(expected = "is taken by another test")]
+fn a_fresh_directory_name_serves_one_test() {
+    common::fresh_dir("taken-once");
+    common::scratch_dir("taken-once");
+}

@@ -4,18 +4,14 @@
 //! command line; `compare --baseline` says how two studies differ; an
 //! output directory that is the baseline is never the default --out.
 
+use crate::common;
+use crate::common::corral_command as corral;
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-fn corral() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_corral"))
-}
-
 fn temp_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("corral-provenance-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+    common::fresh_dir(&format!("provenance-{name}"))
 }
 
 fn ok(command: &mut Command) -> Output {

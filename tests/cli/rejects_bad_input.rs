@@ -1,17 +1,14 @@
 //! Bad input through the built binary: one clear line naming the file and the
 //! key or line, exit code 2, never a panic.
 
+use crate::common;
+use crate::common::corral_command as corral;
+
 use std::path::PathBuf;
 use std::process::Command;
 
-fn corral() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_corral"))
-}
-
 fn temp_world(name: &str, text: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("corral-cli-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join(name);
+    let path = common::scratch_dir("cli").join(name);
     std::fs::write(&path, text).unwrap();
     path
 }
@@ -157,8 +154,7 @@ fn good_world_checks_and_runs_with_json_summary() {
 
 #[test]
 fn non_regular_inputs_and_outputs_over_inputs_are_refused() {
-    let dir = std::env::temp_dir().join(format!("corral-cli-files-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = common::fresh_dir("cli-files");
     // A FIFO would block a reader forever: refused at once.
     let fifo = dir.join("world.fifo");
     let _ = std::fs::remove_file(&fifo);
@@ -212,8 +208,7 @@ fn non_regular_inputs_and_outputs_over_inputs_are_refused() {
 
 #[test]
 fn a_reader_that_stops_early_ends_inspect_quietly() {
-    let dir = std::env::temp_dir().join(format!("corral-cli-pipe-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = common::fresh_dir("cli-pipe");
     let log = dir.join("tiny.mcap");
     assert!(
         corral()

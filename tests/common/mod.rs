@@ -63,18 +63,45 @@ pub fn corral_command() -> std::process::Command {
     std::process::Command::new(env!("CARGO_BIN_EXE_corral"))
 }
 
-/// A fresh directory for one test's files. Tests of one binary run in one
-/// process at once, so a name may be taken once: a second use would remove
-/// the first test's files under it.
+/// Whether a scratch name is one test's own (`fresh_dir`) or shared by a
+/// module's tests (`scratch_dir`).
+#[derive(PartialEq)]
+enum DirUse {
+    OneTest,
+    Shared,
+}
+
+/// `corral-{name}-{pid}` under the temporary directory, after checking the
+/// name against every other use in this process: the tests of one binary
+/// run in one process at once, so a name shared by accident would let one
+/// test remove or overwrite another's files.
+fn claimed_dir(name: &str, use_: DirUse) -> std::path::PathBuf {
+    static TAKEN: std::sync::Mutex<std::collections::BTreeMap<String, DirUse>> =
+        std::sync::Mutex::new(std::collections::BTreeMap::new());
+    let mut taken = TAKEN.lock().unwrap();
+    match taken.get(name) {
+        None => {
+            taken.insert(name.to_owned(), use_);
+        }
+        Some(DirUse::Shared) if use_ == DirUse::Shared => {}
+        Some(_) => panic!("the scratch directory name {name:?} is taken by another test"),
+    }
+    std::env::temp_dir().join(format!("corral-{name}-{}", std::process::id()))
+}
+
+/// A fresh, empty directory for one test's files; its name may be used
+/// once in a test binary.
 pub fn fresh_dir(name: &str) -> std::path::PathBuf {
-    static TAKEN: std::sync::Mutex<std::collections::BTreeSet<String>> =
-        std::sync::Mutex::new(std::collections::BTreeSet::new());
-    assert!(
-        TAKEN.lock().unwrap().insert(name.to_owned()),
-        "fresh_dir({name:?}) is taken by another test"
-    );
-    let dir = std::env::temp_dir().join(format!("corral-{name}-{}", std::process::id()));
+    let dir = claimed_dir(name, DirUse::OneTest);
     let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// A directory the tests of one module share, each writing files of its
+/// own name: made if missing, never emptied.
+pub fn scratch_dir(name: &str) -> std::path::PathBuf {
+    let dir = claimed_dir(name, DirUse::Shared);
     std::fs::create_dir_all(&dir).unwrap();
     dir
 }

@@ -11,7 +11,7 @@ fn corral(args: &[&str]) -> String {
 
 #[test]
 fn the_experiments_table_is_what_compare_prints() {
-    let dir = std::env::temp_dir().join(format!("corral-docs-{}", std::process::id()));
+    let dir = common::fresh_dir("docs");
     let printed = corral(&[
         "compare",
         "worlds/paper.toml",
@@ -80,7 +80,7 @@ fn the_fault_table_is_what_compare_prints() {
     );
     for (n, row) in rows.iter().enumerate() {
         let fault = row[0].trim_matches('`');
-        let dir = std::env::temp_dir().join(format!("corral-fault-{}-{n}", std::process::id()));
+        let dir = common::fresh_dir(&format!("fault-{n}"));
         let mut args = vec![
             "compare",
             "worlds/paper.toml",

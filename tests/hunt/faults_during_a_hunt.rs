@@ -187,10 +187,9 @@ fn bad_fault_entries_are_refused_naming_the_key() {
 
 #[test]
 fn faults_can_be_given_on_the_command_line() {
-    let dir = std::env::temp_dir().join(format!("corral-fault-cli-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = common::fresh_dir("fault-cli");
     let summary = dir.join("summary.json");
-    let output = std::process::Command::new(env!("CARGO_BIN_EXE_corral"))
+    let output = common::corral_command()
         .args([
             "run",
             "worlds/paper.toml",
@@ -212,7 +211,7 @@ fn faults_can_be_given_on_the_command_line() {
     let json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&summary).unwrap()).unwrap();
     assert_eq!(json["robots"][4]["role"], "failed");
-    let bad = std::process::Command::new(env!("CARGO_BIN_EXE_corral"))
+    let bad = common::corral_command()
         .args([
             "run",
             "worlds/paper.toml",
@@ -269,9 +268,7 @@ fn timed_stop_and_weak_motor_faults_end_when_they_say() {
 
 #[test]
 fn a_weak_motor_passes_the_invariant_check_while_its_wheels_brake() {
-    let dir = std::env::temp_dir().join(format!("corral-weak-inv-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let output = std::process::Command::new(env!("CARGO_BIN_EXE_corral"))
+    let output = common::corral_command()
         .args([
             "run",
             "worlds/paper.toml",
@@ -296,7 +293,7 @@ fn a_fault_given_on_the_command_line_is_one_entry_only() {
         "kind = \"stop\", robot = 1, at_s = 1 }\nseed = 9\nx = {",
         "kind = \"stop\", robot = 1, at_s = 1\n",
     ] {
-        let output = std::process::Command::new(env!("CARGO_BIN_EXE_corral"))
+        let output = common::corral_command()
             .args(["run", "worlds/paper.toml", "--no-log", "--fault", text])
             .output()
             .unwrap();

@@ -5,6 +5,9 @@
 //! 1.x, Lichtblick) is answered in that name and receives `/tf` too; a port
 //! in use is refused with exit 2; Ctrl-C ends it with a finished log.
 
+use crate::common;
+use crate::common::corral_command as corral;
+
 use std::io::{BufRead, BufReader};
 use std::net::TcpStream;
 use std::process::{Child, Command, Stdio};
@@ -16,14 +19,8 @@ use tungstenite::client::IntoClientRequest;
 use tungstenite::stream::MaybeTlsStream;
 use tungstenite::{Message, WebSocket};
 
-fn corral() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_corral"))
-}
-
 fn temp_dir() -> std::path::PathBuf {
-    let dir = std::env::temp_dir().join(format!("corral-live-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+    common::scratch_dir("live")
 }
 
 /// Start a live run and read the port it prints.

@@ -3,6 +3,9 @@
 //! One test binary per folder: each binary links the whole library, so
 //! modules named for what they prove share one instead of a binary each.
 
+#[path = "../common/mod.rs"]
+mod common;
+
 mod foxglove_scene_is_whole_after_a_seek;
 mod live_view_serves_foxglove_websocket;
 mod mcap_log_round_trip;

@@ -2,6 +2,7 @@
 //! sent how often, poses identical to the simulation's, plotted quantities
 //! within their quantization step, and every layout plot backed by a field.
 
+use crate::common;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
@@ -9,9 +10,7 @@ use corral::logging::{ArenaExtent, LogFile, RunRecorder, foxglove_layout, plotte
 use corral::{Simulation, WorldSpec};
 
 fn temp(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("corral-mcap-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir.join(name)
+    common::scratch_dir("mcap").join(name)
 }
 
 /// (log time, robot) -> (pose bits, [speed, omega, energy]).
