@@ -4,22 +4,12 @@
 
 use crate::common;
 use crate::common::corral_command as corral;
+use crate::common::run_ok;
 
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 fn temp_dir(name: &str) -> PathBuf {
     common::fresh_dir(&format!("compare-{name}"))
-}
-
-fn run_ok(command: &mut Command) -> String {
-    let output = command.output().unwrap();
-    assert!(
-        output.status.success(),
-        "{}",
-        String::from_utf8_lossy(&output.stderr)
-    );
-    String::from_utf8_lossy(&output.stdout).into_owned()
 }
 
 fn compare(out: &Path, extra: &[&str]) -> String {
