@@ -78,14 +78,24 @@ enum DirUse {
 fn claimed_dir(name: &str, use_: DirUse) -> std::path::PathBuf {
     static TAKEN: std::sync::Mutex<std::collections::BTreeMap<String, DirUse>> =
         std::sync::Mutex::new(std::collections::BTreeMap::new());
-    let mut taken = TAKEN.lock().unwrap();
-    match taken.get(name) {
-        None => {
-            taken.insert(name.to_owned(), use_);
+    // The lock is released before a refusal panics, so the refusal fails
+    // one test and leaves the table to the others.
+    let free = {
+        let mut taken = TAKEN
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner);
+        match taken.get(name) {
+            None => {
+                taken.insert(name.to_owned(), use_);
+                true
+            }
+            Some(used) => *used == DirUse::Shared && use_ == DirUse::Shared,
         }
-        Some(DirUse::Shared) if use_ == DirUse::Shared => {}
-        Some(_) => panic!("the scratch directory name {name:?} is taken by another test"),
-    }
+    };
+    assert!(
+        free,
+        "the scratch directory name {name:?} is taken by another test"
+    );
     std::env::temp_dir().join(format!("corral-{name}-{}", std::process::id()))
 }
 
