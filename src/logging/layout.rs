@@ -52,29 +52,22 @@ pub fn foxglove_layout(arena: ArenaExtent) -> Value {
     // bodies, no labels. Other worlds preload every /tf message when the
     // log opens, for smooth scrubbing.
     let points = drawn_as_points(arena.robot_count);
-    let robot_topics = if points {
-        json!({
-            "/robot_points": {
-                "visible": true,
-                "pointSize": ROBOT_POINT_PX,
-                "pointShape": "circle",
-                "colorMode": "rgba",
-                "colorField": "rgba"
-            }
-        })
-    } else {
-        json!({
-            "/robots": { "visible": true },
-            "/labels": { "visible": true }
-        })
-    };
     let mut topics = json!({
         "/arena": { "visible": true },
         "/formation": { "visible": true },
         "/contact_markers": { "visible": true }
     });
-    for (topic, settings) in robot_topics.as_object().expect("an object") {
-        topics[topic] = settings.clone();
+    if points {
+        topics["/robot_points"] = json!({
+            "visible": true,
+            "pointSize": ROBOT_POINT_PX,
+            "pointShape": "circle",
+            "colorMode": "rgba",
+            "colorField": "rgba"
+        });
+    } else {
+        topics["/robots"] = json!({ "visible": true });
+        topics["/labels"] = json!({ "visible": true });
     }
     let plot_path = |value: &str, label: &str| json!({ "value": value, "enabled": true, "timestampMethod": "receiveTime", "label": label });
     let plot = |title: &str, paths: Vec<Value>, unit: &str| {
