@@ -24,50 +24,11 @@
 
 use std::sync::Arc;
 
-use crate::control::{Controller, MapKnowledge};
+use crate::control::Controller;
+pub use crate::control::{ControllerFactory, ControllerSetup, NamedFactory};
 use crate::error::Result;
-use crate::physics::RobotKind;
 use crate::simulation::Simulation;
 use crate::world::{Algorithm, WorldSpec};
-
-/// What a factory knows about the robot it builds a controller for.
-pub struct ControllerSetup<'a> {
-    /// The robot's index (hunters first, then targets).
-    pub index: usize,
-    /// Hunter or target.
-    pub kind: RobotKind,
-    /// The world being run.
-    pub spec: &'a WorldSpec,
-    /// What the robot knows of the map and of its own limits.
-    pub map: &'a MapKnowledge,
-}
-
-/// Builds one robot's controller. Called once per robot, in index order,
-/// when the simulation is built (after the spawn has been drawn from the
-/// run's RNG stream).
-pub type ControllerFactory = Arc<dyn Fn(&ControllerSetup<'_>) -> Box<dyn Controller> + Send + Sync>;
-
-/// A hunter factory and the name summaries, tables and logs give it.
-#[derive(Clone)]
-pub struct NamedFactory {
-    /// The name rows, tables and logs give these controllers.
-    pub name: String,
-    /// Builds one controller per robot.
-    pub factory: ControllerFactory,
-}
-
-impl NamedFactory {
-    /// `factory`'s controllers, called `name` in rows, tables and logs.
-    pub fn new(
-        name: &str,
-        factory: impl Fn(&ControllerSetup<'_>) -> Box<dyn Controller> + Send + Sync + 'static,
-    ) -> Self {
-        Self {
-            name: name.to_owned(),
-            factory: Arc::new(factory),
-        }
-    }
-}
 
 /// Builds a [`Simulation`], optionally with your own controllers.
 pub struct SimulationBuilder<'a> {

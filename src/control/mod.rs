@@ -2,6 +2,7 @@
 
 mod adaptive_formation;
 mod controller;
+mod controller_factory;
 mod escape;
 mod formation;
 pub mod formation_control;
@@ -17,6 +18,7 @@ mod wall_aware_escape;
 
 pub use adaptive_formation::AdaptiveFormation;
 pub use controller::{Controller, DecisionContext, HuntStatus, MapKnowledge};
+pub use controller_factory::{ControllerFactory, ControllerSetup, NamedFactory};
 pub use escape::Escape;
 pub use formation::{Formation, FormationLayout, Slot};
 pub use formation_view::FormationView;

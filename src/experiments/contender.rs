@@ -2,12 +2,12 @@
 
 use rayon::prelude::*;
 
+use crate::control::NamedFactory;
 use crate::error::Result;
-use crate::experiments::comparison::thread_pool;
 use crate::experiments::contender_order::ContenderOrder;
+use crate::experiments::thread_pool::thread_pool;
 use crate::experiments::trial_result::TrialResult;
 use crate::simulation::Simulation;
-use crate::simulation_builder::NamedFactory;
 use crate::world::{Algorithm, WorldSpec};
 
 /// What drives the hunters in one arm of a comparison.
