@@ -2,6 +2,14 @@
 
 use serde::{Deserialize, Serialize};
 
+/// FNV-1a over the world file's text: enough to tell two worlds apart.
+pub fn world_hash(text: &str) -> String {
+    let hash = text.bytes().fold(0xcbf2_9ce4_8422_2325_u64, |hash, byte| {
+        (hash ^ u64::from(byte)).wrapping_mul(0x0100_0000_01b3)
+    });
+    format!("{hash:016x}")
+}
+
 /// The commit corral was built from (`-dirty` when its tree had changes),
 /// or `None` when it was not built from a git checkout (set by build.rs).
 pub fn git_commit() -> Option<&'static str> {
@@ -55,7 +63,7 @@ impl RunProvenance {
             git_commit: git_commit().map(str::to_owned),
             build_features: build_features(),
             world_path: spec.path.display().to_string(),
-            world_hash: crate::experiments::world_hash(&spec.source),
+            world_hash: world_hash(&spec.source),
             faults: spec
                 .file
                 .faults
@@ -122,7 +130,7 @@ impl Provenance {
             git_commit: git_commit().map(str::to_owned),
             build_features: build_features(),
             world: world.to_owned(),
-            world_hash: crate::experiments::world_hash(world_text),
+            world_hash: world_hash(world_text),
             faults: Vec::new(),
             overrides: Vec::new(),
             algorithms: Vec::new(),

@@ -11,6 +11,7 @@ use crate::experiments::contender_order::ContenderOrder;
 use crate::experiments::plots::FigureOptions;
 use crate::experiments::shard::Shard;
 use crate::experiments::statistics::{Describe, PairedDifference, describe, paired_difference};
+use crate::experiments::thread_pool::thread_pool;
 use crate::experiments::trial_result::{CSV_HEADER, TrialResult};
 use crate::files::write_atomically;
 use crate::provenance::Provenance;
@@ -47,17 +48,6 @@ pub fn plan_trials(
 /// Run one trial to its end (single-threaded and deterministic).
 pub fn run_trial(spec: &WorldSpec, trial: TrialSpec) -> Result<TrialResult> {
     Contender::BuiltIn(trial.algorithm).run(spec, trial.seed)
-}
-
-/// A pool of `jobs` threads (at least one) for runs side by side.
-pub(crate) fn thread_pool(jobs: usize) -> Result<rayon::ThreadPool> {
-    rayon::ThreadPoolBuilder::new()
-        .num_threads(jobs.max(1))
-        .build()
-        .map_err(|e| CorralError::Argument {
-            what: "--jobs".to_owned(),
-            problem: e.to_string(),
-        })
 }
 
 /// Run `trials` on `jobs` threads (each run on one). The result order is the

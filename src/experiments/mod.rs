@@ -12,8 +12,10 @@ mod shard_manifest;
 mod statistics;
 mod sweep;
 mod sweep_summary;
+mod thread_pool;
 mod trial_result;
 
+pub use crate::provenance::world_hash;
 pub use baseline::{
     BaselineChange, Change, SIGNIFICANCE, baseline_table, compare_to_baseline, mcnemar_exact_p,
 };
@@ -28,7 +30,7 @@ pub use convergence::{
 };
 pub use plots::FigureOptions;
 pub use shard::Shard;
-pub use shard_manifest::{MANIFEST_FILE, MAX_TRIALS, ShardManifest, world_hash};
+pub use shard_manifest::{MANIFEST_FILE, MAX_TRIALS, ShardManifest};
 pub use statistics::{
     Describe, PairedDifference, describe, holm_adjusted, paired_difference, wilcoxon_signed_rank_p,
 };

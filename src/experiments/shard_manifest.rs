@@ -33,14 +33,6 @@ pub struct ShardManifest {
 /// The manifest's file name in a compare output directory.
 pub const MANIFEST_FILE: &str = "shard.json";
 
-/// FNV-1a over the world file's text: enough to tell two worlds apart.
-pub fn world_hash(text: &str) -> String {
-    let hash = text.bytes().fold(0xcbf2_9ce4_8422_2325_u64, |hash, byte| {
-        (hash ^ u64::from(byte)).wrapping_mul(0x0100_0000_01b3)
-    });
-    format!("{hash:016x}")
-}
-
 impl ShardManifest {
     /// The manifest of `shard` of the study `provenance` describes, holding `rows` trials.
     pub fn new(provenance: Provenance, shard: Shard, rows: usize) -> Self {

@@ -32,7 +32,7 @@ use foxglove::schemas::{FrameTransforms, Log, PointCloud, SceneUpdate};
 use crate::logging::corral_messages::{Contact, ContactPhase, Metrics, RobotStates, Role};
 use crate::logging::encoded_channel::EncodedChannel;
 use crate::logging::frame::{Frame, time_ns};
-use crate::logging::{robot_points, scene_encoder};
+use crate::logging::{robot_points, scene_encoder, scene_primitives};
 use crate::mission::MissionEvent;
 
 /// How often the scenery and every robot entity are sent again.
@@ -160,7 +160,7 @@ impl FrameLogger {
         let t = frame.time_ns;
         let refresh = t >= self.next_refresh_ns;
         if refresh {
-            let stamp = scene_encoder::timestamp(t);
+            let stamp = scene_primitives::timestamp(t);
             for entity in &mut self.arena.entities {
                 entity.timestamp = Some(stamp);
             }

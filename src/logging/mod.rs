@@ -15,6 +15,7 @@ mod robot_points;
 mod role_legend;
 mod run_recorder;
 mod scene_encoder;
+mod scene_primitives;
 mod subprotocol_relay;
 
 pub use contact_table::{CONTACT_CSV_HEADER, ContactRow, contact_csv, contact_rows};

@@ -14,7 +14,7 @@
 use foxglove::schemas::{PackedElementField, PointCloud, packed_element_field::NumericType};
 
 use crate::logging::corral_messages::RobotState;
-use crate::logging::scene_encoder::{CM, ROBOT_HEIGHT_M, planar, role_color, timestamp};
+use crate::logging::scene_primitives::{CM, ROBOT_HEIGHT_M, planar, role_color, timestamp};
 
 /// Worlds with more robots than this draw them as points.
 pub const POINT_DRAWN_ROBOTS_ABOVE: usize = 100;

@@ -3,7 +3,7 @@
 use foxglove::schemas::{CylinderPrimitive, SceneEntity, TextPrimitive};
 
 use crate::logging::corral_messages::Role;
-use crate::logging::scene_encoder::{CM, entity, planar, rgba, role_color, vector};
+use crate::logging::scene_primitives::{CM, entity, planar, rgba, role_color, vector};
 
 /// The legend's rows: a heading and the roles it lists.
 const ROWS: [(&str, &[Role]); 2] = [

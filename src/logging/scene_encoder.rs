@@ -2,77 +2,22 @@
 
 use foxglove::schemas::{
     ArrowPrimitive, Color, CubePrimitive, CylinderPrimitive, Duration, FrameTransform,
-    FrameTransforms, KeyValuePair, LinePrimitive, Log, Point3, Pose, Quaternion, SceneEntity,
-    SceneEntityDeletion, SceneUpdate, SpherePrimitive, TextPrimitive, Timestamp,
-    TriangleListPrimitive, Vector3, line_primitive, log, scene_entity_deletion,
+    FrameTransforms, KeyValuePair, LinePrimitive, Log, Point3, Quaternion, SceneEntity,
+    SceneEntityDeletion, SceneUpdate, SpherePrimitive, TextPrimitive, TriangleListPrimitive,
+    line_primitive, log, scene_entity_deletion,
 };
 
 use crate::control::{FormationView, Slot};
 use crate::logging::corral_messages::{Contact, Kind, RobotState, Role};
 use crate::logging::frame::{Frame, quantize};
 use crate::logging::role_legend;
+use crate::logging::scene_primitives::{
+    CM, ROBOT_HEIGHT_M, entity, planar, rgba, role_color, timestamp, vector, yaw,
+};
 use crate::mission::{EventKind, MissionEvent};
 use crate::world::{ObstacleShape, WorldSpec};
 
-pub(crate) const CM: f64 = 0.01;
-pub(crate) const ROBOT_HEIGHT_M: f64 = 0.04;
 const RING_Z_M: f64 = 0.002;
-
-/// Log time (simulation ns) as a Foxglove timestamp.
-pub fn timestamp(time_ns: u64) -> Timestamp {
-    Timestamp::new(
-        (time_ns / 1_000_000_000) as u32,
-        (time_ns % 1_000_000_000) as u32,
-    )
-}
-
-pub(crate) fn rgba(r: f64, g: f64, b: f64, a: f64) -> Option<Color> {
-    Some(Color { r, g, b, a })
-}
-
-pub(crate) fn vector(x: f64, y: f64, z: f64) -> Option<Vector3> {
-    Some(Vector3 { x, y, z })
-}
-
-/// Rotation by `yaw_rad` about +z.
-fn yaw(yaw_rad: f64) -> Quaternion {
-    let half = 0.5 * yaw_rad;
-    Quaternion {
-        x: 0.0,
-        y: 0.0,
-        z: half.sin(),
-        w: half.cos(),
-    }
-}
-
-/// A pose in the plane, metres and radians.
-pub(crate) fn planar(x_m: f64, y_m: f64, z_m: f64, yaw_rad: f64) -> Option<Pose> {
-    Some(Pose {
-        position: vector(x_m, y_m, z_m),
-        orientation: Some(yaw(yaw_rad)),
-    })
-}
-
-pub(crate) fn entity(time_ns: u64, id: String) -> SceneEntity {
-    SceneEntity {
-        timestamp: Some(timestamp(time_ns)),
-        frame_id: "world".to_owned(),
-        id,
-        ..Default::default()
-    }
-}
-
-/// The color of a role.
-pub fn role_color(role: Role) -> Option<Color> {
-    match role {
-        Role::Leader => rgba(0.85, 0.1, 0.1, 1.0),
-        Role::Follower => rgba(1.0, 0.6, 0.0, 1.0),
-        Role::Free => rgba(0.1, 0.75, 0.2, 1.0),
-        Role::Captured => rgba(0.55, 0.2, 0.8, 1.0),
-        Role::Failed => rgba(0.3, 0.3, 0.3, 1.0),
-        Role::Patrolling => rgba(0.35, 0.5, 0.85, 1.0),
-    }
-}
 
 /// A flat translucent disc that moves with a robot.
 fn disc(cx_cm: f64, cy_cm: f64, radius_cm: f64, color: Option<Color>) -> CylinderPrimitive {

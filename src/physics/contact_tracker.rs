@@ -5,8 +5,9 @@ use std::sync::Mutex;
 
 use rapier2d::prelude::*;
 
+use crate::physics::collider_role::ColliderRole;
 use crate::physics::contact_record::{ContactParty, ContactRecord};
-use crate::physics::physics_scene::{ColliderRole, RobotBody};
+use crate::physics::robot_body::RobotBody;
 
 /// Contact starts counted during one physics step.
 #[derive(Debug, Default, Clone, Copy, PartialEq, Eq)]

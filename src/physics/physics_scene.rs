@@ -2,89 +2,15 @@
 
 use rapier2d::prelude::*;
 
+use crate::physics::collider_role::ColliderRole;
 use crate::physics::contact_record::ContactRecord;
 use crate::physics::contact_tracker::{
     CollisionCounts, ContactChanges, ContactTotals, ContactTracker,
 };
 use crate::physics::diff_drive::{DiffDrive, DriveLimits, GripSolve};
+use crate::physics::robot_body::RobotBody;
+use crate::physics::robot_kind::RobotKind;
 use crate::world::{EnergyMeter, RobotModelFile, SpawnPlan, SpawnPose, WorldSpec, obstacle_shape};
-
-/// What a robot is in the hunt.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub enum RobotKind {
-    /// A hunter.
-    Hunter,
-    /// A target.
-    Target,
-}
-
-impl RobotKind {
-    /// `hunter` or `target`.
-    pub fn name(self) -> &'static str {
-        match self {
-            RobotKind::Hunter => "hunter",
-            RobotKind::Target => "target",
-        }
-    }
-}
-
-/// What a collider stands for, stored in its `user_data`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum ColliderRole {
-    /// An arena wall.
-    Wall,
-    /// An obstacle.
-    Obstacle,
-    /// A robot's body (robot index).
-    Robot(usize),
-}
-
-impl ColliderRole {
-    fn encode(self) -> u128 {
-        match self {
-            ColliderRole::Wall => 0,
-            ColliderRole::Obstacle => 1,
-            ColliderRole::Robot(index) => index as u128 + 2,
-        }
-    }
-
-    /// The role stored in a collider's `user_data`.
-    pub fn decode(user_data: u128) -> Self {
-        match user_data {
-            0 => ColliderRole::Wall,
-            1 => ColliderRole::Obstacle,
-            n => ColliderRole::Robot((n - 2) as usize),
-        }
-    }
-}
-
-/// One robot's handles into the rapier sets, and its drive.
-#[derive(Debug, Clone)]
-pub struct RobotBody {
-    /// Hunter or target.
-    pub kind: RobotKind,
-    /// Its rigid body in rapier's set.
-    pub body: RigidBodyHandle,
-    /// Its disc collider.
-    pub collider: ColliderHandle,
-    /// The tyres' sideways grip on the floor (see [`PhysicsScene::build`]),
-    /// as a joint in rapier's set while it is in the solver.
-    pub grip: Option<ImpulseJointHandle>,
-    /// The grip joint's settings, to put it in the solver again: boxed, so
-    /// the robot's entry (read for every robot every step by the drive and
-    /// the measure stage) is 112 bytes instead of 304.
-    pub grip_joint: Box<GenericJoint>,
-    /// Its differential drive.
-    pub drive: DiffDrive,
-}
-
-impl RobotBody {
-    /// Whether the grip joint is in rapier's solver (only while the robot
-    /// touches something; otherwise the drive applies the grip itself).
-    pub fn grip_in_solver(&self) -> bool {
-        self.grip.is_some()
-    }
-}
 
 /// Damping of the grip motor, internal units (kg/s): high enough that the
 /// motor is a hard velocity constraint (its softness, 1/(dt * damping), is

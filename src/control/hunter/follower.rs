@@ -1,6 +1,6 @@
 //! A follower's duties: joining a leader and, when it sees the target, claiming its own best slot.
 
-use nalgebra::{Point2, Vector2};
+use nalgebra::Point2;
 
 use crate::control::controller::DecisionContext;
 use crate::control::formation::Formation;
@@ -8,38 +8,8 @@ use crate::control::tracking::wrap_angle;
 use crate::mission::{MessageBody, choose_own_slot};
 use crate::sensing::Observation;
 
-use super::{Hunter, Role};
-
-#[derive(Debug, Clone, PartialEq)]
-pub(super) struct FollowerState {
-    pub(super) target: usize,
-    pub(super) leader: usize,
-    /// The leader's table: slot angle and holder. Set through
-    /// [`FollowerState::set_table`], which keeps `slot_directions` in step.
-    pub(super) table: Vec<(f64, Option<usize>)>,
-    /// The unit vector of each slot angle in `table`: a follower that sees
-    /// the target places every slot each tick, and the angles only change
-    /// with a new table.
-    slot_directions: Vec<Vector2<f64>>,
-    pub(super) radius_cm: f64,
-    pub(super) seq: u64,
-    pub(super) last_heard_s: f64,
-    pub(super) last_claim_s: f64,
-    pub(super) last_join_s: f64,
-}
-
-impl FollowerState {
-    /// Take the leader's table: slot angles and their holders.
-    pub(super) fn set_table(&mut self, slot_angles_rad: Vec<f64>, holders: Vec<Option<usize>>) {
-        self.slot_directions.clear();
-        self.slot_directions.extend(
-            slot_angles_rad
-                .iter()
-                .map(|a| Vector2::new(crate::math::cos(*a), crate::math::sin(*a))),
-        );
-        self.table = slot_angles_rad.into_iter().zip(holders).collect();
-    }
-}
+use super::Hunter;
+use super::role::{FollowerState, Role};
 
 impl<F: Formation> Hunter<F> {
     pub(super) fn become_follower(
@@ -50,17 +20,12 @@ impl<F: Formation> Hunter<F> {
         me: usize,
         context: &mut DecisionContext<'_>,
     ) {
-        self.role = Role::Follower(FollowerState {
+        self.role = Role::Follower(FollowerState::new(
             target,
             leader,
-            table: Vec::new(),
-            slot_directions: Vec::new(),
-            radius_cm: self.settings.layout.radius_cm,
-            seq: 0,
-            last_heard_s: now,
-            last_claim_s: f64::NEG_INFINITY,
-            last_join_s: now,
-        });
+            self.settings.layout.radius_cm,
+            now,
+        ));
         Self::send(context, me, Some(leader), now, MessageBody::Join { target });
     }
 
@@ -112,9 +77,9 @@ impl<F: Formation> Hunter<F> {
         if state.table.is_empty() {
             return;
         }
-        debug_assert_eq!(state.slot_directions.len(), state.table.len());
+        debug_assert_eq!(state.slot_directions().len(), state.table.len());
         let positions: Vec<Point2<f64>> = state
-            .slot_directions
+            .slot_directions()
             .iter()
             .map(|direction| center + direction * state.radius_cm)
             .collect();

@@ -7,35 +7,8 @@ use crate::control::formation::{Formation, Slot};
 use crate::mission::{EventKind, Location, Message, MessageBody, assign_slots, classify};
 use crate::sensing::Observation;
 
-use super::{Hunter, Role};
-
-#[derive(Debug, Clone, PartialEq)]
-pub(super) struct Member {
-    pub(super) id: usize,
-    pub(super) position_cm: Point2<f64>,
-    pub(super) acked_seq: u64,
-    pub(super) last_sent_s: f64,
-    /// When the leader last heard from it (members report every resend period).
-    pub(super) last_heard_s: f64,
-}
-
-#[derive(Debug, Clone, PartialEq)]
-pub(super) struct LeaderState {
-    pub(super) target: usize,
-    pub(super) since_s: f64,
-    pub(super) members: Vec<Member>,
-    /// Real slots: (angle, holder).
-    pub(super) table: Vec<(f64, Option<usize>)>,
-    /// Every slot of the last layout, virtual ones included (for logs).
-    pub(super) layout_slots: Vec<Slot>,
-    pub(super) seq: u64,
-    pub(super) last_recruit_s: f64,
-    pub(super) location: Location,
-    pub(super) extent_cm: f64,
-    /// The team the target's location needs, leader included (0 before the
-    /// first layout): joins beyond it are dismissed.
-    pub(super) needed: usize,
-}
+use super::Hunter;
+use super::role::{LeaderState, Role};
 
 impl<F: Formation> Hunter<F> {
     /// Become the leader of `target`'s hunt, announced as `text`.

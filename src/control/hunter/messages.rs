@@ -5,8 +5,8 @@ use crate::control::formation::Formation;
 use crate::mission::{EventKind, Message, MessageBody};
 use crate::sensing::Observation;
 
-use super::leader::Member;
-use super::{Hunter, MAX_RECRUIT_HOPS, Role};
+use super::role::{Member, Role};
+use super::{Hunter, MAX_RECRUIT_HOPS};
 use crate::control::prediction::TargetTrack;
 
 impl<F: Formation> Hunter<F> {

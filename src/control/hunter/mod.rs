@@ -7,6 +7,7 @@ mod follower;
 mod leader;
 mod messages;
 mod motion;
+mod role;
 mod target_group;
 
 use nalgebra::Point2;
@@ -21,8 +22,7 @@ use crate::control::twist::Command;
 use crate::mission::{EventKind, Message, MessageBody, MissionEvent};
 use crate::sensing::Observation;
 
-use follower::FollowerState;
-use leader::LeaderState;
+use role::Role;
 use target_group::TargetGroups;
 
 /// Mission parameters every hunter shares.
@@ -45,14 +45,6 @@ pub struct HuntSettings {
     /// (body to body) that sees it enclosed holds the ring (drives into the
     /// target instead of keeping its slot).
     pub capture_distance_cm: f64,
-}
-
-/// What a hunter is doing in the hunt.
-#[derive(Debug, Clone, PartialEq)]
-enum Role {
-    Patrolling,
-    Leader(LeaderState),
-    Follower(FollowerState),
 }
 
 /// A hunter running the paper's algorithm with formation strategy `F`.

@@ -10,7 +10,8 @@ use crate::control::tracking::{follow_velocity, pursuit_velocity, wrap_angle};
 use crate::control::twist::Command;
 use crate::sensing::Observation;
 
-use super::{Hunter, Role};
+use super::Hunter;
+use super::role::Role;
 
 /// A hunter holding a closed ring closes on the target this much faster
 /// than the target moves, cm/s: blocked by the target's body, its servo
