@@ -3,18 +3,28 @@
 use nalgebra::Point2;
 
 use crate::control::formation::{Formation, FormationLayout, Slot, slot_at};
+use crate::control::tracking::wrap_angle;
 use crate::mission::{Location, StaticMap};
 
 /// Slots every `360 / full_count` degrees around the target (world-fixed
 /// angles). A slot whose hunter-sized disc would overlap a wall or obstacle
-/// (a parry point query against the static map) is virtual: the environment
-/// closes that direction, so the team shrinks to the real slots (8 in the
-/// center, 5 at a border, 3 in a corner on the paper's platform).
+/// (a parry point query against the static map) is virtual where the
+/// environment truly closes that direction, so the team shrinks to the real
+/// slots (8 in the center, 5 at a border, 3 in a corner on the paper's
+/// platform). Where it does not (a target flush against a wall, whose slots
+/// along the wall miss by a fraction of a centimetre), the slot slides
+/// along the ring until its hunter fits: see [`close_wall_gaps`].
 #[derive(Debug, Clone, Default)]
 pub struct AdaptiveFormation;
 
 /// Extra clearance a real slot keeps from walls, cm.
 const SLOT_CLEARANCE_CM: f64 = 1.0;
+
+/// How far a blocked slot slides along the ring per try, rad (0.5°): fine
+/// enough to fit a hunter within a millimetre of where it must be, and
+/// coarse enough that a formation centre drifting by less than that leaves
+/// the slot table, and so the radio, alone.
+const SLIDE_STEP_RAD: f64 = std::f64::consts::TAU / 720.0;
 
 impl Formation for AdaptiveFormation {
     fn slots(
@@ -26,20 +36,18 @@ impl Formation for AdaptiveFormation {
         map: &StaticMap,
     ) -> Vec<Slot> {
         let n = layout.full_count.max(1);
-        (0..n)
+        let mut slots: Vec<Slot> = (0..n)
             .map(|k| {
                 let angle = std::f64::consts::TAU * k as f64 / n as f64;
                 let slot = slot_at(center_cm, layout.radius_cm, angle, false);
-                let blocked = !map.disc_fits(
-                    slot.position_cm,
-                    layout.hunter_radius_cm + SLOT_CLEARANCE_CM,
-                );
                 Slot {
-                    is_virtual: blocked,
+                    is_virtual: !fits(slot.position_cm, layout, map),
                     ..slot
                 }
             })
-            .collect()
+            .collect();
+        close_wall_gaps(&mut slots, center_cm, layout, map);
+        slots
     }
 
     fn team_needed(&self, location: Location, slots: &[Slot], layout: &FormationLayout) -> usize {
@@ -54,13 +62,86 @@ impl Formation for AdaptiveFormation {
     }
 }
 
+/// True when a hunter at `position_cm` keeps [`SLOT_CLEARANCE_CM`] from
+/// every wall and obstacle.
+fn fits(position_cm: Point2<f64>, layout: &FormationLayout, map: &StaticMap) -> bool {
+    map.disc_fits(position_cm, layout.hunter_radius_cm + SLOT_CLEARANCE_CM)
+}
+
+/// Make real every blocked slot that the environment does not close: one
+/// next to a real slot whose hunter leaves the target room to pass between
+/// it and a wall (a clearance of at least the target's diameter). Such a
+/// slot slides along the ring towards that neighbour, in
+/// [`SLIDE_STEP_RAD`] steps, to the first angle where its hunter fits and
+/// does not overlap the neighbour's; it stays virtual if there is none. A
+/// slot made real can make its own blocked neighbour real in turn; slots
+/// are visited in index order, so the result is deterministic.
+fn close_wall_gaps(
+    slots: &mut [Slot],
+    center_cm: Point2<f64>,
+    layout: &FormationLayout,
+    map: &StaticMap,
+) {
+    let n = slots.len();
+    if n < 3 {
+        return;
+    }
+    let passable_cm = 2.0 * layout.target_radius_cm;
+    let leaves_a_passage = |slot: &Slot| {
+        let reach_cm = layout.hunter_radius_cm + passable_cm;
+        map.clearance_up_to_cm(slot.position_cm, reach_cm) - layout.hunter_radius_cm >= passable_cm
+    };
+    loop {
+        let mut changed = false;
+        for k in 0..n {
+            if !slots[k].is_virtual {
+                continue;
+            }
+            for j in [(k + 1) % n, (k + n - 1) % n] {
+                let neighbour = slots[j];
+                if neighbour.is_virtual || !leaves_a_passage(&neighbour) {
+                    continue;
+                }
+                if let Some(slot) = slide_towards(&slots[k], &neighbour, center_cm, layout, map) {
+                    slots[k] = slot;
+                    changed = true;
+                    break;
+                }
+            }
+        }
+        if !changed {
+            return;
+        }
+    }
+}
+
+/// `blocked` moved along the ring towards `neighbour` to the first angle
+/// where its hunter fits and clears the neighbour's hunter, if any.
+fn slide_towards(
+    blocked: &Slot,
+    neighbour: &Slot,
+    center_cm: Point2<f64>,
+    layout: &FormationLayout,
+    map: &StaticMap,
+) -> Option<Slot> {
+    let apart_rad = wrap_angle(neighbour.angle_rad - blocked.angle_rad);
+    let steps = (apart_rad.abs() / SLIDE_STEP_RAD).floor() as usize;
+    (1..steps)
+        .map(|m| blocked.angle_rad + apart_rad.signum() * m as f64 * SLIDE_STEP_RAD)
+        .map(|angle| slot_at(center_cm, layout.radius_cm, angle, false))
+        .find(|slot| {
+            (slot.position_cm - neighbour.position_cm).norm() >= 2.0 * layout.hunter_radius_cm
+                && fits(slot.position_cm, layout, map)
+        })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use rapier2d::prelude::*;
 
     fn layout() -> FormationLayout {
-        FormationLayout::from_file(&crate::world::FormationFile::default(), 5.0)
+        FormationLayout::from_file(&crate::world::FormationFile::default(), 5.0, 5.0)
     }
 
     fn real(slots: &[Slot]) -> usize {
@@ -125,5 +206,79 @@ mod tests {
         );
         assert!(slots[0].is_virtual, "slot towards the rock");
         assert_eq!(real(&slots), 7);
+    }
+
+    /// The gap a hunter at `slot` leaves to the nearest wall, cm.
+    fn wall_gap(slot: &Slot, map: &StaticMap) -> f64 {
+        map.clearance_cm(slot.position_cm) - 5.0
+    }
+
+    #[test]
+    fn a_target_flush_against_a_wall_keeps_its_sides_along_the_wall() {
+        let map = StaticMap::new(600.0, 280.0, 20.0, Vec::new());
+        for y in [5.0, 5.05, 5.5] {
+            let slots = AdaptiveFormation.slots(
+                Point2::new(300.0, y),
+                Point2::origin(),
+                8,
+                &layout(),
+                &map,
+            );
+            let real: Vec<&Slot> = slots.iter().filter(|s| !s.is_virtual).collect();
+            assert_eq!(real.len(), 5, "y = {y}: {slots:?}");
+            // The slots along the wall slid up the ring by a few degrees
+            // and leave the target no channel between hunter and wall.
+            let along: Vec<&&Slot> = real.iter().filter(|s| s.position_cm.y < y + 5.0).collect();
+            assert_eq!(along.len(), 2, "y = {y}: {slots:?}");
+            for slot in along {
+                let slide_deg = wrap_angle(slot.angle_rad).abs().to_degrees();
+                let slide_deg = slide_deg.min(180.0 - slide_deg);
+                assert!((0.5..5.0).contains(&slide_deg), "y = {y}: {slot:?}");
+                assert!(wall_gap(slot, &map) < 10.0, "y = {y}: {slot:?}");
+                assert!(map.disc_fits(slot.position_cm, 6.0), "y = {y}: {slot:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn a_wall_that_closes_a_side_keeps_its_slot_virtual() {
+        // 7 cm from the wall the target's 10 cm body cannot pass beneath
+        // the 0° hunter: the slots below stay virtual, as in the paper.
+        let map = StaticMap::new(600.0, 280.0, 20.0, Vec::new());
+        let slots = AdaptiveFormation.slots(
+            Point2::new(300.0, 12.0),
+            Point2::origin(),
+            8,
+            &layout(),
+            &map,
+        );
+        assert_eq!(real(&slots), 5);
+        // 15 cm from it the target could: the 315° and 225° slots slide up
+        // just enough to close that channel.
+        let slots = AdaptiveFormation.slots(
+            Point2::new(300.0, 20.0),
+            Point2::origin(),
+            8,
+            &layout(),
+            &map,
+        );
+        assert_eq!(real(&slots), 7, "{slots:?}");
+        // The lowest real hunter on each side leaves the wall no channel.
+        for side in [-1.0, 1.0] {
+            let lowest = slots
+                .iter()
+                .filter(|s| !s.is_virtual && (s.position_cm.x - 300.0) * side > 0.0)
+                .min_by(|a, b| a.position_cm.y.total_cmp(&b.position_cm.y))
+                .unwrap();
+            assert!(wall_gap(lowest, &map) < 10.0, "{lowest:?}");
+        }
+    }
+
+    #[test]
+    fn a_target_flush_in_a_corner_gets_the_papers_three_hunters() {
+        let map = StaticMap::new(600.0, 280.0, 20.0, Vec::new());
+        let slots =
+            AdaptiveFormation.slots(Point2::new(5.0, 5.0), Point2::origin(), 8, &layout(), &map);
+        assert_eq!(real(&slots), 3, "{slots:?}");
     }
 }

@@ -23,6 +23,9 @@ pub struct FormationLayout {
     pub radius_cm: f64,
     /// A hunter's body radius, cm (slots must fit one).
     pub hunter_radius_cm: f64,
+    /// The target's body radius, cm: a gap the target's diameter fits
+    /// through is one the formation must close.
+    pub target_radius_cm: f64,
     /// Slots on a full circle in open space (the Center team, 8 in the paper).
     pub full_count: usize,
     /// The smallest team for each kind of location.
@@ -30,11 +33,17 @@ pub struct FormationLayout {
 }
 
 impl FormationLayout {
-    /// The layout a world file's `[formation]` table describes, for hunters of `hunter_radius_cm`.
-    pub fn from_file(formation: &FormationFile, hunter_radius_cm: f64) -> Self {
+    /// The layout a world file's `[formation]` table describes, for hunters
+    /// of `hunter_radius_cm` around targets of `target_radius_cm`.
+    pub fn from_file(
+        formation: &FormationFile,
+        hunter_radius_cm: f64,
+        target_radius_cm: f64,
+    ) -> Self {
         Self {
             radius_cm: formation.radius_factor * formation.radius_cm,
             hunter_radius_cm,
+            target_radius_cm,
             full_count: formation.min_hunters_center,
             minimum_team: MinimumTeam {
                 center: formation.min_hunters_center,

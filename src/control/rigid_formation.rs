@@ -63,7 +63,7 @@ mod tests {
     #[test]
     fn regular_polygon_even_inside_walls() {
         let map = StaticMap::new(600.0, 280.0, 20.0, Vec::new());
-        let layout = FormationLayout::from_file(&crate::world::FormationFile::default(), 5.0);
+        let layout = FormationLayout::from_file(&crate::world::FormationFile::default(), 5.0, 5.0);
         let mut rigid = RigidFormation::default();
         // The leader is up and to the right: vertex 0 points at it, and the
         // orientation stays when the team and the center move.

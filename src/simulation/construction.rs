@@ -183,7 +183,11 @@ fn hunt_settings(spec: &WorldSpec, map: &MapKnowledge) -> HuntSettings {
     let file = &spec.file;
     let formation = &file.formation;
     HuntSettings {
-        layout: FormationLayout::from_file(formation, file.hunters.model.radius_cm),
+        layout: FormationLayout::from_file(
+            formation,
+            file.hunters.model.radius_cm,
+            file.targets.model.radius_cm,
+        ),
         group_distance_cm: formation.group_distance_cm,
         resend_period_s: file.communication.resend_period_s,
         lost_after_s: LOST_AFTER_S,

@@ -17,4 +17,5 @@ mod golden_runs_match_references;
 mod hunt_captures_targets;
 mod invariants_hold_over_hunts;
 mod target_escapes_along_walls;
+mod targets_against_walls_are_enclosed;
 mod teams_take_the_minimum_and_roles_are_kept;

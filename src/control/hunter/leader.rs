@@ -4,6 +4,7 @@ use nalgebra::Point2;
 
 use crate::control::controller::DecisionContext;
 use crate::control::formation::{Formation, Slot};
+use crate::control::tracking::wrap_angle;
 use crate::mission::{EventKind, Location, Message, MessageBody, assign_slots, classify};
 use crate::sensing::Observation;
 
@@ -171,6 +172,10 @@ impl<F: Formation> Hunter<F> {
         // Conflict-free assignment of the team to the real slots.
         let real: Vec<&Slot> = slots.iter().filter(|s| !s.is_virtual).collect();
         let reassigns = self.formation.reassigns();
+        // A slot keeps its holder from one tick to the next: the entry at
+        // its angle, or within a quarter of the slots' spacing of it (a slot
+        // slid along the ring to fit beside a wall moves as the centre does).
+        let same_slot_rad = std::f64::consts::TAU / (4.0 * layout.full_count.max(1) as f64);
         let previous: Vec<Option<usize>> = real
             .iter()
             .enumerate()
@@ -179,7 +184,9 @@ impl<F: Formation> Hunter<F> {
                     state
                         .table
                         .iter()
-                        .find(|(angle, _)| (angle - slot.angle_rad).abs() < 1e-9)
+                        .map(|&(angle, holder)| (wrap_angle(angle - slot.angle_rad).abs(), holder))
+                        .filter(|&(apart, _)| apart < same_slot_rad)
+                        .min_by(|a, b| a.0.total_cmp(&b.0))
                         .and_then(|e| e.1)
                 } else {
                     state.table.get(k).and_then(|e| e.1)
@@ -209,28 +216,38 @@ impl<F: Formation> Hunter<F> {
             .map(|(s, h)| (s.angle_rad, h))
             .collect();
         if table != state.table {
+            // Slots that only slid along the ring (the same slots, holders
+            // and order, each within a quarter spacing of where it was) are
+            // sent to the team but are no news for the event log.
+            let slid_only = table.len() == state.table.len()
+                && table.iter().zip(&state.table).all(|(new, old)| {
+                    new.1 == old.1 && wrap_angle(new.0 - old.0).abs() < same_slot_rad
+                });
+            let is_news = !slid_only;
             state.seq += 1;
             state.table = table;
-            Self::event(
-                context,
-                now,
-                me,
-                EventKind::SlotAssignment,
-                format!(
-                    "leader {me} assigns {} slots around target {}: {}",
-                    state.table.len(),
-                    state.target,
-                    state
-                        .table
-                        .iter()
-                        .map(|(a, h)| match h {
-                            Some(h) => format!("hunter {h} at {:.0}°", a.to_degrees()),
-                            None => format!("{:.0}° open", a.to_degrees()),
-                        })
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                ),
-            );
+            if is_news {
+                Self::event(
+                    context,
+                    now,
+                    me,
+                    EventKind::SlotAssignment,
+                    format!(
+                        "leader {me} assigns {} slots around target {}: {}",
+                        state.table.len(),
+                        state.target,
+                        state
+                            .table
+                            .iter()
+                            .map(|(a, h)| match h {
+                                Some(h) => format!("hunter {h} at {:.0}°", a.to_degrees()),
+                                None => format!("{:.0}° open", a.to_degrees()),
+                            })
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    ),
+                );
+            }
         }
         state.layout_slots = slots;
         let angles: Vec<f64> = state.table.iter().map(|e| e.0).collect();
