@@ -85,12 +85,23 @@ fn a_failed_leader_is_replaced_and_the_hunt_still_captures() {
 #[test]
 fn the_adaptive_hunt_captures_under_thirty_percent_message_loss() {
     let spec = paper_with("kind = \"message_loss\"\ndrop_probability = 0.3\nat_s = 0.0");
+    let (mut dropped, mut sent) = (0, 0);
     for seed in [1, 2, 3] {
         let (sim, _) = hunt(&spec, seed);
-        let lost = sim.radio().dropped as f64 / sim.radio().sent as f64;
-        assert!((0.25..0.35).contains(&lost), "seed {seed}: loss {lost}");
+        dropped += sim.radio().dropped;
+        sent += sim.radio().sent;
         assert_captured(&sim, seed);
     }
+    // Each copy is lost with probability 0.3: over the three runs' copies
+    // the share lost is within 4 binomial standard deviations of it (a
+    // drop probability of 0.25 or 0.35 would be about 8 away over the 5,611
+    // copies these runs send).
+    let lost = dropped as f64 / sent as f64;
+    let sigma = (0.3 * 0.7 / sent as f64).sqrt();
+    assert!(
+        sent > 500 && (lost - 0.3).abs() < 4.0 * sigma,
+        "loss {lost} ({dropped} of {sent} copies, sigma {sigma:.4})"
+    );
 }
 
 #[test]
