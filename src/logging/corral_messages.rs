@@ -34,6 +34,8 @@ pub enum Role {
     Captured = 4,
     /// Stopped by a fault.
     Failed = 5,
+    /// Out of energy: coasting, out of the hunt.
+    Exhausted = 6,
 }
 
 impl Role {
@@ -45,6 +47,7 @@ impl Role {
             "target" => Self::Free,
             "captured target" => Self::Captured,
             "failed" => Self::Failed,
+            "exhausted" => Self::Exhausted,
             _ => Self::Patrolling,
         }
     }
@@ -58,6 +61,7 @@ impl Role {
             Self::Free => "target",
             Self::Captured => "captured target",
             Self::Failed => "failed",
+            Self::Exhausted => "exhausted",
         }
     }
 }

@@ -97,7 +97,7 @@ impl Frame {
         // One formation per target: a stopped leader's team is gone, and
         // of two leaders of one target the lower index is shown.
         let mut formations: Vec<FormationView> = Vec::new();
-        for i in (0..sim.robot_count()).filter(|&i| !sim.is_failed(i)) {
+        for i in (0..sim.robot_count()).filter(|&i| !sim.is_out_of_hunt(i)) {
             if let Some(view) = sim.controller(i).formation_view()
                 && formations.iter().all(|shown| shown.target != view.target)
             {

@@ -290,6 +290,7 @@ impl LogFile {
             Role::Free,
             Role::Captured,
             Role::Failed,
+            Role::Exhausted,
         ]
         .into_iter()
         .find(|r| *r as i32 == role_number)

@@ -9,7 +9,13 @@ use crate::logging::scene_primitives::{CM, entity, planar, rgba, role_color, vec
 const ROWS: [(&str, &[Role]); 2] = [
     (
         "hunters:",
-        &[Role::Patrolling, Role::Leader, Role::Follower, Role::Failed],
+        &[
+            Role::Patrolling,
+            Role::Leader,
+            Role::Follower,
+            Role::Failed,
+            Role::Exhausted,
+        ],
     ),
     ("targets:", &[Role::Free, Role::Captured]),
 ];
@@ -80,7 +86,7 @@ mod tests {
     fn every_role_has_a_disc_and_a_name_below_the_arena() {
         let legend = role_legend(0, 600.0, 20.0);
         let roles = ROWS.iter().map(|(_, roles)| roles.len()).sum::<usize>();
-        assert_eq!(roles, 6, "every role is listed");
+        assert_eq!(roles, 7, "every role is listed");
         assert_eq!(legend.cylinders.len(), roles);
         assert_eq!(legend.texts.len(), roles + ROWS.len());
         for text in &legend.texts {

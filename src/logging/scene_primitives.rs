@@ -63,7 +63,7 @@ pub fn role_color(role: Role) -> Option<Color> {
         Role::Follower => rgba(1.0, 0.6, 0.0, 1.0),
         Role::Free => rgba(0.1, 0.75, 0.2, 1.0),
         Role::Captured => rgba(0.55, 0.2, 0.8, 1.0),
-        Role::Failed => rgba(0.3, 0.3, 0.3, 1.0),
+        Role::Failed | Role::Exhausted => rgba(0.3, 0.3, 0.3, 1.0),
         Role::Patrolling => rgba(0.35, 0.5, 0.85, 1.0),
     }
 }

@@ -5,7 +5,8 @@ use nalgebra::Point2;
 /// Accumulated per step in the simulation's measure stage.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RobotStats {
-    /// Energy drawn by the motors, internal units (kg*cm^2/s^2).
+    /// Energy drawn by the motors, internal units (kg*cm^2/s^2): never more
+    /// than the budget, which is all the battery holds.
     pub energy_drawn: f64,
     /// Distance driven, cm.
     pub distance_cm: f64,
@@ -13,7 +14,8 @@ pub struct RobotStats {
     pub max_speed_cm_s: f64,
     /// Where it was at the last step, world frame, cm.
     pub last_position_cm: Point2<f64>,
-    /// When the robot ran out of energy, if it did.
+    /// When the robot ran out of energy, if it did: the end of the step in
+    /// which its drawn energy reached the budget.
     pub exhausted_at_s: Option<f64>,
 }
 
@@ -30,6 +32,7 @@ impl RobotStats {
     }
 
     /// Fold one step in; returns true when this step exhausted the budget.
+    /// The step that crosses the budget draws only what was left of it.
     pub fn record(
         &mut self,
         position_cm: Point2<f64>,
@@ -41,7 +44,7 @@ impl RobotStats {
         self.distance_cm += (position_cm - self.last_position_cm).norm();
         self.last_position_cm = position_cm;
         self.max_speed_cm_s = self.max_speed_cm_s.max(speed_cm_s);
-        self.energy_drawn += energy;
+        self.energy_drawn = (self.energy_drawn + energy).min(budget);
         if self.exhausted_at_s.is_none() && self.energy_drawn >= budget {
             self.exhausted_at_s = Some(time_s);
             return true;

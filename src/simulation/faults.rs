@@ -48,7 +48,7 @@ impl Simulation {
     fn fault_robot(&self, fault: &FaultFile) -> Option<usize> {
         let follower_of = |t: usize| {
             (0..self.controllers.len()).find(|&i| {
-                !self.failed[i]
+                !self.is_out_of_hunt(i)
                     && self.controllers[i]
                         .hunt_status()
                         .is_some_and(|s| s.target == t && s.leader.is_some())

@@ -243,7 +243,7 @@ impl Simulation {
         for (i, controller) in self.controllers.iter().enumerate().rev() {
             if let Some(status) = controller.hunt_status()
                 && status.leader.is_none()
-                && !self.failed[i]
+                && !self.is_out_of_hunt(i)
                 && status.target < leaders.len()
             {
                 leaders[status.target] = Some(i);

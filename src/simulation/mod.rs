@@ -167,14 +167,29 @@ impl Simulation {
         self.failed[index]
     }
 
+    /// True when robot `index` has spent its energy budget.
+    pub fn is_exhausted(&self, index: usize) -> bool {
+        self.stats[index].exhausted_at_s.is_some()
+    }
+
+    /// True when robot `index` takes no part in the hunt any more: stopped
+    /// by a fault or out of energy. It decides nothing, its radio is
+    /// silent, it leads no team and no fault on a role picks it; its body
+    /// still blocks like any other.
+    pub fn is_out_of_hunt(&self, index: usize) -> bool {
+        self.is_failed(index) || self.is_exhausted(index)
+    }
+
     /// Robot `index`'s role for logs and summaries: a target is `target`
     /// (or `captured target`) whatever its policy; a hunter's role is its
-    /// controller's (`patrolling`, `leader`, `follower`, ...).
+    /// controller's (`patrolling`, `leader`, `follower`, ...), or `failed`
+    /// or `exhausted` once it is out of the hunt.
     pub fn role(&self, index: usize) -> &'static str {
         match self.scene.robots[index].kind {
             RobotKind::Target if self.is_captured(index) => "captured target",
             RobotKind::Target => "target",
             RobotKind::Hunter if self.failed[index] => "failed",
+            RobotKind::Hunter if self.is_exhausted(index) => "exhausted",
             RobotKind::Hunter => self.controllers[index].role(),
         }
     }
@@ -206,7 +221,7 @@ impl Simulation {
     /// The hunter currently leading the hunt for target `index` (lowest index if several).
     pub fn leader_of(&self, target: usize) -> Option<usize> {
         (0..self.controllers.len()).find(|&i| {
-            !self.failed[i]
+            !self.is_out_of_hunt(i)
                 && self.controllers[i]
                     .hunt_status()
                     .is_some_and(|status| status.target == target && status.leader.is_none())

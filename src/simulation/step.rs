@@ -59,18 +59,16 @@ impl Simulation {
     }
 
     /// Deliver: reads the radio's messages in flight; writes the inboxes of
-    /// those due by `time_s`. A failed robot's radio is silent: its inbox
-    /// and outbox are emptied here, the one place that handles them.
+    /// those due by `time_s`. The radio of a robot out of the hunt (failed
+    /// or exhausted) is silent: its inbox and outbox are emptied here, the
+    /// one place that handles them.
     fn deliver(&mut self, time_s: f64) {
         self.radio.deliver(time_s, &mut self.mailboxes);
-        for (mailbox, _) in self
-            .mailboxes
-            .iter_mut()
-            .zip(&self.failed)
-            .filter(|(_, failed)| **failed)
-        {
-            mailbox.inbox.clear();
-            mailbox.outbox.clear();
+        for i in 0..self.mailboxes.len() {
+            if self.is_out_of_hunt(i) {
+                self.mailboxes[i].inbox.clear();
+                self.mailboxes[i].outbox.clear();
+            }
         }
     }
 
@@ -175,7 +173,7 @@ impl Simulation {
 
     /// Transmit: reads the outboxes and where each sender is now (its
     /// observation); puts their messages on the air to the hunters that
-    /// have a radio, under the radio faults in force, drawing losses from
+    /// have a radio (those still in the hunt), under the radio faults in force, drawing losses from
     /// the run's RNG.
     fn transmit(&mut self, time_s: f64) {
         let positions: Vec<Point2<f64>> = self
@@ -183,11 +181,8 @@ impl Simulation {
             .iter()
             .map(Observation::position_cm)
             .collect();
-        let radios: Vec<bool> = self
-            .observations
-            .iter()
-            .zip(&self.failed)
-            .map(|(o, failed)| o.kind == RobotKind::Hunter && !failed)
+        let radios: Vec<bool> = (0..self.observations.len())
+            .map(|i| self.observations[i].kind == RobotKind::Hunter && !self.is_out_of_hunt(i))
             .collect();
         self.radio.transmit(
             &mut self.mailboxes,

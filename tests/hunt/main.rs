@@ -10,6 +10,7 @@ mod common;
 mod captured_targets_hold_or_break_out;
 mod determinism_same_seed_same_run;
 mod events_are_worth_reading;
+mod exhausted_hunters_leave_the_hunt;
 mod faults_during_a_hunt;
 mod formation_center_converges_on_the_target;
 mod fuzz_worlds_are_refused_or_run;
