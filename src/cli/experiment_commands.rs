@@ -8,8 +8,9 @@ use anyhow::Context;
 
 use corral::WorldSpec;
 use corral::experiments::{
-    ContenderOrder, FigureOptions, MANIFEST_FILE, Shard, ShardManifest, SweepAxis, TrialResult,
-    combinations, plan_trials, read_trials, run_trials, table, with_setting, write_outputs,
+    COMPARE_OUTPUTS, ContenderOrder, FigureOptions, MANIFEST_FILE, Shard, ShardManifest, SweepAxis,
+    TrialResult, combinations, plan_trials, read_trials, run_trials, table, with_setting,
+    write_outputs,
 };
 use corral::provenance::Provenance;
 use corral::world::Algorithm;
@@ -256,6 +257,21 @@ fn prepare_output_directory(out: &Path, flag: &str) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// Check, before any run, that every file named in `names` can be written
+/// in `out` and is none of `inputs` (a world file named `summary.json` in
+/// its own output directory is refused, not overwritten).
+fn check_outputs<'a>(
+    out: &Path,
+    names: impl IntoIterator<Item = &'a str>,
+    inputs: &[&Path],
+    flag: &str,
+) -> anyhow::Result<()> {
+    for name in names {
+        corral::files::check_writable(&out.join(name), inputs, flag)?;
+    }
+    Ok(())
+}
+
 pub(super) fn compare(args: CompareArgs) -> anyhow::Result<ExitCode> {
     let (algorithms, shard, jobs) = trial_settings(&args.trials)?;
     let spec = with_faults(WorldSpec::load(&args.world)?, &args.faults)?;
@@ -282,6 +298,8 @@ pub(super) fn compare(args: CompareArgs) -> anyhow::Result<ExitCode> {
         None => None,
     };
     prepare_output_directory(&out, "--out")?;
+    let outputs = COMPARE_OUTPUTS.into_iter().chain([INVOCATION_FILE]);
+    check_outputs(&out, outputs, &[&args.world], "--out")?;
     let plan = plan_trials(
         &algorithms,
         args.trials.seed_base,
@@ -554,7 +572,17 @@ pub(super) fn sweep(args: SweepArgs) -> anyhow::Result<ExitCode> {
         .clone()
         .unwrap_or_else(|| default_output(&args.world, "sweep"));
     prepare_output_directory(&out, "--out")?;
-    corral::files::check_writable(&out.join("sweep.csv"), &[&args.world], "--out")?;
+    let figures: Vec<String> = axes
+        .iter()
+        .flat_map(|axis| {
+            let stem = format!("sweep-{}", axis.key.replace(['/', '\\'], "_"));
+            ["svg", "png", "pdf"].map(|extension| format!("{stem}.{extension}"))
+        })
+        .collect();
+    let outputs = ["sweep.csv", "summary.txt", "summary.json", INVOCATION_FILE]
+        .into_iter()
+        .chain(figures.iter().map(String::as_str));
+    check_outputs(&out, outputs, &[&args.world], "--out")?;
     let study = provenance(&args.world, &spec.source, &args.trials, &[], &args.sets)?;
     let plan = plan_trials(
         &algorithms,

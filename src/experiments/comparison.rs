@@ -50,6 +50,20 @@ pub fn run_trial(spec: &WorldSpec, trial: TrialSpec) -> Result<TrialResult> {
     Contender::BuiltIn(trial.algorithm).run(spec, trial.seed)
 }
 
+/// Every file [`write_outputs`] writes into its directory, figures in each
+/// of their formats: checked against the inputs before the first run.
+pub const COMPARE_OUTPUTS: [&str; 9] = [
+    "trials.csv",
+    "summary.json",
+    crate::experiments::shard_manifest::MANIFEST_FILE,
+    "time.svg",
+    "time.png",
+    "time.pdf",
+    "energy.svg",
+    "energy.png",
+    "energy.pdf",
+];
+
 /// Run `trials` on `jobs` threads (each run on one). The result order is the
 /// plan's order whatever `jobs` is; `tick` is called as runs finish.
 pub fn run_trials(

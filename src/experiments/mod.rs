@@ -20,8 +20,8 @@ pub use baseline::{
     BaselineChange, Change, SIGNIFICANCE, baseline_table, compare_to_baseline, mcnemar_exact_p,
 };
 pub use comparison::{
-    AlgorithmSummary, ComparisonSummary, PairedSummary, TrialSpec, canonical, plan_trials, plural,
-    read_trials, run_trial, run_trials, summarize, table, write_outputs,
+    AlgorithmSummary, COMPARE_OUTPUTS, ComparisonSummary, PairedSummary, TrialSpec, canonical,
+    plan_trials, plural, read_trials, run_trial, run_trials, summarize, table, write_outputs,
 };
 pub use contender::{Contender, contender_order, run_contenders};
 pub use contender_order::ContenderOrder;

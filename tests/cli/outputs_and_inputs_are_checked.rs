@@ -302,14 +302,21 @@ fn merge_checks_every_row_and_count_before_it_writes() {
 }
 
 #[test]
-fn a_compare_that_fails_half_way_leaves_no_manifest_and_no_partial_files() {
+fn a_compare_whose_figure_cannot_be_written_leaves_the_earlier_outputs_whole() {
     let dir = fresh_dir("compare-fails");
     let out = compare_output(&dir, "out", &[]);
     assert!(out.join("shard.json").exists());
-    // time.svg cannot be replaced (a directory stands there): the compare
-    // fails after trials.csv is written.
+    // time.svg cannot be replaced (a directory stands there). The compare
+    // is refused before its first run, so the directory still holds the
+    // earlier compare whole, not a mix of two (it once failed after
+    // writing trials.csv, and had to drop the manifest).
     std::fs::remove_file(out.join("time.svg")).unwrap();
     std::fs::create_dir_all(out.join("time.svg")).unwrap();
+    let before: Vec<(String, Vec<u8>)> = names_in(&out)
+        .into_iter()
+        .filter(|n| n != "time.svg")
+        .map(|n| (n.clone(), std::fs::read(out.join(&n)).unwrap()))
+        .collect();
     let output = corral_command()
         .args([
             "compare",
@@ -325,17 +332,14 @@ fn a_compare_that_fails_half_way_leaves_no_manifest_and_no_partial_files() {
         .unwrap();
     assert_bad_input(&output, &["time.svg"]);
     let names = names_in(&out);
-    assert!(!names.contains(&"shard.json".to_owned()), "{names:?}");
     assert!(!names.iter().any(|n| n.contains(".partial-")), "{names:?}");
-    // So merge does not take the mixed directory for a finished shard.
-    let merged = corral_command()
-        .arg("merge")
-        .arg(&out)
-        .arg("--out")
-        .arg(dir.join("merged"))
-        .output()
-        .unwrap();
-    assert_bad_input(&merged, &["finished shard"]);
+    for (name, bytes) in before {
+        assert_eq!(
+            std::fs::read(out.join(&name)).unwrap(),
+            bytes,
+            "{name} changed"
+        );
+    }
 }
 
 #[test]
@@ -366,4 +370,81 @@ fn layout_writes_whole_to_out_and_never_over_its_world() {
         std::fs::read(&world).unwrap(),
         std::fs::read("worlds/tiny.toml").unwrap()
     );
+}
+
+#[test]
+fn a_world_file_that_an_output_would_replace_is_refused_before_any_run() {
+    // Every name compare writes, and the sweep's, as the world's own name
+    // in the output directory: refused with exit 2, the world untouched,
+    // nothing else written.
+    let world = std::fs::read_to_string("worlds/tiny.toml").unwrap();
+    let compare_names = [
+        "trials.csv",
+        "summary.json",
+        "shard.json",
+        "invocation.json",
+        "time.svg",
+        "time.png",
+        "time.pdf",
+        "energy.svg",
+        "energy.png",
+        "energy.pdf",
+    ];
+    let sweep_names = [
+        "summary.json",
+        "summary.txt",
+        "invocation.json",
+        "sweep-hunters.count.svg",
+    ];
+    let runs = compare_names
+        .iter()
+        .map(|name| ("compare", *name))
+        .chain(sweep_names.iter().map(|name| ("sweep", *name)));
+    for (k, (command, name)) in runs.enumerate() {
+        let dir = fresh_dir(&format!("world-as-output-{k}"));
+        let path = dir.join(name);
+        std::fs::write(&path, &world).unwrap();
+        let mut run = corral_command();
+        run.arg(command).arg(&path);
+        if command == "sweep" {
+            run.args(["--set", "hunters.count=2,3"]);
+        }
+        let output = run
+            .args(["--trials", "1", "--jobs", "1", "--out"])
+            .arg(&dir)
+            .output()
+            .unwrap();
+        assert_bad_input(&output, &["--out", name, "is the input"]);
+        assert_eq!(
+            std::fs::read_to_string(&path).unwrap(),
+            world,
+            "{command} over {name}"
+        );
+        assert_eq!(
+            names_in(&dir),
+            vec![name.to_owned()],
+            "{command} over {name}"
+        );
+    }
+}
+
+#[test]
+fn a_figure_path_that_cannot_be_written_is_refused_before_any_run() {
+    let dir = fresh_dir("figure-path-is-a-directory");
+    std::fs::create_dir_all(dir.join("time.pdf")).unwrap();
+    let output = corral_command()
+        .args([
+            "compare",
+            "worlds/tiny.toml",
+            "--trials",
+            "2",
+            "--jobs",
+            "1",
+            "--out",
+        ])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert_bad_input(&output, &["time.pdf", "not a regular file"]);
+    assert_eq!(names_in(&dir), vec!["time.pdf".to_owned()]);
 }
