@@ -65,10 +65,10 @@ pub(super) fn run_world(args: RunArgs) -> anyhow::Result<ExitCode> {
             corral::math::short_number(duration)
         );
     }
-    if !(args.speed.is_finite() && args.speed > 0.0 && args.speed <= 1e6) {
+    if !(args.speed.is_finite() && (1e-6..=1e6).contains(&args.speed)) {
         anyhow::bail!(
-            "--speed: must be a positive factor of real time up to 1e6, got {}",
-            args.speed
+            "--speed: must be a factor of real time from 1e-6 to 1e6, got {}",
+            corral::math::short_number(args.speed)
         );
     }
     let mut spec = with_faults(WorldSpec::load(&args.world)?, &args.faults)?;
@@ -144,7 +144,8 @@ pub(super) fn run_world(args: RunArgs) -> anyhow::Result<ExitCode> {
             // Live: no faster than real time x --speed.
             // In short naps, so Ctrl-C or SIGTERM ends the run within one
             // at any --speed.
-            let due = std::time::Duration::from_secs_f64(simulation.time_s() / speed);
+            let due = std::time::Duration::try_from_secs_f64(simulation.time_s() / speed)
+                .unwrap_or(std::time::Duration::MAX);
             while let Some(wait) = due.checked_sub(start.elapsed()) {
                 if interrupted.load(Ordering::SeqCst) {
                     break;

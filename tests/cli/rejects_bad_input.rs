@@ -422,3 +422,18 @@ fn extreme_numbers_are_shown_short_in_errors() {
     let line = expect_bad_input("check", &path, &["mass_kg", "5e-324"]);
     assert!(line.len() < 200, "{line}");
 }
+
+#[test]
+fn a_live_speed_outside_what_a_clock_can_pace_is_refused() {
+    // 1e-300 once panicked: the wait for a step overflowed a Duration.
+    for speed in ["1e-300", "1e-7", "0", "-1", "2e6", "inf", "NaN"] {
+        let output = common::corral_command()
+            .args(["run", "worlds/tiny.toml", "--live", "--port", "0"])
+            .arg(format!("--speed={speed}"))
+            .args(["--duration", "1", "--no-log"])
+            .output()
+            .unwrap();
+        let line = common::assert_bad_input(&output, &["--speed", "1e-6 to 1e6"]);
+        assert!(line.len() < 120, "{line}");
+    }
+}
