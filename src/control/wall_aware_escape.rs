@@ -198,11 +198,22 @@ impl Controller for WallAwareEscape {
         };
         self.previous_angle_rad = Some(angle);
         let direction = Vector2::new(crate::math::cos(angle), crate::math::sin(angle));
-        Command::Drive(follow_velocity(
+        let mut twist = follow_velocity(
             &observation.pose_in_world,
             direction * self.fallback.max_speed_cm_s,
             context.map,
-        ))
+        );
+        // Turning towards a way out behind it, the target does not drive
+        // along a heading it has just found blocked: it turns on the spot
+        // until it faces open space. Otherwise which way the turn happens to
+        // sweep (into the hunters, or into the wall) would decide the
+        // escape, and mirror-image worlds would not escape alike.
+        let heading = observation.pose_in_world.heading_rad.rem_euclid(TAU);
+        let facing = ((heading / step).round() as usize) % DIRECTIONS;
+        if !open[facing] {
+            twist.v_cm_s = 0.0;
+        }
+        Command::Drive(twist)
     }
 
     fn role(&self) -> &'static str {

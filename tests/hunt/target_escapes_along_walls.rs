@@ -94,3 +94,91 @@ fn a_target_uses_a_hunter_wall_gap_one_centimetre_wider_than_its_body() {
         "the target is at x = {x}: it did not pass the gap"
     );
 }
+
+/// Five still hunters round a target at (300, 5.5) against the bottom wall
+/// with one 11 cm gap between a hunter and the wall, on the left, or (the
+/// mirror image) on the right; the target starts at `heading_deg`. Returns
+/// when its centre first leaves a 40 cm box round its start, if within 10 s.
+fn escape_time_s(gap_on_the_left: bool, heading_deg: f64) -> Option<f64> {
+    let layout = [
+        (280.0, 16.0),
+        (300.0, 25.0),
+        (315.0, 22.0),
+        (325.0, 10.0),
+        (288.0, 29.0),
+    ];
+    let poses: Vec<String> = layout
+        .iter()
+        .map(|&(x, y)| {
+            let x = if gap_on_the_left { x } else { 600.0 - x };
+            format!("[{x}, {y}, 90.0]")
+        })
+        .collect();
+    let mut sim = simulation(&format!(
+        r#"
+algorithm = "scripted"
+[arena]
+width_cm = 600.0
+height_cm = 280.0
+[hunters]
+count = 5
+spawn.poses = [{}]
+[targets]
+count = 1
+policy = "escape"
+spawn.poses = [[300.0, 5.5, {heading_deg}]]
+[timing]
+max_time_s = 10.0
+[capture]
+hold_s = 1000.0
+[scripted]
+segments = [{{ duration_s = 100.0, v_cm_s = 0.0 }}]
+"#,
+        poses.join(", ")
+    ));
+    while sim.time_s() < 10.0 {
+        sim.step();
+        let (x, y) = position(&sim, 5);
+        if (x - 300.0).abs() > 40.0 || y > 45.0 {
+            return Some(sim.time_s());
+        }
+    }
+    None
+}
+
+#[test]
+fn mirror_image_gaps_are_used_alike_whichever_way_the_target_faces() {
+    // Facing its gap or facing away, the target leaves through it: once it
+    // drove while turning, into the hunters or the wall depending on which
+    // way the turn swept, and one of these four never got out.
+    let times: Vec<(bool, f64, f64)> = [(true, 0.0), (false, 0.0), (true, 180.0), (false, 180.0)]
+        .into_iter()
+        .map(|(left, heading)| {
+            let t = escape_time_s(left, heading)
+                .unwrap_or_else(|| panic!("gap left {left}, heading {heading}: no escape in 10 s"));
+            (left, heading, t)
+        })
+        .collect();
+    let time = |left: bool, heading: f64| {
+        times
+            .iter()
+            .find(|(l, h, _)| *l == left && *h == heading)
+            .unwrap()
+            .2
+    };
+    // A mirror world with a mirrored heading escapes at the same step.
+    assert!(
+        (time(true, 0.0) - time(false, 180.0)).abs() < 1e-9,
+        "{times:?}"
+    );
+    assert!(
+        (time(true, 180.0) - time(false, 0.0)).abs() < 1e-9,
+        "{times:?}"
+    );
+    // Facing away costs the turn (about 1.8 s with today's heading law,
+    // which overshoots a half turn), not the escape.
+    assert!(
+        (time(true, 0.0) - time(true, 180.0)).abs() < 2.0,
+        "{times:?}"
+    );
+}
