@@ -113,8 +113,17 @@ pub struct AlgorithmSummary {
     pub energy_used: Describe,
     /// Mean robot-robot contacts per run.
     pub collisions_robot_robot_mean: f64,
-    /// Contact starts (robot-robot, robot-wall and robot-obstacle) per run.
+    /// Contact starts (robot-robot, robot-wall and robot-obstacle) per run,
+    /// up to the capture when the run went on after it.
     pub contacts_mean: f64,
+    /// With targets that keep escaping: contact starts per captured run in
+    /// the hold after the capture (`None` when no run had one).
+    #[serde(default)]
+    pub hold_contacts_mean: Option<f64>,
+    /// With targets that keep escaping: mean hunter energy used in the hold
+    /// after the capture, fraction of the budget, per captured run.
+    #[serde(default)]
+    pub hold_energy_used_mean: Option<f64>,
     /// The fastest impact over all runs, cm/s.
     pub max_impact_speed_cm_s: f64,
     /// Hunters per run (the team the algorithm had; the largest if runs differ).
@@ -211,6 +220,11 @@ pub fn summarize(rows: &[TrialResult], order: &ContenderOrder) -> ComparisonSumm
                         .sum::<f64>()
                         / mine.len() as f64
                 },
+                hold_contacts_mean: mean_of(
+                    mine.iter()
+                        .filter_map(|r| r.hold_contacts.map(|c| c as f64)),
+                ),
+                hold_energy_used_mean: mean_of(mine.iter().filter_map(|r| r.hold_energy_used)),
                 max_impact_speed_cm_s: mine
                     .iter()
                     .map(|r| r.max_impact_speed_cm_s)
@@ -285,6 +299,12 @@ fn opt(value: Option<f64>, scale: f64, digits: usize) -> String {
     value.map_or_else(|| "-".to_owned(), |v| format!("{:.*}", digits, v * scale))
 }
 
+/// The mean of `values`, `None` when there are none.
+fn mean_of(values: impl Iterator<Item = f64>) -> Option<f64> {
+    let (sum, count) = values.fold((0.0, 0_usize), |(s, n), v| (s + v, n + 1));
+    (count > 0).then(|| sum / count as f64)
+}
+
 /// The table `corral compare` prints.
 pub fn table(summary: &ComparisonSummary) -> String {
     let mut text = format!("{} over {}\n", summary.world, plural(summary.seeds, "seed"));
@@ -325,6 +345,15 @@ pub fn table(summary: &ComparisonSummary) -> String {
                 format!("{}/{}", a.contained, a.containment_watched)
             },
         ));
+    }
+    for a in &summary.algorithms {
+        if let (Some(contacts), Some(energy)) = (a.hold_contacts_mean, a.hold_energy_used_mean) {
+            text.push_str(&format!(
+                "{} in the containment hold after the capture (not in the columns above, which stop at it): {contacts:.1} contacts/run, {:.1}% energy\n",
+                a.algorithm,
+                100.0 * energy
+            ));
+        }
     }
     let family = summary.paired.len();
     for p in &summary.paired {
@@ -470,6 +499,8 @@ mod tests {
             collisions_hunter_hunter: 0,
             collisions_hunter_target: 0,
             collisions_target_target: 0,
+            hold_contacts: None,
+            hold_energy_used: None,
         }
     }
 

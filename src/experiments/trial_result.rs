@@ -28,7 +28,8 @@ pub struct TrialResult {
     pub collisions_robot_wall: u64,
     /// Mean distance driven by a hunter, cm.
     pub hunter_distance_cm: f64,
-    /// The run's fastest impact, cm/s.
+    /// The run's fastest impact, cm/s: up to the capture when the run went
+    /// on after it.
     pub max_impact_speed_cm_s: f64,
     /// Hunters in the run: the team the algorithm had.
     pub hunters: usize,
@@ -46,13 +47,22 @@ pub struct TrialResult {
     pub collisions_hunter_target: u64,
     /// Contacts between two targets.
     pub collisions_target_target: u64,
+    /// With targets that keep escaping: contact starts (robot-robot,
+    /// robot-wall and robot-obstacle) after the capture, in the hold that
+    /// watches containment; the columns above stop at the capture.
+    pub hold_contacts: Option<u64>,
+    /// With targets that keep escaping: mean hunter energy used after the
+    /// capture, fraction of the budget.
+    pub hold_energy_used: Option<f64>,
 }
 
 /// The first line of `trials.csv`: the columns, in order.
-pub const CSV_HEADER: &str = "world,algorithm,seed,outcome,capture_time_s,sim_time_s,energy_used,collisions_robot_robot,collisions_robot_wall,hunter_distance_cm,max_impact_speed_cm_s,hunters,contained,capture_clearance_cm,collisions_robot_obstacle,collisions_hunter_hunter,collisions_hunter_target,collisions_target_target";
+pub const CSV_HEADER: &str = "world,algorithm,seed,outcome,capture_time_s,sim_time_s,energy_used,collisions_robot_robot,collisions_robot_wall,hunter_distance_cm,max_impact_speed_cm_s,hunters,contained,capture_clearance_cm,collisions_robot_obstacle,collisions_hunter_hunter,collisions_hunter_target,collisions_target_target,hold_contacts,hold_energy_used";
 
 /// Fields in a row of [`CSV_HEADER`].
-const CSV_FIELDS: usize = 18;
+const CSV_FIELDS: usize = 20;
+/// Fields in a row written before the hold's own columns: still read.
+const CSV_FIELDS_WITHOUT_HOLD: usize = 18;
 
 impl TrialResult {
     /// The row of one finished run of `world`.
@@ -63,6 +73,11 @@ impl TrialResult {
             .filter(|r| r.kind == "hunter")
             .map(|r| r.distance_cm)
             .collect();
+        // Every column counts up to the capture when the run went on after
+        // it; the hold after it has columns of its own.
+        let collisions = summary.collisions_at_capture.unwrap_or(summary.collisions);
+        let contacts =
+            |c: &crate::metrics::CollisionSummary| c.robot_robot + c.robot_wall + c.robot_obstacle;
         Self {
             world: world.to_owned(),
             algorithm: summary.algorithm.clone(),
@@ -73,14 +88,16 @@ impl TrialResult {
             energy_used: summary
                 .hunter_energy_used_at_capture_mean
                 .unwrap_or(summary.hunter_energy_used_mean),
-            collisions_robot_robot: summary.collisions.robot_robot,
-            collisions_robot_wall: summary.collisions.robot_wall,
+            collisions_robot_robot: collisions.robot_robot,
+            collisions_robot_wall: collisions.robot_wall,
             hunter_distance_cm: if hunters.is_empty() {
                 0.0
             } else {
                 hunters.iter().sum::<f64>() / hunters.len() as f64
             },
-            max_impact_speed_cm_s: summary.max_impact_speed_cm_s,
+            max_impact_speed_cm_s: summary
+                .max_impact_speed_at_capture_cm_s
+                .unwrap_or(summary.max_impact_speed_cm_s),
             hunters: summary.robots.iter().filter(|r| r.kind == "hunter").count(),
             contained: {
                 let captured = summary.targets.iter().filter(|t| t.captured);
@@ -98,10 +115,16 @@ impl TrialResult {
                 (!clearances.is_empty())
                     .then(|| clearances.iter().sum::<f64>() / clearances.len() as f64)
             },
-            collisions_robot_obstacle: summary.collisions.robot_obstacle,
-            collisions_hunter_hunter: summary.collisions.hunter_hunter,
-            collisions_hunter_target: summary.collisions.hunter_target,
-            collisions_target_target: summary.collisions.target_target,
+            collisions_robot_obstacle: collisions.robot_obstacle,
+            collisions_hunter_hunter: collisions.hunter_hunter,
+            collisions_hunter_target: collisions.hunter_target,
+            collisions_target_target: collisions.target_target,
+            hold_contacts: summary
+                .collisions_at_capture
+                .map(|at| contacts(&summary.collisions) - contacts(&at)),
+            hold_energy_used: summary
+                .hunter_energy_used_at_capture_mean
+                .map(|at| summary.hunter_energy_used_mean - at),
         }
     }
 
@@ -109,7 +132,7 @@ impl TrialResult {
     /// and re-writing a row gives the same bytes (what `merge` relies on).
     pub fn to_csv(&self) -> String {
         format!(
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
             self.world,
             self.algorithm,
             self.seed,
@@ -130,6 +153,10 @@ impl TrialResult {
             self.collisions_hunter_hunter,
             self.collisions_hunter_target,
             self.collisions_target_target,
+            self.hold_contacts
+                .map_or_else(String::new, |c| c.to_string()),
+            self.hold_energy_used
+                .map_or_else(String::new, |e| e.to_string()),
         )
     }
 
@@ -140,9 +167,10 @@ impl TrialResult {
             problem: format!("bad {what} in trials row `{line}`"),
         };
         let fields: Vec<&str> = line.split(',').collect();
-        if fields.len() != CSV_FIELDS {
+        if fields.len() != CSV_FIELDS && fields.len() != CSV_FIELDS_WITHOUT_HOLD {
             return Err(bad("field count"));
         }
+        let optional = |k: usize| fields.get(k).copied().filter(|f| !f.is_empty());
         let outcome = match fields[3] {
             "captured" => Outcome::Captured,
             "escaped" => Outcome::Escaped,
@@ -190,6 +218,14 @@ impl TrialResult {
             collisions_hunter_hunter: int(15, "collisions_hunter_hunter")?,
             collisions_hunter_target: int(16, "collisions_hunter_target")?,
             collisions_target_target: int(17, "collisions_target_target")?,
+            hold_contacts: match optional(18) {
+                Some(_) => Some(int(18, "hold_contacts")?),
+                None => None,
+            },
+            hold_energy_used: match optional(19) {
+                Some(_) => Some(float(19, "hold_energy_used")?),
+                None => None,
+            },
         })
     }
 }
@@ -219,6 +255,8 @@ mod tests {
             collisions_hunter_hunter: 2,
             collisions_hunter_target: 1,
             collisions_target_target: 0,
+            hold_contacts: Some(7),
+            hold_energy_used: Some(0.125),
         };
         let row = trial.to_csv();
         let back = TrialResult::from_csv(&row, "t.csv", 2).unwrap();
@@ -227,5 +265,17 @@ mod tests {
         assert!(TrialResult::from_csv("a,b", "t.csv", 3).is_err());
         let nan = row.replacen("0.0345678901234", "NaN", 1);
         assert!(TrialResult::from_csv(&nan, "t.csv", 4).is_err());
+        // A row of a run without a hold, and one written before the hold
+        // had columns, read as no hold.
+        let without = TrialResult {
+            hold_contacts: None,
+            hold_energy_used: None,
+            ..trial
+        };
+        let row = without.to_csv();
+        assert!(row.ends_with(",0,,"), "{row}");
+        assert_eq!(TrialResult::from_csv(&row, "t.csv", 5).unwrap(), without);
+        let old = row.strip_suffix(",,").unwrap();
+        assert_eq!(TrialResult::from_csv(old, "t.csv", 6).unwrap(), without);
     }
 }

@@ -34,6 +34,14 @@ pub struct RunSummary {
     /// that keep escaping): what the capture itself cost.
     #[serde(default)]
     pub hunter_energy_used_at_capture_mean: Option<f64>,
+    /// Contact starts up to the last capture, when the run went on after
+    /// it: the capture's own window, as for the energy above.
+    #[serde(default)]
+    pub collisions_at_capture: Option<CollisionSummary>,
+    /// The fastest impact up to the last capture, cm/s, when the run went
+    /// on after it.
+    #[serde(default)]
+    pub max_impact_speed_at_capture_cm_s: Option<f64>,
     /// Each target.
     pub targets: Vec<TargetSummary>,
     /// Each robot, in index order.

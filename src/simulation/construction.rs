@@ -91,6 +91,7 @@ impl Simulation {
             referee: CaptureReferee::new(target_indices.len(), file.capture.hold_s),
             capture_clearance_cm: vec![None; target_indices.len()],
             energy_at_capture: None,
+            collisions_at_capture: None,
             faults,
             failed: vec![false; count],
             target_indices,

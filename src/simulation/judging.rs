@@ -78,6 +78,7 @@ impl Simulation {
         self.capture_clearance_cm[k] = Some(self.hunter_map.static_map.clearance_cm(position));
         if self.referee.all_captured() {
             self.energy_at_capture = Some(self.hunter_energy_mean());
+            self.collisions_at_capture = Some((self.collisions, self.max_impact_speed_cm_s()));
         }
         self.events.push(MissionEvent {
             time_s,
@@ -170,6 +171,13 @@ impl Simulation {
         None
     }
 
+    /// The fastest impact of any robot so far, cm/s.
+    fn max_impact_speed_cm_s(&self) -> f64 {
+        (0..self.scene.robots.len())
+            .map(|i| self.scene.contact_totals(i).max_impact_speed_cm_s)
+            .fold(0.0, f64::max)
+    }
+
     /// Mean energy used by the hunters, as a fraction of the budget.
     fn hunter_energy_mean(&self) -> f64 {
         let hunters: Vec<f64> = (0..self.scene.robots.len())
@@ -191,6 +199,9 @@ impl Simulation {
             None => (Outcome::Timeout, None),
         };
         let robots = self.robot_summaries();
+        let at_capture = self
+            .collisions_at_capture
+            .filter(|_| self.spec.file.capture.captured_target == CapturedTarget::KeepsEscaping);
         RunSummary {
             world: self.spec.path.display().to_string(),
             seed: self.seed,
@@ -209,6 +220,8 @@ impl Simulation {
             hunter_energy_used_at_capture_mean: self.energy_at_capture.filter(|_| {
                 self.spec.file.capture.captured_target == CapturedTarget::KeepsEscaping
             }),
+            collisions_at_capture: at_capture.map(|(collisions, _)| collisions),
+            max_impact_speed_at_capture_cm_s: at_capture.map(|(_, fastest)| fastest),
             targets: self.target_summaries(),
             robots,
         }

@@ -71,6 +71,9 @@ pub struct Simulation {
     /// Mean hunter energy (fraction of the budget) when the last target was
     /// captured.
     energy_at_capture: Option<f64>,
+    /// Contact starts so far, and the fastest impact (cm/s), when the last
+    /// target was captured.
+    collisions_at_capture: Option<(CollisionSummary, f64)>,
     faults: FaultSchedule,
     /// Robots stopped dead by a fault: no decisions, no radio, brakes on.
     failed: Vec<bool>,

@@ -11,3 +11,4 @@ mod ring_pursuit;
 mod comparison_adaptive_vs_rigid;
 mod contenders_compare_in_the_order_given;
 mod custom_controller_runs_next_to_built_ins;
+mod each_column_keeps_one_time_window;
