@@ -16,15 +16,44 @@ pub enum GapSide {
 }
 
 /// How a captured target got out: when the enclosure opened for good, and
-/// the gap it moved towards at that moment.
+/// the gap it left through.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct BreakOut {
     /// When the enclosure opened (it then stayed open for the hold time), s.
     pub time_s: f64,
-    /// The blockers either side of the target's direction of motion.
+    /// The blockers either side of the target's path out: as seen from
+    /// where it was when the enclosure opened, either side of where it went.
     pub between: [GapSide; 2],
-    /// The free width between those two blockers' surfaces, cm.
+    /// The free width between those two blockers' surfaces when the
+    /// target's centre crossed the line between them, cm: interpolated
+    /// between the referee's ticks either side of the crossing (or, if it
+    /// had not crossed it by the break-out, their width then).
     pub gap_cm: f64,
+}
+
+/// The gap a target is leaving through, as [`exit_gap`] finds it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ExitGap {
+    /// The blockers either side of the path.
+    pub between: [GapSide; 2],
+    /// Their free width now, cm.
+    pub gap_cm: f64,
+    /// The line between them (hunter centres, nearest surface points).
+    pub line_cm: Option<(Point2<f64>, Point2<f64>)>,
+    /// Whether the target's centre is past that line.
+    pub crossed: bool,
+}
+
+/// A captured target's open enclosure: since when, from where, the gap it
+/// is leaving through (kept once crossed), and the last tick's look at it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Opening {
+    time_s: f64,
+    from_cm: Point2<f64>,
+    /// The widest opening round the target when its enclosure opened.
+    opened_through: ([GapSide; 2], f64),
+    exit: Option<ExitGap>,
+    last: Option<(Point2<f64>, ExitGap)>,
 }
 
 /// Keeps the referee's view of each target.
@@ -35,9 +64,9 @@ pub struct CaptureReferee {
     enclosed_since_s: Vec<Option<f64>>,
     /// When each target was captured, s.
     pub captured_at_s: Vec<Option<f64>>,
-    /// Since when a captured target's enclosure has been open, and the gap
-    /// it was heading for when it opened.
-    open_since: Vec<Option<BreakOut>>,
+    /// Since when a captured target's enclosure has been open, from where,
+    /// and the gap it is leaving through.
+    open_since: Vec<Option<Opening>>,
     /// Each captured target's break-out, if it broke out.
     pub broke_out: Vec<Option<BreakOut>>,
 }
@@ -71,16 +100,23 @@ impl CaptureReferee {
         false
     }
 
-    /// Watch captured target `k` that keeps escaping: an enclosure open for
-    /// the hold time (as long as a capture needs) is a break-out, dated from
-    /// when it opened, through the gap `gap` finds at that moment. Returns
-    /// the break-out on the tick it is confirmed.
+    /// Watch captured target `k` that keeps escaping, now at
+    /// `position_cm`: an enclosure open for the hold time (as long as a
+    /// capture needs) is a break-out, dated from when it opened. While it
+    /// is open, `exit` is asked each tick, until the target has crossed it,
+    /// for the gap it is leaving through from where it was when the
+    /// enclosure opened; the break-out names the first one crossed, with its
+    /// width at the crossing, or, if the target crossed none, the opening
+    /// `opening_now` found round it on the tick the enclosure opened.
+    /// Returns the break-out on the tick it is confirmed.
     pub fn watch(
         &mut self,
         k: usize,
         enclosed: bool,
         time_s: f64,
-        gap: impl FnOnce() -> ([GapSide; 2], f64),
+        position_cm: Point2<f64>,
+        exit: impl FnOnce(Point2<f64>) -> Option<ExitGap>,
+        opening_now: impl FnOnce() -> ([GapSide; 2], f64),
     ) -> Option<BreakOut> {
         if self.captured_at_s[k].is_none() || self.broke_out[k].is_some() {
             return None;
@@ -89,19 +125,43 @@ impl CaptureReferee {
             self.open_since[k] = None;
             return None;
         }
-        let opened = *self.open_since[k].get_or_insert_with(|| {
-            let (between, gap_cm) = gap();
-            BreakOut {
-                time_s,
-                between,
-                gap_cm,
-            }
+        let opening = self.open_since[k].get_or_insert_with(|| Opening {
+            time_s,
+            from_cm: position_cm,
+            opened_through: opening_now(),
+            exit: None,
+            last: None,
         });
-        if time_s - opened.time_s >= self.hold_s - 1e-9 {
-            self.broke_out[k] = Some(opened);
-            return Some(opened);
+        if !opening.exit.is_some_and(|e| e.crossed)
+            && let Some(mut found) = exit(opening.from_cm)
+        {
+            if found.crossed
+                && let Some((before_cm, before)) = opening.last
+                && before.between == found.between
+                && let Some((a, b)) = found.line_cm
+            {
+                found.gap_cm =
+                    width_at_crossing(before_cm, before.gap_cm, position_cm, found.gap_cm, a, b);
+            }
+            opening.exit = Some(found);
+            opening.last = Some((position_cm, found));
         }
-        None
+        if time_s - opening.time_s < self.hold_s - 1e-9 {
+            return None;
+        }
+        // Not crossed: the ring opened round a target that stayed put, and
+        // the break-out is the opening it had when the ring opened.
+        let (between, gap_cm) = match opening.exit {
+            Some(e) if e.crossed => (e.between, e.gap_cm),
+            _ => opening.opened_through,
+        };
+        let out = BreakOut {
+            time_s: opening.time_s,
+            between,
+            gap_cm,
+        };
+        self.broke_out[k] = Some(out);
+        Some(out)
     }
 
     /// Whether target `k` stayed in for `window_s` after its capture:
@@ -122,6 +182,55 @@ impl CaptureReferee {
     }
 }
 
+/// The width `before_cm`'s and `now_cm`'s looks gave a gap, interpolated to
+/// where the path between them crosses the line from `a` to `b`.
+fn width_at_crossing(
+    before_cm: Point2<f64>,
+    width_before_cm: f64,
+    now_cm: Point2<f64>,
+    width_now_cm: f64,
+    a: Point2<f64>,
+    b: Point2<f64>,
+) -> f64 {
+    let line = b - a;
+    let (d_before, d_now) = (line.perp(&(before_cm - a)), line.perp(&(now_cm - a)));
+    if (d_before - d_now).abs() < 1e-12 {
+        return width_now_cm;
+    }
+    let fraction = (d_before / (d_before - d_now)).clamp(0.0, 1.0);
+    width_before_cm + fraction * (width_now_cm - width_before_cm)
+}
+
+/// The gap a target that was at `from_cm` when its enclosure opened and is
+/// now at `now_cm` is leaving through: the blockers either side of its path
+/// as seen from `from_cm` ([`escape_gap`] along `now_cm - from_cm`), their
+/// free width now, and whether its centre has crossed the line between
+/// them. `None` while it has not moved.
+pub fn exit_gap(
+    from_cm: Point2<f64>,
+    now_cm: Point2<f64>,
+    hunters: &[(usize, Point2<f64>, f64)],
+    map: &StaticMap,
+    reach_cm: f64,
+) -> Option<ExitGap> {
+    let path = now_cm - from_cm;
+    if path.norm() < 1e-6 {
+        return None;
+    }
+    let (between, gap_cm, line_cm) = gap_between(from_cm, path, hunters, map, reach_cm);
+    let crossed = line_cm.is_some_and(|(a, b)| {
+        let line = b - a;
+        let side = |p: Point2<f64>| line.perp(&(p - a));
+        side(from_cm) * side(now_cm) < 0.0
+    });
+    Some(ExitGap {
+        between,
+        gap_cm,
+        line_cm,
+        crossed,
+    })
+}
+
 /// The gap a target at `target_cm` moving along `heading` passes through:
 /// the nearest blockers (hunter bodies of `(index, centre, radius)`, and
 /// walls or obstacles within `reach_cm`) either side of that direction, as
@@ -133,13 +242,57 @@ pub fn escape_gap(
     map: &StaticMap,
     reach_cm: f64,
 ) -> ([GapSide; 2], f64) {
-    /// A blocker as the gap finder sees it: which, where its nearest point
-    /// is, and (for a hunter) its centre and radius.
-    struct Side {
-        side: GapSide,
-        point_cm: Point2<f64>,
-        hunter: Option<(Point2<f64>, f64)>,
+    let (between, gap_cm, _) = gap_between(target_cm, heading, hunters, map, reach_cm);
+    (between, gap_cm)
+}
+
+/// The widest opening round a target at `target_cm`: of the blockers
+/// (hunter bodies of `(index, centre, radius)`, walls or obstacles within
+/// `reach_cm`) taken in angle order round it, the neighbouring pair with
+/// the most free width between their surfaces, and that width.
+pub fn widest_opening(
+    target_cm: Point2<f64>,
+    hunters: &[(usize, Point2<f64>, f64)],
+    map: &StaticMap,
+    reach_cm: f64,
+) -> ([GapSide; 2], f64) {
+    let mut sides = blockers_round(target_cm, hunters, map, reach_cm);
+    if sides.len() < 2 {
+        return ([GapSide::Surface, GapSide::Surface], f64::INFINITY);
     }
+    let angle = |s: &Side| {
+        let d = s.point_cm - target_cm;
+        crate::math::atan2(d.y, d.x)
+    };
+    sides.sort_by(|a, b| angle(a).total_cmp(&angle(b)));
+    (0..sides.len())
+        .map(|k| {
+            let (a, b) = (&sides[k], &sides[(k + 1) % sides.len()]);
+            ([a.side, b.side], width_between(a, b, map))
+        })
+        .max_by(|x, y| x.1.total_cmp(&y.1))
+        .expect("two blockers or more")
+}
+
+/// A line between two points, cm.
+type Line = (Point2<f64>, Point2<f64>);
+
+/// A blocker as the gap finders see it: which, where its nearest point is,
+/// and (for a hunter) its centre and radius.
+struct Side {
+    side: GapSide,
+    point_cm: Point2<f64>,
+    hunter: Option<(Point2<f64>, f64)>,
+}
+
+/// The hunters, and the walls and obstacles within `reach_cm`, round a
+/// target at `target_cm`.
+fn blockers_round(
+    target_cm: Point2<f64>,
+    hunters: &[(usize, Point2<f64>, f64)],
+    map: &StaticMap,
+    reach_cm: f64,
+) -> Vec<Side> {
     let mut sides: Vec<Side> = hunters
         .iter()
         .map(|&(index, centre, radius)| Side {
@@ -156,6 +309,30 @@ pub fn escape_gap(
             hunter: None,
         });
     }
+    sides
+}
+
+/// The free width between two blockers' surfaces, cm.
+fn width_between(a: &Side, b: &Side, map: &StaticMap) -> f64 {
+    let surface_gap = |(centre, radius): (Point2<f64>, f64)| map.clearance_cm(centre) - radius;
+    let width = match (a.hunter, b.hunter) {
+        (Some((p, rp)), Some((q, rq))) => (q - p).norm() - rp - rq,
+        (Some(h), None) | (None, Some(h)) => surface_gap(h),
+        (None, None) => (b.point_cm - a.point_cm).norm(),
+    };
+    width.max(0.0)
+}
+
+/// [`escape_gap`], with the line between the two blockers' points (hunter
+/// centres, nearest surface points) when they are two.
+fn gap_between(
+    target_cm: Point2<f64>,
+    heading: Vector2<f64>,
+    hunters: &[(usize, Point2<f64>, f64)],
+    map: &StaticMap,
+    reach_cm: f64,
+) -> ([GapSide; 2], f64, Option<Line>) {
+    let sides = blockers_round(target_cm, hunters, map, reach_cm);
     let heading_rad = crate::math::atan2(heading.y, heading.x);
     // Angle of each side anticlockwise from the heading, in [0, 2 pi).
     let angle = |s: &Side| {
@@ -165,16 +342,16 @@ pub fn escape_gap(
     let left = sides.iter().min_by(|a, b| angle(a).total_cmp(&angle(b)));
     let right = sides.iter().max_by(|a, b| angle(a).total_cmp(&angle(b)));
     let (Some(left), Some(right)) = (left, right) else {
-        return ([GapSide::Surface, GapSide::Surface], f64::INFINITY);
+        return ([GapSide::Surface, GapSide::Surface], f64::INFINITY, None);
     };
-    let surface_gap = |(centre, radius): (Point2<f64>, f64)| map.clearance_cm(centre) - radius;
-    let gap_cm = match (left.hunter, right.hunter) {
-        _ if std::ptr::eq(left, right) => f64::INFINITY,
-        (Some((a, ra)), Some((b, rb))) => (b - a).norm() - ra - rb,
-        (Some(h), None) | (None, Some(h)) => surface_gap(h),
-        (None, None) => (right.point_cm - left.point_cm).norm(),
-    };
-    ([left.side, right.side], gap_cm.max(0.0))
+    if std::ptr::eq(left, right) {
+        return ([left.side, right.side], f64::INFINITY, None);
+    }
+    (
+        [left.side, right.side],
+        width_between(left, right, map),
+        Some((left.point_cm, right.point_cm)),
+    )
 }
 
 #[cfg(test)]
@@ -197,17 +374,55 @@ mod tests {
         let mut referee = CaptureReferee::new(1, 1.0);
         referee.update(0, true, 0.0);
         assert!(referee.update(0, true, 1.0));
-        let gap = || ([GapSide::Hunter(1), GapSide::Hunter(2)], 7.5);
+        // Two hunters at (-10, 10) and (10, 10): the line y = 10. The
+        // target walks up from the origin.
+        let line = Some((Point2::new(-10.0, 10.0), Point2::new(10.0, 10.0)));
+        let exit = |gap_cm: f64, crossed: bool| {
+            move |_: Point2<f64>| {
+                Some(ExitGap {
+                    between: [GapSide::Hunter(1), GapSide::Hunter(2)],
+                    gap_cm,
+                    line_cm: line,
+                    crossed,
+                })
+            }
+        };
+        let at = |y: f64| Point2::new(0.0, y);
+        let no_opening = || -> ([GapSide; 2], f64) { ([GapSide::Surface, GapSide::Surface], 99.0) };
         // A flicker is not a break-out.
-        assert!(referee.watch(0, false, 2.0, gap).is_none());
-        assert!(referee.watch(0, true, 2.1, gap).is_none());
-        assert!(referee.watch(0, false, 3.0, gap).is_none());
+        assert!(
+            referee
+                .watch(0, false, 2.0, at(0.0), exit(12.0, false), no_opening)
+                .is_none()
+        );
+        assert!(
+            referee
+                .watch(0, true, 2.1, at(0.0), exit(12.0, false), no_opening)
+                .is_none()
+        );
+        assert!(
+            referee
+                .watch(0, false, 3.0, at(0.0), exit(12.0, false), no_opening)
+                .is_none()
+        );
         assert_eq!(referee.contained(0, 10.0, 3.5), None);
+        assert!(
+            referee
+                .watch(0, false, 3.2, at(8.0), exit(12.0, false), no_opening)
+                .is_none()
+        );
+        // Crossed between y = 8 and y = 12, halfway: the width then, half
+        // way from 12 to 8 cm. A later, wider look is not the exit.
+        assert!(
+            referee
+                .watch(0, false, 3.4, at(12.0), exit(8.0, true), no_opening)
+                .is_none()
+        );
         let out = referee
-            .watch(0, false, 4.0, gap)
+            .watch(0, false, 4.0, at(40.0), exit(30.0, true), no_opening)
             .expect("out after 1 s open");
         assert_eq!(out.time_s, 3.0);
-        assert_eq!(out.gap_cm, 7.5);
+        assert!((out.gap_cm - 10.0).abs() < 1e-12, "{out:?}");
         assert_eq!(referee.contained(0, 10.0, 4.0), Some(false));
         // A break-out after the window still leaves the capture contained.
         assert_eq!(referee.contained(0, 1.5, 4.0), Some(true));
@@ -230,5 +445,39 @@ mod tests {
         let (between, gap) = escape_gap(target, -Vector2::y(), &hunters, &map, 30.0);
         assert_eq!(between, [GapSide::Hunter(1), GapSide::Hunter(2)]);
         assert!((gap - (1700.0_f64.sqrt() - 10.0)).abs() < 1e-9, "gap {gap}");
+    }
+
+    #[test]
+    fn a_path_out_crosses_the_line_between_the_two_hunters_it_passes() {
+        let map = StaticMap::new(600.0, 280.0, 20.0, Vec::new());
+        let hunters = [
+            (0, Point2::new(292.0, 160.0), 5.0),
+            (1, Point2::new(308.0, 160.0), 5.0),
+            (2, Point2::new(300.0, 120.0), 5.0),
+        ];
+        let from = Point2::new(300.0, 140.0);
+        let inside = exit_gap(from, Point2::new(300.5, 150.0), &hunters, &map, 30.0).unwrap();
+        assert_eq!(inside.between, [GapSide::Hunter(0), GapSide::Hunter(1)]);
+        assert!(!inside.crossed);
+        assert!((inside.gap_cm - 6.0).abs() < 1e-9, "{inside:?}");
+        let out = exit_gap(from, Point2::new(300.5, 165.0), &hunters, &map, 30.0).unwrap();
+        assert!(out.crossed, "{out:?}");
+        assert!(exit_gap(from, from, &hunters, &map, 30.0).is_none());
+    }
+
+    #[test]
+    fn the_widest_opening_is_the_widest_neighbouring_pair() {
+        let map = StaticMap::new(600.0, 280.0, 20.0, Vec::new());
+        let target = Point2::new(300.0, 140.0);
+        // Hunters at 0, 90 and 180 degrees, 20 cm out: the open side is
+        // below, between hunters 2 (180) and 0 (0), 40 - 10 cm wide.
+        let hunters = [
+            (0, Point2::new(320.0, 140.0), 5.0),
+            (1, Point2::new(300.0, 160.0), 5.0),
+            (2, Point2::new(280.0, 140.0), 5.0),
+        ];
+        let (between, width) = widest_opening(target, &hunters, &map, 30.0);
+        assert_eq!(between, [GapSide::Hunter(2), GapSide::Hunter(0)]);
+        assert!((width - 30.0).abs() < 1e-9, "{width}");
     }
 }

@@ -13,7 +13,9 @@ mod spatial_grid;
 mod static_map;
 
 pub use capture::is_enclosed;
-pub use capture_referee::{BreakOut, CaptureReferee, GapSide, escape_gap};
+pub use capture_referee::{
+    BreakOut, CaptureReferee, ExitGap, GapSide, escape_gap, exit_gap, widest_opening,
+};
 pub use fault_schedule::{
     FaultSchedule, RadioConditions, ScheduledFault, describe as describe_fault,
 };

@@ -1,10 +1,10 @@
 //! The referee and judge stages of a step, and the run's summary: captures and break-outs from ground truth, how the run ended, and what it reports.
 
-use nalgebra::{Point2, Vector2};
+use nalgebra::Point2;
 
 use super::Simulation;
 use crate::metrics::{Outcome, RobotSummary, RunSummary, TargetSummary};
-use crate::mission::{EventKind, GapSide, MissionEvent, escape_gap, is_enclosed};
+use crate::mission::{EventKind, GapSide, MissionEvent, exit_gap, is_enclosed, widest_opening};
 use crate::physics::RobotKind;
 use crate::world::CapturedTarget;
 
@@ -88,8 +88,10 @@ impl Simulation {
         });
     }
 
-    /// Referee, a captured target that keeps escaping: a break-out once it
-    /// has left the ring, recorded with the gap it left through.
+    /// Referee, a captured target that keeps escaping: a break-out once its
+    /// ring has stayed open for the hold time, recorded with the gap it
+    /// left through (the blockers either side of its path from where it was
+    /// when the ring opened, as wide as they were when it crossed them).
     fn watch_for_break_out(
         &mut self,
         k: usize,
@@ -100,19 +102,21 @@ impl Simulation {
     ) {
         let index = self.target_indices[k];
         let position = positions[index];
-        let velocity = self.scene.body(index).linvel();
-        let heading = Vector2::new(f64::from(velocity.x), f64::from(velocity.y));
         let map = &self.hunter_map.static_map;
         let reach = self.spec.file.capture.distance_cm + 2.0 * self.radius_cm(index);
         let robots = &self.scene.robots;
-        let gap = || {
-            let sides: Vec<(usize, Point2<f64>, f64)> = nearby
+        let sides = || -> Vec<(usize, Point2<f64>, f64)> {
+            nearby
                 .iter()
                 .map(|&i| (i, positions[i], f64::from(robots[i].drive.limits.radius_cm)))
-                .collect();
-            escape_gap(position, heading, &sides, map, reach)
+                .collect()
         };
-        let Some(out) = self.referee.watch(k, enclosed, time_s, gap) else {
+        let exit = |from_cm| exit_gap(from_cm, position, &sides(), map, reach);
+        let opening_now = || widest_opening(position, &sides(), map, reach);
+        let Some(out) = self
+            .referee
+            .watch(k, enclosed, time_s, position, exit, opening_now)
+        else {
             return;
         };
         let side = |s: GapSide| match s {
