@@ -9,6 +9,16 @@ use common::{position, simulation};
 /// A target at the bottom wall with still hunters around it at the given
 /// (x, y) positions, escaping with `policy`.
 fn at_the_wall(hunters: &[(f64, f64)], target: (f64, f64), policy: &str) -> corral::Simulation {
+    at_the_wall_facing(hunters, target, 0.0, policy)
+}
+
+/// [`at_the_wall`] with the target starting at `heading_deg`.
+fn at_the_wall_facing(
+    hunters: &[(f64, f64)],
+    target: (f64, f64),
+    heading_deg: f64,
+    policy: &str,
+) -> corral::Simulation {
     let poses: Vec<String> = hunters
         .iter()
         .map(|(x, y)| format!("[{x}, {y}, 90.0]"))
@@ -25,7 +35,7 @@ spawn.poses = [{poses}]
 [targets]
 count = 1
 policy = "{policy}"
-spawn.poses = [[{tx}, {ty}, 0.0]]
+spawn.poses = [[{tx}, {ty}, {heading_deg}]]
 [timing]
 max_time_s = 20.0
 [capture]
@@ -107,35 +117,11 @@ fn escape_time_s(gap_on_the_left: bool, heading_deg: f64) -> Option<f64> {
         (325.0, 10.0),
         (288.0, 29.0),
     ];
-    let poses: Vec<String> = layout
+    let hunters: Vec<(f64, f64)> = layout
         .iter()
-        .map(|&(x, y)| {
-            let x = if gap_on_the_left { x } else { 600.0 - x };
-            format!("[{x}, {y}, 90.0]")
-        })
+        .map(|&(x, y)| (if gap_on_the_left { x } else { 600.0 - x }, y))
         .collect();
-    let mut sim = simulation(&format!(
-        r#"
-algorithm = "scripted"
-[arena]
-width_cm = 600.0
-height_cm = 280.0
-[hunters]
-count = 5
-spawn.poses = [{}]
-[targets]
-count = 1
-policy = "escape"
-spawn.poses = [[300.0, 5.5, {heading_deg}]]
-[timing]
-max_time_s = 10.0
-[capture]
-hold_s = 1000.0
-[scripted]
-segments = [{{ duration_s = 100.0, v_cm_s = 0.0 }}]
-"#,
-        poses.join(", ")
-    ));
+    let mut sim = at_the_wall_facing(&hunters, (300.0, 5.5), heading_deg, "escape");
     while sim.time_s() < 10.0 {
         sim.step();
         let (x, y) = position(&sim, 5);
