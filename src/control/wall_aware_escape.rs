@@ -43,6 +43,12 @@ const HUNTER_MARGIN_CM: f64 = 0.1;
 /// the hunters, keeping this far inside the sector's edges, rad.
 const EDGE_MARGIN_RAD: f64 = 0.35;
 
+/// The index of the tried direction nearest `angle_rad`.
+fn direction_index(angle_rad: f64) -> usize {
+    let step = TAU / DIRECTIONS as f64;
+    ((angle_rad.rem_euclid(TAU) / step).round() as usize) % DIRECTIONS
+}
+
 /// Distance along unit `direction` from `from` to the disc at `centre` of
 /// `radius`, if the ray meets it.
 fn ray_to_disc(
@@ -146,9 +152,8 @@ impl WallAwareEscape {
     fn chosen_sector(&self, open: &[bool]) -> Option<(usize, usize)> {
         let sectors = Self::open_sectors(open);
         let widest = sectors.iter().copied().max_by_key(|&(_, length)| length)?;
-        let step = TAU / DIRECTIONS as f64;
         let kept = self.previous_angle_rad.and_then(|angle| {
-            let k = ((angle.rem_euclid(TAU) / step).round() as usize) % DIRECTIONS;
+            let k = direction_index(angle);
             sectors.iter().copied().find(|&(first, length)| {
                 (k + DIRECTIONS - first) % DIRECTIONS < length
                     && length as f64 >= KEEP_SECTOR_FRACTION * widest.1 as f64
@@ -208,9 +213,7 @@ impl Controller for WallAwareEscape {
         // until it faces open space. Otherwise which way the turn happens to
         // sweep (into the hunters, or into the wall) would decide the
         // escape, and mirror-image worlds would not escape alike.
-        let heading = observation.pose_in_world.heading_rad.rem_euclid(TAU);
-        let facing = ((heading / step).round() as usize) % DIRECTIONS;
-        if !open[facing] {
+        if !open[direction_index(observation.pose_in_world.heading_rad)] {
             twist.v_cm_s = 0.0;
         }
         Command::Drive(twist)

@@ -189,6 +189,11 @@ pub fn summarize(rows: &[TrialResult], order: &ContenderOrder) -> ComparisonSumm
                 .filter(|r| r.capture_time_s.is_some())
                 .map(|r| r.energy_used)
                 .collect();
+            let hold_contacts: Vec<f64> = mine
+                .iter()
+                .filter_map(|r| r.hold_contacts.map(|c| c as f64))
+                .collect();
+            let hold_energy: Vec<f64> = mine.iter().filter_map(|r| r.hold_energy_used).collect();
             AlgorithmSummary {
                 algorithm: name.clone(),
                 trials: mine.len(),
@@ -220,11 +225,8 @@ pub fn summarize(rows: &[TrialResult], order: &ContenderOrder) -> ComparisonSumm
                         .sum::<f64>()
                         / mine.len() as f64
                 },
-                hold_contacts_mean: mean_of(
-                    mine.iter()
-                        .filter_map(|r| r.hold_contacts.map(|c| c as f64)),
-                ),
-                hold_energy_used_mean: mean_of(mine.iter().filter_map(|r| r.hold_energy_used)),
+                hold_contacts_mean: describe(&hold_contacts).mean,
+                hold_energy_used_mean: describe(&hold_energy).mean,
                 max_impact_speed_cm_s: mine
                     .iter()
                     .map(|r| r.max_impact_speed_cm_s)
@@ -297,12 +299,6 @@ fn paired_summary(rows: &[TrialResult], first: &str, second: &str) -> PairedSumm
 
 fn opt(value: Option<f64>, scale: f64, digits: usize) -> String {
     value.map_or_else(|| "-".to_owned(), |v| format!("{:.*}", digits, v * scale))
-}
-
-/// The mean of `values`, `None` when there are none.
-fn mean_of(values: impl Iterator<Item = f64>) -> Option<f64> {
-    let (sum, count) = values.fold((0.0, 0_usize), |(s, n), v| (s + v, n + 1));
-    (count > 0).then(|| sum / count as f64)
 }
 
 /// The table `corral compare` prints.

@@ -76,8 +76,6 @@ impl TrialResult {
         // Every column counts up to the capture when the run went on after
         // it; the hold after it has columns of its own.
         let collisions = summary.collisions_at_capture.unwrap_or(summary.collisions);
-        let contacts =
-            |c: &crate::metrics::CollisionSummary| c.robot_robot + c.robot_wall + c.robot_obstacle;
         Self {
             world: world.to_owned(),
             algorithm: summary.algorithm.clone(),
@@ -121,7 +119,7 @@ impl TrialResult {
             collisions_target_target: collisions.target_target,
             hold_contacts: summary
                 .collisions_at_capture
-                .map(|at| contacts(&summary.collisions) - contacts(&at)),
+                .map(|at| summary.collisions.contact_starts() - at.contact_starts()),
             hold_energy_used: summary
                 .hunter_energy_used_at_capture_mean
                 .map(|at| summary.hunter_energy_used_mean - at),

@@ -69,6 +69,13 @@ pub struct CollisionSummary {
     pub target_target: u64,
 }
 
+impl CollisionSummary {
+    /// Every contact start: robot-robot, robot-wall and robot-obstacle.
+    pub fn contact_starts(&self) -> u64 {
+        self.robot_robot + self.robot_wall + self.robot_obstacle
+    }
+}
+
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 /// One target's fate.
 pub struct TargetSummary {

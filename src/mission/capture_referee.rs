@@ -39,20 +39,20 @@ pub struct ExitGap {
     /// Their free width now, cm.
     pub gap_cm: f64,
     /// The line between them (hunter centres, nearest surface points).
-    pub line_cm: Option<(Point2<f64>, Point2<f64>)>,
+    pub line_cm: Option<Line>,
     /// Whether the target's centre is past that line.
     pub crossed: bool,
 }
 
-/// A captured target's open enclosure: since when, from where, the gap it
-/// is leaving through (kept once crossed), and the last tick's look at it.
+/// A captured target's open enclosure: since when, from where, and the
+/// last look at the gap it is leaving through (where the target was, and
+/// the gap; kept once crossed).
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Opening {
     time_s: f64,
     from_cm: Point2<f64>,
     /// The widest opening round the target when its enclosure opened.
     opened_through: ([GapSide; 2], f64),
-    exit: Option<ExitGap>,
     last: Option<(Point2<f64>, ExitGap)>,
 }
 
@@ -129,10 +129,9 @@ impl CaptureReferee {
             time_s,
             from_cm: position_cm,
             opened_through: opening_now(),
-            exit: None,
             last: None,
         });
-        if !opening.exit.is_some_and(|e| e.crossed)
+        if !opening.last.is_some_and(|(_, e)| e.crossed)
             && let Some(mut found) = exit(opening.from_cm)
         {
             if found.crossed
@@ -143,7 +142,6 @@ impl CaptureReferee {
                 found.gap_cm =
                     width_at_crossing(before_cm, before.gap_cm, position_cm, found.gap_cm, a, b);
             }
-            opening.exit = Some(found);
             opening.last = Some((position_cm, found));
         }
         if time_s - opening.time_s < self.hold_s - 1e-9 {
@@ -151,8 +149,8 @@ impl CaptureReferee {
         }
         // Not crossed: the ring opened round a target that stayed put, and
         // the break-out is the opening it had when the ring opened.
-        let (between, gap_cm) = match opening.exit {
-            Some(e) if e.crossed => (e.between, e.gap_cm),
+        let (between, gap_cm) = match opening.last {
+            Some((_, e)) if e.crossed => (e.between, e.gap_cm),
             _ => opening.opened_through,
         };
         let out = BreakOut {
@@ -192,8 +190,7 @@ fn width_at_crossing(
     a: Point2<f64>,
     b: Point2<f64>,
 ) -> f64 {
-    let line = b - a;
-    let (d_before, d_now) = (line.perp(&(before_cm - a)), line.perp(&(now_cm - a)));
+    let (d_before, d_now) = (side_of((a, b), before_cm), side_of((a, b), now_cm));
     if (d_before - d_now).abs() < 1e-12 {
         return width_now_cm;
     }
@@ -218,11 +215,7 @@ pub fn exit_gap(
         return None;
     }
     let (between, gap_cm, line_cm) = gap_between(from_cm, path, hunters, map, reach_cm);
-    let crossed = line_cm.is_some_and(|(a, b)| {
-        let line = b - a;
-        let side = |p: Point2<f64>| line.perp(&(p - a));
-        side(from_cm) * side(now_cm) < 0.0
-    });
+    let crossed = line_cm.is_some_and(|line| side_of(line, from_cm) * side_of(line, now_cm) < 0.0);
     Some(ExitGap {
         between,
         gap_cm,
@@ -275,7 +268,13 @@ pub fn widest_opening(
 }
 
 /// A line between two points, cm.
-type Line = (Point2<f64>, Point2<f64>);
+pub type Line = (Point2<f64>, Point2<f64>);
+
+/// Which side of the line from `a` to `b` the point `p` lies on, scaled by
+/// its distance from it: positive on the left, negative on the right.
+fn side_of((a, b): Line, p: Point2<f64>) -> f64 {
+    (b - a).perp(&(p - a))
+}
 
 /// A blocker as the gap finders see it: which, where its nearest point is,
 /// and (for a hunter) its centre and radius.
