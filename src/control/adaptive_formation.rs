@@ -13,7 +13,7 @@ use crate::mission::{Location, StaticMap};
 /// slots (8 in the center, 5 at a border, 3 in a corner on the paper's
 /// platform). Where it does not (a target flush against a wall, whose slots
 /// along the wall miss by a fraction of a centimetre), the slot slides
-/// along the ring until its hunter fits: see [`close_wall_gaps`].
+/// along the ring until its hunter fits (see `close_wall_gaps`).
 #[derive(Debug, Clone, Default)]
 pub struct AdaptiveFormation;
 
