@@ -23,9 +23,12 @@ pub(crate) fn stdout_error(error: std::io::Error) -> anyhow::Error {
 }
 
 mod arguments;
-mod experiment_commands;
+mod compare_command;
 mod log_commands;
+mod merge_command;
 mod run_command;
+mod sweep_command;
+mod trial_options;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -36,9 +39,11 @@ use corral::WorldSpec;
 use corral::logging::{ArenaExtent, foxglove_layout};
 use corral::world::plan_spawn;
 
-use experiment_commands::{CompareArgs, SweepArgs, compare, merge, sweep};
+use compare_command::{CompareArgs, compare};
 use log_commands::{contacts, diff_logs, inspect, verify_log};
+use merge_command::merge;
 use run_command::{RunArgs, run_world};
+use sweep_command::{SweepArgs, sweep};
 
 /// corral: physics-based multi-robot encirclement simulator.
 #[derive(Debug, Parser)]
