@@ -2,6 +2,7 @@
 
 mod baseline;
 mod comparison;
+mod comparison_summary;
 mod contender;
 mod contender_order;
 mod convergence;
@@ -13,16 +14,15 @@ mod statistics;
 mod sweep;
 mod sweep_summary;
 mod thread_pool;
+mod trial_plan;
 mod trial_result;
 
 pub use crate::provenance::world_hash;
 pub use baseline::{
     BaselineChange, Change, SIGNIFICANCE, baseline_table, compare_to_baseline, mcnemar_exact_p,
 };
-pub use comparison::{
-    AlgorithmSummary, COMPARE_OUTPUTS, ComparisonSummary, PairedSummary, TrialSpec, canonical,
-    plan_trials, plural, read_trials, run_trial, run_trials, summarize, table, write_outputs,
-};
+pub use comparison::{COMPARE_OUTPUTS, plural, read_trials, table, write_outputs};
+pub use comparison_summary::{AlgorithmSummary, ComparisonSummary, PairedSummary, summarize};
 pub use contender::{Contender, contender_order, run_contenders};
 pub use contender_order::ContenderOrder;
 pub use convergence::{
@@ -36,4 +36,5 @@ pub use statistics::{
 };
 pub use sweep::{SweepAxis, combinations, with_setting};
 pub use sweep_summary::{SweepPoint, sweep_table, write_sweep_outputs};
+pub use trial_plan::{TrialSpec, canonical, plan_trials, run_trial, run_trials};
 pub use trial_result::{CSV_HEADER, TrialResult};

@@ -7,7 +7,8 @@ use plotters::prelude::*;
 use serde::Serialize;
 
 use crate::error::Result;
-use crate::experiments::comparison::{ComparisonSummary, plural, summarize};
+use crate::experiments::comparison::plural;
+use crate::experiments::comparison_summary::{ComparisonSummary, summarize};
 use crate::experiments::contender_order::ContenderOrder;
 use crate::experiments::plots::{
     Drawing, Drawn, LABEL_PX, TICK_PX, style_of, text_style, tick, write_figure,
