@@ -6,6 +6,7 @@ mod comparison_summary;
 mod contender;
 mod contender_order;
 mod convergence;
+mod drawing;
 mod pdf_backend;
 mod plots;
 mod shard;

@@ -10,9 +10,10 @@ use crate::error::Result;
 use crate::experiments::comparison::plural;
 use crate::experiments::comparison_summary::{ComparisonSummary, summarize};
 use crate::experiments::contender_order::ContenderOrder;
-use crate::experiments::plots::{
+use crate::experiments::drawing::{
     Drawing, Drawn, LABEL_PX, TICK_PX, style_of, text_style, tick, write_figure,
 };
+
 use crate::experiments::sweep::SweepAxis;
 use crate::experiments::trial_result::TrialResult;
 use crate::files::write_atomically;

@@ -146,7 +146,7 @@ impl Default for EnergyFile {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum EnergyMeter {
-    /// The DC motor model ([`MotorFile`]): mechanical power where positive
+    /// The DC motor model ([`MotorFile`](crate::world::MotorFile)): mechanical power where positive
     /// (or returned with regenerative braking), plus copper losses `I^2 R`
     /// and the electronics draw. A stalled motor pays its copper losses.
     #[default]
