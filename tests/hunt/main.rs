@@ -9,6 +9,7 @@ mod common;
 
 mod captured_targets_hold_or_break_out;
 mod determinism_same_seed_same_run;
+mod enclosure_agrees_with_free_space;
 mod events_are_worth_reading;
 mod exhausted_hunters_leave_the_hunt;
 mod faults_during_a_hunt;
