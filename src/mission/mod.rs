@@ -2,6 +2,7 @@
 
 mod capture;
 mod capture_referee;
+mod exit_gap;
 mod fault_schedule;
 mod location;
 mod mailbox;
@@ -13,9 +14,8 @@ mod spatial_grid;
 mod static_map;
 
 pub use capture::is_enclosed;
-pub use capture_referee::{
-    BreakOut, CaptureReferee, ExitGap, GapSide, escape_gap, exit_gap, widest_opening,
-};
+pub use capture_referee::{BreakOut, CaptureReferee};
+pub use exit_gap::{ExitGap, GapSide, Line, escape_gap, exit_gap, widest_opening};
 pub use fault_schedule::{
     FaultSchedule, RadioConditions, ScheduledFault, describe as describe_fault,
 };
