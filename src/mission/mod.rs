@@ -8,6 +8,7 @@ mod location;
 mod mailbox;
 mod message;
 mod mission_event;
+mod ordered_matching;
 mod radio;
 mod slot_assignment;
 mod spatial_grid;
