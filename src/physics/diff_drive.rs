@@ -3,106 +3,10 @@
 use rapier2d::prelude::*;
 
 use crate::control::Twist;
-use crate::physics::units::{FORCE_PER_NEWTON, GRAVITY_CM_S2, JOULES_PER_INTERNAL_ENERGY};
-use crate::world::{EnergyMeter, RobotModelFile};
-
-/// The physical limits of one robot's drive, in internal units.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct DriveLimits {
-    /// Body radius, cm.
-    pub radius_cm: f32,
-    /// Mass, kg.
-    pub mass_kg: f32,
-    /// Distance between the wheels, cm.
-    pub wheel_base_cm: f32,
-    /// Wheel speed limit, cm/s.
-    pub max_wheel_speed_cm_s: f32,
-    /// Wheel acceleration limit, cm/s^2.
-    pub max_wheel_accel_cm_s2: f32,
-    /// Per wheel, internal force units.
-    pub max_force: f32,
-    /// Tyre-ground friction coefficient.
-    pub lateral_grip: f32,
-    /// Rolling-resistance coefficient.
-    pub rolling_resistance: f32,
-    /// Share of drawn energy that becomes wheel work (mechanical meter).
-    pub drive_efficiency: f32,
-    /// How the motors' drawn energy is metered, and the motor model's
-    /// constants for the electrical meter.
-    pub meter: EnergyMeter,
-    /// Amperes per unit of internal wheel force: wheel radius / k_t.
-    pub amps_per_force: f64,
-    /// Motor winding resistance R, ohm.
-    pub winding_resistance_ohm: f64,
-    /// Constant draw of the electronics, W.
-    pub electronics_power_w: f64,
-    /// A braking motor returns its mechanical power.
-    pub regenerative_braking: bool,
-}
-
-impl DriveLimits {
-    /// Limits of a robot with the paper's mechanical meter; see [`DriveLimits::with_meter`].
-    pub fn from_model(model: &RobotModelFile) -> Self {
-        Self::with_meter(model, EnergyMeter::Mechanical)
-    }
-
-    /// The limits of `model`, metered by `meter`.
-    pub fn with_meter(model: &RobotModelFile, meter: EnergyMeter) -> Self {
-        Self {
-            radius_cm: model.radius_cm as f32,
-            mass_kg: model.mass_kg as f32,
-            wheel_base_cm: model.wheel_base_cm as f32,
-            max_wheel_speed_cm_s: model.max_wheel_speed_cm_s as f32,
-            max_wheel_accel_cm_s2: model.max_wheel_accel_cm_s2 as f32,
-            max_force: model.max_drive_force_n as f32 * FORCE_PER_NEWTON,
-            lateral_grip: model.lateral_grip as f32,
-            rolling_resistance: model.rolling_resistance as f32,
-            drive_efficiency: model.drive_efficiency as f32,
-            meter,
-            // Internal force is 0.01 N, the wheel radius cm / 100 m.
-            amps_per_force: (0.01 * model.wheel_radius_cm * 0.01)
-                / model.motor.torque_constant_n_m_per_a,
-            winding_resistance_ohm: model.motor.winding_resistance_ohm,
-            electronics_power_w: model.motor.electronics_power_w,
-            regenerative_braking: model.motor.regenerative_braking,
-        }
-    }
-
-    /// Largest traction force of one wheel, internal units: the motor's
-    /// force limit, or tyre-ground friction (the grip coefficient times the
-    /// wheel's half of the weight), whichever is lower.
-    pub fn traction_limit(&self) -> f32 {
-        self.max_force
-            .min(self.lateral_grip * 0.5 * self.mass_kg * GRAVITY_CM_S2)
-    }
-
-    /// Largest sideways grip force of the tyres, internal units: Coulomb
-    /// friction, the grip coefficient times the weight.
-    pub fn grip_limit(&self) -> f32 {
-        self.lateral_grip * self.mass_kg * GRAVITY_CM_S2
-    }
-
-    /// Yaw inertia of a uniform disc, kg*cm^2.
-    pub fn inertia(&self) -> f32 {
-        0.5 * self.mass_kg * self.radius_cm * self.radius_cm
-    }
-
-    /// Wheel speeds (left, right) for a twist, scaled together so the faster
-    /// wheel respects the speed limit and the path's curvature is kept.
-    pub fn wheel_speeds_for(&self, twist: Twist) -> [f32; 2] {
-        let half_base = 0.5 * self.wheel_base_cm;
-        let v = twist.v_cm_s as f32;
-        let omega = twist.omega_rad_s as f32;
-        let (left, right) = (v - omega * half_base, v + omega * half_base);
-        let fastest = left.abs().max(right.abs());
-        if fastest > self.max_wheel_speed_cm_s {
-            let scale = self.max_wheel_speed_cm_s / fastest;
-            [left * scale, right * scale]
-        } else {
-            [left, right]
-        }
-    }
-}
+use crate::physics::drive_limits::DriveLimits;
+use crate::physics::units::{GRAVITY_CM_S2, JOULES_PER_INTERNAL_ENERGY};
+use crate::physics::wheel_ground::{body_axes, rolling_impulses, turned_by, wheel_ground_speeds};
+use crate::world::EnergyMeter;
 
 /// What the actuator did during one physics step, kept to meter its work afterwards.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -131,9 +35,6 @@ pub struct DiffDrive {
     servo_gain_for: (f32, f32),
 }
 
-/// Gauss-Seidel sweeps over the two wheels' rolling resistance.
-const ROLLING_ITERATIONS: usize = 4;
-
 /// Integral gain of the wheel-speed servo, 1/s^2 (per kg on the wheel): a
 /// stalled wheel 30 cm/s below its setpoint winds up to a 1 N limit in
 /// about 0.2 s on a 0.3 kg robot.
@@ -157,75 +58,6 @@ pub enum GripSolve {
     InSolver,
     /// By the drive, on the body alone (nothing can push the robot this step).
     OnBody,
-}
-
-/// A heading (with its left normal) turned by `angle_rad`.
-fn turned_by(heading: Vector, normal: Vector, angle_rad: f32) -> Vector {
-    if angle_rad == 0.0 {
-        // What the turn below gives for no turn, without the sine and cosine.
-        return heading;
-    }
-    let (sin, cos) = angle_rad.sin_cos();
-    heading * cos + normal * sin
-}
-
-/// Heading unit vector and its left normal for a body.
-fn body_axes(body: &RigidBody) -> (Vector, Vector) {
-    let rotation = body.rotation();
-    let heading = Vector::new(rotation.cos(), rotation.sin());
-    (heading, Vector::new(-heading.y, heading.x))
-}
-
-/// Ground speeds (left, right) of the wheel contacts along the heading.
-pub fn wheel_ground_speeds(body: &RigidBody, wheel_base_cm: f32) -> [f32; 2] {
-    let (heading, _) = body_axes(body);
-    let forward = body.linvel().dot(heading);
-    let spin = body.angvel() * 0.5 * wheel_base_cm;
-    [forward - spin, forward + spin]
-}
-
-/// The two wheels' rolling-resistance impulses for wheel ground speeds
-/// `speeds`: projected Gauss-Seidel sweeps of `r_i <- clamp(r_i - u_i / own)`
-/// with `u_i` the wheel's speed after both impulses (`own`, `cross`: the
-/// wheel's response to its own and the other wheel's impulse), each impulse
-/// within `cap`, until a sweep changes nothing or after
-/// [`ROLLING_ITERATIONS`] sweeps.
-///
-/// A rolling wheel is almost always at its bound. Where the division cannot
-/// change the clamped result, it is skipped: a wheel at a bound whose speed
-/// pushes it further out stays there, and a first update from zero whose
-/// speed is more than `own * cap` reaches the bound. Both give the same bits
-/// as the division and clamp would (`rolling_impulses_match_the_plain_sweeps`).
-fn rolling_impulses(speeds: [f32; 2], own: f32, cross: f32, cap: f32) -> [f32; 2] {
-    // For a normal positive bound, a speed above this is above own * cap
-    // whatever the rounding of the product, so its quotient is at least cap.
-    let saturating = own * cap * (1.0 + 1.0e-4);
-    let shortcuts = cap > 0.0 && (own * cap).is_normal() && saturating.is_finite();
-    let update = |r: f32, now: f32| {
-        if shortcuts {
-            if (r == -cap && now >= 0.0) || (r == 0.0 && now > saturating) {
-                return -cap;
-            }
-            if (r == cap && now <= 0.0) || (r == 0.0 && now < -saturating) {
-                return cap;
-            }
-        }
-        (r - now / own).clamp(-cap, cap)
-    };
-    let mut rolling = [0.0_f32; 2];
-    for _ in 0..ROLLING_ITERATIONS {
-        let before = rolling;
-        for i in 0..2 {
-            let now = speeds[i] + own * rolling[i] + cross * rolling[1 - i];
-            rolling[i] = update(rolling[i], now);
-        }
-        // A sweep that changed nothing is a fixed point: the remaining
-        // sweeps would repeat it (usually both wheels at the cap).
-        if rolling.map(f32::to_bits) == before.map(f32::to_bits) {
-            break;
-        }
-    }
-    rolling
 }
 
 impl DiffDrive {
@@ -461,79 +293,5 @@ impl DiffDrive {
                 drawn_j.max(0.0) / JOULES_PER_INTERNAL_ENERGY
             }
         }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn limits() -> DriveLimits {
-        DriveLimits::from_model(&RobotModelFile::default())
-    }
-
-    #[test]
-    fn wheel_speeds_keep_curvature_when_clamped() {
-        let limits = limits();
-        let twist = Twist {
-            v_cm_s: 100.0,
-            omega_rad_s: 2.0,
-        };
-        let [left, right] = limits.wheel_speeds_for(twist);
-        assert!((right - limits.max_wheel_speed_cm_s).abs() < 1e-4);
-        let curvature = (right - left) / limits.wheel_base_cm / (0.5 * (left + right));
-        assert!((curvature - 0.02).abs() < 1e-5, "{curvature}");
-    }
-
-    /// The sweeps as they were written before the shortcuts: every update divides.
-    fn plain_sweeps(speeds: [f32; 2], own: f32, cross: f32, cap: f32) -> [f32; 2] {
-        let mut rolling = [0.0_f32; 2];
-        for _ in 0..ROLLING_ITERATIONS {
-            let before = rolling;
-            for i in 0..2 {
-                let now = speeds[i] + own * rolling[i] + cross * rolling[1 - i];
-                rolling[i] = (rolling[i] - now / own).clamp(-cap, cap);
-            }
-            if rolling.map(f32::to_bits) == before.map(f32::to_bits) {
-                break;
-            }
-        }
-        rolling
-    }
-
-    proptest::proptest! {
-        #[test]
-        fn rolling_impulses_match_the_plain_sweeps(
-            left in proptest::prop_oneof![-60.0f32..60.0, -1.0f32..1.0, proptest::num::f32::ANY],
-            right in proptest::prop_oneof![-60.0f32..60.0, -1.0f32..1.0, proptest::num::f32::ANY],
-            own in proptest::prop_oneof![1.0f32..20.0, proptest::num::f32::POSITIVE],
-            cross in -20.0f32..20.0,
-            cap in proptest::prop_oneof![0.0f32..0.2, proptest::num::f32::POSITIVE | proptest::num::f32::ZERO],
-        ) {
-            // Speeds right at the bound and a few ulps below it, where
-            // rounding decides.
-            let at_bound = own * cap;
-            let below = |ulps: u32| f32::from_bits(at_bound.to_bits().saturating_sub(ulps));
-            for speeds in [
-                [left, right],
-                [at_bound, -at_bound],
-                [below(1), -below(2)],
-                [below(3), right],
-                [left, at_bound * 1.0001],
-            ] {
-                let fast = rolling_impulses(speeds, own, cross, cap).map(f32::to_bits);
-                let plain = plain_sweeps(speeds, own, cross, cap).map(f32::to_bits);
-                proptest::prop_assert_eq!(fast, plain, "speeds {:?}", speeds);
-            }
-        }
-    }
-
-    #[test]
-    fn spin_in_place_uses_opposite_wheels() {
-        let [left, right] = limits().wheel_speeds_for(Twist {
-            v_cm_s: 0.0,
-            omega_rad_s: 1.0,
-        });
-        assert!((left + right).abs() < 1e-6 && right > 0.0);
     }
 }

@@ -7,7 +7,8 @@ use crate::physics::contact_record::ContactRecord;
 use crate::physics::contact_tracker::{
     CollisionCounts, ContactChanges, ContactTotals, ContactTracker,
 };
-use crate::physics::diff_drive::{DiffDrive, DriveLimits, GripSolve};
+use crate::physics::diff_drive::{DiffDrive, GripSolve};
+use crate::physics::drive_limits::DriveLimits;
 use crate::physics::robot_body::RobotBody;
 use crate::physics::robot_kind::RobotKind;
 use crate::world::{EnergyMeter, RobotModelFile, SpawnPlan, SpawnPose, WorldSpec, obstacle_shape};
