@@ -54,7 +54,7 @@ fn parse_algorithm(name: &str) -> Option<Algorithm> {
 
 /// What to say about a divergence given the build that wrote the log.
 fn build_note(written_by: Option<&str>) -> Option<String> {
-    let this = crate::logging::run_recorder::build_name();
+    let this = crate::logging::run_info::build_name();
     match written_by {
         Some(build) if build != this => Some(format!(
             "the log was written by a {build} build and this is a {this} build: \

@@ -6,11 +6,9 @@
 
 use std::collections::BTreeMap;
 use std::fs::File;
-use std::io::{Cursor, Seek, SeekFrom, Write};
+use std::io::{Cursor, Write};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
-use std::sync::mpsc::{SyncSender, sync_channel};
-use std::thread::JoinHandle;
 
 use foxglove::{Context, McapAttachment, McapWriteOptions, McapWriterHandle};
 
@@ -18,58 +16,13 @@ use crate::error::{CorralError, Result};
 use crate::logging::corral_messages::{Contact, ContactPhase};
 use crate::logging::frame::{Frame, time_ns};
 use crate::logging::frame_logger::{FrameLogger, LogItem};
+use crate::logging::log_target::LogTarget;
+use crate::logging::logger_queue::{LoggerQueue, LoggerStopped};
 use crate::logging::positioned_writer::{IoErrorSlot, PositionedWriter};
+use crate::logging::run_info::run_info;
 use crate::logging::scene_encoder;
 use crate::logging::subprotocol_relay::SubprotocolRelay;
 use crate::simulation::{RunLog, Simulation};
-
-/// What a run log says about itself before the first message.
-#[derive(Debug, Clone, PartialEq)]
-pub struct RunInfo {
-    /// The `corral` metadata record: seed, algorithm, world path, version, build...
-    pub metadata: BTreeMap<String, String>,
-    /// Name and text of the world file, attached verbatim.
-    pub world_name: String,
-    /// The world file's text, embedded as an attachment.
-    pub world_text: String,
-}
-
-/// Where the MCAP bytes go: a file (written under a partial name and renamed
-/// when finished) or memory (tests, `verify`'s replay).
-pub enum LogTarget {
-    File(File),
-    Memory(Cursor<Vec<u8>>),
-}
-
-impl Write for LogTarget {
-    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
-        match self {
-            Self::File(f) => f.write(buf),
-            Self::Memory(m) => m.write(buf),
-        }
-    }
-    fn write_all(&mut self, buf: &[u8]) -> std::io::Result<()> {
-        match self {
-            Self::File(f) => f.write_all(buf),
-            Self::Memory(m) => m.write_all(buf),
-        }
-    }
-    fn flush(&mut self) -> std::io::Result<()> {
-        match self {
-            Self::File(f) => f.flush(),
-            Self::Memory(m) => m.flush(),
-        }
-    }
-}
-
-impl Seek for LogTarget {
-    fn seek(&mut self, pos: SeekFrom) -> std::io::Result<u64> {
-        match self {
-            Self::File(f) => f.seek(pos),
-            Self::Memory(m) => m.seek(pos),
-        }
-    }
-}
 
 /// The file a log goes to: its final path and the partial one used until then.
 struct LogPaths {
@@ -82,16 +35,6 @@ fn display_path(paths: Option<&LogPaths>) -> PathBuf {
     paths.map_or_else(|| PathBuf::from("<memory>"), |p| p.path.clone())
 }
 
-/// Batches queued for the logger thread before the simulation waits for it:
-/// enough that the simulation rarely waits on a small world.
-const QUEUE: usize = 32;
-/// Items per batch: waking the logger thread for every frame costs the
-/// simulation more than the frame does. A live run sends every frame at once.
-const BATCH: usize = 16;
-/// Robot states per batch, at most: big worlds send a batch per frame, so
-/// the queue holds at most `QUEUE` frames (a few tens of MB at 10,000 robots).
-const BATCH_ROBOTS: usize = 4096;
-
 /// Writes a run. Log time is simulation time in ns from 0.
 pub struct RunRecorder {
     context: Arc<Context>,
@@ -99,75 +42,8 @@ pub struct RunRecorder {
     paths: Option<LogPaths>,
     io_error: IoErrorSlot,
     live: Option<(foxglove::WebSocketServerHandle, SubprotocolRelay)>,
-    logger: Option<(SyncSender<Vec<LogItem>>, JoinHandle<()>)>,
-    /// Items not yet handed to the logger thread, and the robot states in them.
-    batch: Vec<LogItem>,
-    batch_robots: usize,
+    logger: LoggerQueue,
     steps_per_frame: u64,
-}
-
-/// Which build writes logs: `enhanced-determinism` (the same bits on every
-/// machine) or `default` (bit-identical only on the machine that ran it).
-pub fn build_name() -> &'static str {
-    if cfg!(feature = "enhanced-determinism") {
-        "enhanced-determinism"
-    } else {
-        "default"
-    }
-}
-
-/// The metadata a log opens with.
-pub fn run_info(sim: &Simulation) -> RunInfo {
-    let spec = &sim.spec;
-    let mut metadata = BTreeMap::new();
-    metadata.insert("seed".to_owned(), sim.seed.to_string());
-    metadata.insert("algorithm".to_owned(), sim.algorithm_name.clone());
-    metadata.insert("world".to_owned(), spec.path.display().to_string());
-    metadata.insert(
-        "corral_version".to_owned(),
-        env!("CARGO_PKG_VERSION").to_owned(),
-    );
-    metadata.insert(
-        "log_rate_hz".to_owned(),
-        spec.file.logging.rate_hz.to_string(),
-    );
-    metadata.insert("physics_dt_s".to_owned(), spec.dt_s().to_string());
-    metadata.insert("build".to_owned(), build_name().to_owned());
-    let provenance = crate::provenance::RunProvenance::of(sim);
-    metadata.insert(
-        "git_commit".to_owned(),
-        provenance
-            .git_commit
-            .clone()
-            .unwrap_or_else(|| "not built from git".to_owned()),
-    );
-    metadata.insert(
-        "build_features".to_owned(),
-        if provenance.build_features.is_empty() {
-            "default".to_owned()
-        } else {
-            provenance.build_features.join("+")
-        },
-    );
-    metadata.insert("world_hash".to_owned(), provenance.world_hash.clone());
-    metadata.insert(
-        "faults".to_owned(),
-        serde_json::to_string(&provenance.faults).expect("strings serialise"),
-    );
-    metadata.insert(
-        "command_line".to_owned(),
-        serde_json::to_string(&provenance.command_line).expect("strings serialise"),
-    );
-    // The run's time limit, which `--duration` may have changed from the world file's.
-    metadata.insert(
-        "max_time_s".to_owned(),
-        spec.file.timing.max_time_s.to_string(),
-    );
-    RunInfo {
-        metadata,
-        world_name: spec.name(),
-        world_text: spec.source.clone(),
-    }
 }
 
 fn mcap_options() -> McapWriteOptions {
@@ -258,26 +134,16 @@ impl RunRecorder {
             }
             None => (None, None),
         };
-        let mut logger = FrameLogger::new(
+        let logger = FrameLogger::new(
             &context,
             scene_encoder::arena(&sim.spec, 0),
             sim.robot_count(),
             sim.spec.file.arena.width_cm,
         );
-        let (sender, queue) = sync_channel::<Vec<LogItem>>(QUEUE);
-        let thread = std::thread::Builder::new()
-            .name("corral-log".to_owned())
-            .spawn(move || {
-                for batch in queue {
-                    for item in batch {
-                        logger.log(item);
-                    }
-                }
-            })
-            .map_err(|source| CorralError::Write {
-                path: display_path(paths.as_ref()),
-                source,
-            })?;
+        let logger = LoggerQueue::spawn(logger).map_err(|source| CorralError::Write {
+            path: display_path(paths.as_ref()),
+            source,
+        })?;
         let rate = sim.spec.file.logging.rate_hz;
         let steps_per_frame = ((1.0 / (rate * sim.spec.dt_s())).round() as u64).max(1);
         let mut recorder = Self {
@@ -286,9 +152,7 @@ impl RunRecorder {
             paths,
             io_error,
             live: None,
-            logger: Some((sender, thread)),
-            batch: Vec::with_capacity(BATCH),
-            batch_robots: 0,
+            logger,
             steps_per_frame,
         };
         recorder.send(LogItem::Frame(Box::new(Frame::capture(sim))))?;
@@ -338,41 +202,20 @@ impl RunRecorder {
     /// Queue `item` for the logger thread; hand over the batch when it is
     /// full (waiting while the thread's queue is full).
     fn send(&mut self, item: LogItem) -> Result<()> {
-        if let LogItem::Frame(frame) = &item {
-            self.batch_robots += frame.states.robots.len();
-        }
-        self.batch.push(item);
-        if self.batch.len() >= BATCH || self.batch_robots >= BATCH_ROBOTS || self.live.is_some() {
-            self.flush_batch()?;
+        let full = self.logger.push(item);
+        if full || self.live.is_some() {
+            match self.logger.flush() {
+                Ok(true) => self.check_io()?,
+                Ok(false) => {}
+                Err(LoggerStopped) => {
+                    return Err(CorralError::Log {
+                        path: self.name(),
+                        message: "the logger thread stopped".to_owned(),
+                    });
+                }
+            }
         }
         Ok(())
-    }
-
-    fn flush_batch(&mut self) -> Result<()> {
-        if self.batch.is_empty() {
-            return Ok(());
-        }
-        let batch = std::mem::replace(&mut self.batch, Vec::with_capacity(BATCH));
-        self.batch_robots = 0;
-        if let Some((sender, _)) = &self.logger
-            && sender.send(batch).is_err()
-        {
-            return Err(CorralError::Log {
-                path: self.name(),
-                message: "the logger thread stopped".to_owned(),
-            });
-        }
-        self.check_io()
-    }
-
-    /// Let the logger thread write everything queued, and stop it.
-    fn stop_logger(&mut self) {
-        let _ = self.flush_batch();
-        if let Some((sender, thread)) = self.logger.take() {
-            drop(sender);
-            // A panic there is a bug; it has been printed already.
-            let _ = thread.join();
-        }
     }
 
     /// The log file's path, if the log goes to one.
@@ -442,7 +285,7 @@ impl RunRecorder {
             })
             .collect();
         self.send(LogItem::Contacts(open))?;
-        self.stop_logger();
+        self.logger.stop();
         let summary = sim.summary(0.0);
         let mut closing = BTreeMap::new();
         closing.insert("outcome".to_owned(), summary.outcome.name().to_owned());
@@ -494,7 +337,7 @@ impl RunRecorder {
     /// removed and the path it would have replaced is left untouched (a
     /// run that never started, such as a live server that could not bind).
     pub fn discard(mut self) {
-        self.stop_logger();
+        self.logger.stop();
         self.stop_live();
         drop(self.mcap.take());
         if let Some(paths) = self.paths.take() {
@@ -507,7 +350,7 @@ impl Drop for RunRecorder {
     /// A recorder dropped without `finish` (an error unwinding the run)
     /// still completes its file so that what was written stays readable.
     fn drop(&mut self) {
-        self.stop_logger();
+        self.logger.stop();
         self.stop_live();
         if let Some(mcap) = self.mcap.take()
             && let Ok(mut writer) = mcap.close()
@@ -529,11 +372,5 @@ impl RunLog for RunRecorder {
             self.frame(sim)?;
         }
         Ok(())
-    }
-}
-
-impl Default for LogTarget {
-    fn default() -> Self {
-        Self::Memory(Cursor::new(Vec::new()))
     }
 }
