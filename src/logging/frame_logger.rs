@@ -32,7 +32,7 @@ use foxglove::schemas::{FrameTransforms, Log, PointCloud, SceneUpdate};
 use crate::logging::corral_messages::{Contact, ContactPhase, Metrics, RobotStates, Role};
 use crate::logging::encoded_channel::EncodedChannel;
 use crate::logging::frame::{Frame, time_ns};
-use crate::logging::{robot_points, scene_encoder, scene_primitives};
+use crate::logging::{formation_scene, robot_points, scene_encoder, scene_primitives};
 use crate::mission::MissionEvent;
 
 /// How often the scenery and every robot entity are sent again.
@@ -173,7 +173,8 @@ impl FrameLogger {
         }
         self.robots(frame, refresh);
         let channels = &mut self.channels;
-        let formation = scene_encoder::formation(frame, &mut self.shown_formations, self.cm_per_px);
+        let formation =
+            formation_scene::formation(frame, &mut self.shown_formations, self.cm_per_px);
         if !(formation.entities.is_empty() && formation.deletions.is_empty()) {
             channels.formation.log(&formation, t);
         }

@@ -3,6 +3,7 @@
 mod contact_table;
 mod corral_messages;
 mod encoded_channel;
+mod formation_scene;
 mod frame;
 mod frame_logger;
 mod layout;

@@ -1,8 +1,9 @@
 //! The smallest pieces of a Foxglove scene that every drawing shares: units, colours, poses, entities and timestamps.
 
-use foxglove::schemas::{Color, Pose, Quaternion, SceneEntity, Timestamp, Vector3};
+use foxglove::schemas::{Color, Point3, Pose, Quaternion, SceneEntity, Timestamp, Vector3};
 
 use crate::logging::corral_messages::Role;
+use crate::logging::frame::quantize;
 
 /// Metres per centimetre: corral works in cm, Foxglove's scene in metres.
 pub(crate) const CM: f64 = 0.01;
@@ -65,5 +66,20 @@ pub fn role_color(role: Role) -> Option<Color> {
         Role::Captured => rgba(0.55, 0.2, 0.8, 1.0),
         Role::Failed | Role::Exhausted => rgba(0.3, 0.3, 0.3, 1.0),
         Role::Patrolling => rgba(0.35, 0.5, 0.85, 1.0),
+    }
+}
+
+/// Scene coordinates that change every frame are kept to 2^-16 m (15 µm),
+/// so that they compress (see [`quantize`]).
+pub(crate) fn scene(value_m: f64) -> f64 {
+    quantize(value_m, 16)
+}
+
+/// A point in the plane (z from the primitive's pose), cm in, m out.
+pub(crate) fn point(x_cm: f64, y_cm: f64) -> Point3 {
+    Point3 {
+        x: scene(x_cm * CM),
+        y: scene(y_cm * CM),
+        z: 0.0,
     }
 }
