@@ -1,9 +1,9 @@
 //! Validation of a world file's repeated entries: each fault, robot model and spawn area.
 
 use crate::error::Result;
-use crate::world::{
-    FaultFile, FaultKind, FaultRobot, RobotModelFile, SpawnFile, WorldSpec, fault_name,
-};
+use crate::world::fault_file::{FaultFile, FaultKind, FaultRobot};
+use crate::world::team_file::{RobotModelFile, SpawnFile};
+use crate::world::world_spec::{WorldSpec, fault_name};
 
 impl WorldSpec {
     pub(super) fn validate_fault(&self, i: usize, fault: &FaultFile) -> Result<()> {

@@ -2,7 +2,7 @@
 
 use rapier2d::prelude::*;
 
-use crate::world::{ObstacleFile, ObstacleShape};
+use crate::world::arena_file::{ObstacleFile, ObstacleShape};
 
 /// The obstacle's shape and its pose in the world. The world file was
 /// validated, so the size keys the shape needs are present and sane.

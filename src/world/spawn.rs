@@ -4,9 +4,9 @@ use rand::Rng;
 use rapier2d::prelude::*;
 
 use crate::error::{CorralError, Result};
-use crate::world::SpawnFile;
 use crate::world::obstacle_geometry::obstacle_shape;
 use crate::world::shape_index::ShapeIndex;
+use crate::world::team_file::SpawnFile;
 use crate::world::world_spec::WorldSpec;
 
 /// Where one robot starts: position (cm) and heading (rad) in the world frame.

@@ -6,10 +6,13 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::world::{
-    ArenaFile, CaptureFile, CommunicationFile, EnergyFile, FaultFile, FormationFile, HuntersFile,
-    LoggingFile, ObstacleFile, PhysicsFile, ScriptedFile, SensingFile, TargetsFile, TimingFile,
+use crate::world::arena_file::{ArenaFile, ObstacleFile};
+use crate::world::fault_file::FaultFile;
+use crate::world::settings_file::{
+    CaptureFile, CommunicationFile, EnergyFile, FormationFile, LoggingFile, PhysicsFile,
+    SensingFile, TimingFile,
 };
+use crate::world::team_file::{HuntersFile, ScriptedFile, TargetsFile};
 
 /// The whole world file. Every table is optional and has the defaults of the
 /// paper's Table 1 set-up.

@@ -3,7 +3,8 @@
 use std::path::{Path, PathBuf};
 
 use crate::error::{CorralError, Result};
-use crate::world::{FaultFile, FaultKind, WorldFile};
+use crate::world::fault_file::{FaultFile, FaultKind};
+use crate::world::world_file::WorldFile;
 
 /// A fault kind's name in world files.
 pub fn fault_name(kind: FaultKind) -> &'static str {

@@ -1,7 +1,10 @@
 //! Validation of a whole world file: every key in range, every count bounded, every obstacle a shape the physics can build.
 
 use crate::error::{CorralError, Result};
-use crate::world::{Algorithm, ObstacleShape, TargetPolicy, WorldSpec};
+use crate::world::arena_file::ObstacleShape;
+use crate::world::team_file::TargetPolicy;
+use crate::world::world_file::Algorithm;
+use crate::world::world_spec::WorldSpec;
 
 impl WorldSpec {
     pub(super) fn invalid(
