@@ -8,6 +8,7 @@
 mod common;
 
 mod architecture_lists_the_step_stages;
+mod no_file_holds_too_much;
 mod no_two_files_import_each_other;
 mod quote_what_corral_prints;
 mod world_file_reference_matches_the_types;
