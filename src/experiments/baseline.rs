@@ -135,6 +135,8 @@ pub fn compare_to_baseline(
             ci95_high: None,
             wilcoxon_p: mcnemar_exact_p(gained, gained + lost),
             wilcoxon_p_holm: None,
+            half_width: None,
+            detectable_effect: None,
         };
         let paired = |value: &dyn Fn(&TrialResult) -> Option<f64>| {
             let differences: Vec<f64> = pairs
@@ -175,12 +177,9 @@ fn number(value: Option<f64>, scale: f64, decimals: usize) -> String {
 }
 
 fn cell(change: &Change, scale: f64, decimals: usize, unit: &str, test: &str) -> String {
-    let p = change
-        .paired
-        .wilcoxon_p
-        .map_or_else(|| "-".to_owned(), |p| format!("{p:.2e}"));
+    let p = crate::experiments::statistics::format_p(change.paired.wilcoxon_p);
     format!(
-        "{} -> {}{unit} (paired {}{unit} over {}, {test} p = {p}){}",
+        "{} -> {}{unit} (paired {}{unit} over {}, {test} {p}){}",
         number(change.before, scale, decimals),
         number(change.after, scale, decimals),
         change.paired.mean_difference.map_or_else(

@@ -6,9 +6,9 @@ use serde::Serialize;
 
 use crate::error::{CorralError, Result};
 use crate::experiments::comparison_summary::{ComparisonSummary, summarize};
+pub use crate::experiments::comparison_table::{plural, table};
 use crate::experiments::contender_order::ContenderOrder;
 use crate::experiments::plots::FigureOptions;
-use crate::experiments::statistics::PairedDifference;
 use crate::experiments::trial_plan::canonical;
 use crate::experiments::trial_result::{CSV_HEADER, TrialResult};
 use crate::files::write_atomically;
@@ -27,101 +27,6 @@ pub const COMPARE_OUTPUTS: [&str; 9] = [
     "energy.png",
     "energy.pdf",
 ];
-
-fn opt(value: Option<f64>, scale: f64, digits: usize) -> String {
-    value.map_or_else(|| "-".to_owned(), |v| format!("{:.*}", digits, v * scale))
-}
-
-/// The table `corral compare` prints.
-pub fn table(summary: &ComparisonSummary) -> String {
-    let mut text = format!("{} over {}\n", summary.world, plural(summary.seeds, "seed"));
-    // Wide enough for the longest name (your own controller's, say).
-    let width = summary
-        .algorithms
-        .iter()
-        .map(|a| a.algorithm.len())
-        .fold(10, usize::max);
-    text.push_str(&format!(
-        "{:<width$} team  trials  captured  rate   time median  mean    std     min     max   | energy median  mean    std | contacts/run  fastest impact | at wall  contained\n",
-        "algorithm"
-    ));
-    for a in &summary.algorithms {
-        let t = &a.capture_time_s;
-        let e = &a.energy_used;
-        text.push_str(&format!(
-            "{:<width$} {:>4}  {:>6}  {:>8}  {:>4.0}%  {:>9} s {:>7} {:>7} {:>7} {:>7} | {:>11}% {:>6}% {:>6}% | {:>12.1} {:>9.1} cm/s | {:>7}  {:>9}\n",
-            a.algorithm,
-            a.hunters,
-            a.trials,
-            a.captured,
-            100.0 * a.capture_rate,
-            opt(t.median, 1.0, 2),
-            opt(t.mean, 1.0, 2),
-            opt(t.std, 1.0, 2),
-            opt(t.min, 1.0, 2),
-            opt(t.max, 1.0, 2),
-            opt(e.median, 100.0, 1),
-            opt(e.mean, 100.0, 1),
-            opt(e.std, 100.0, 1),
-            a.contacts_mean,
-            a.max_impact_speed_cm_s,
-            format!("{}/{}", a.captured_near_wall, a.captured),
-            if a.containment_watched == 0 {
-                "-".to_owned()
-            } else {
-                format!("{}/{}", a.contained, a.containment_watched)
-            },
-        ));
-    }
-    for a in &summary.algorithms {
-        if let (Some(contacts), Some(energy)) = (a.hold_contacts_mean, a.hold_energy_used_mean) {
-            text.push_str(&format!(
-                "{} in the containment hold after the capture (not in the columns above, which stop at it): {contacts:.1} contacts/run, {:.1}% energy\n",
-                a.algorithm,
-                100.0 * energy
-            ));
-        }
-    }
-    let family = summary.paired.len();
-    for p in &summary.paired {
-        let line = |name: &str, d: &PairedDifference, scale: f64, unit: &str| {
-            let p_text = |p: Option<f64>| p.map_or_else(|| "-".to_owned(), |p| format!("{p:.2e}"));
-            let holm = if family > 1 {
-                format!(", Holm {}", p_text(d.wilcoxon_p_holm))
-            } else {
-                String::new()
-            };
-            format!(
-                "paired {} - {} {name}: {} {unit} (95% CI {} .. {}; Wilcoxon p = {}{holm}) over the {} both captured\n",
-                p.first,
-                p.second,
-                opt(d.mean_difference, scale, 2),
-                opt(d.ci95_low, scale, 2),
-                opt(d.ci95_high, scale, 2),
-                p_text(d.wilcoxon_p),
-                plural(d.pairs, "seed"),
-            )
-        };
-        text.push_str(&line("capture time", &p.capture_time_s, 1.0, "s"));
-        text.push_str(&line("energy used", &p.energy_used, 100.0, "% of budget"));
-    }
-    if family > 1 {
-        text.push_str(&format!(
-            "Holm: p-values adjusted by Holm's step-down method over the {family} pairs with {}, per quantity\n",
-            summary.reference
-        ));
-    }
-    text
-}
-
-/// `1 seed`, `2 seeds`: a count and its noun.
-pub fn plural(count: usize, noun: &str) -> String {
-    if count == 1 {
-        format!("1 {noun}")
-    } else {
-        format!("{count} {noun}s")
-    }
-}
 
 /// `summary.json`: the study's provenance, then its summary.
 #[derive(Serialize)]
@@ -259,6 +164,42 @@ mod tests {
         assert_eq!(adaptive.captured_near_wall, 3);
         assert_eq!(adaptive.hunters, 8);
         assert!(table(&summarize(&rows, &order)).contains("over the 2 seeds both captured"));
+    }
+
+    #[test]
+    fn every_trial_counts_in_the_survival_lines_a_miss_at_the_limit() {
+        let rows = vec![
+            row("adaptive", 1, Some(10.0), 0.10),
+            row("rigid", 1, Some(12.0), 0.20),
+            // Rigid misses seed 2: censored at the 300 s limit its run reached.
+            row("adaptive", 2, Some(11.0), 0.10),
+            row("rigid", 2, None, 0.90),
+            row("adaptive", 3, Some(9.0), 0.10),
+            row("rigid", 3, Some(13.0), 0.30),
+        ];
+        let order =
+            ContenderOrder::new(&["adaptive".to_owned(), "rigid".to_owned()], None).unwrap();
+        let summary = summarize(&rows, &order);
+        assert_eq!(summary.time_limit_s, 300.0);
+        let rigid = &summary.algorithms[1].survival;
+        assert_eq!(rigid.still_free, 1);
+        // (12 + 300 + 13) / 3: the miss counts the whole limit.
+        assert!((rigid.restricted_mean_s - 325.0 / 3.0).abs() < 1e-9);
+        assert_eq!(rigid.median_s, Some(13.0));
+        let pair = &summary.paired[0];
+        // The captured pairs see two seeds; the restricted mean sees all three.
+        assert_eq!(pair.capture_time_s.pairs, 2);
+        assert_eq!(pair.restricted_mean_s.pairs, 3);
+        let expected = ((10.0 - 12.0) + (11.0 - 300.0) + (9.0 - 13.0)) / 3.0;
+        assert!((pair.restricted_mean_s.mean_difference.unwrap() - expected).abs() < 1e-9);
+        let log_rank = pair.log_rank.unwrap();
+        assert_eq!(log_rank.observed_first, 3);
+        let text = table(&summary);
+        assert!(text.contains("a miss is censored at the 300 s limit"), "{text}");
+        assert!(text.contains("1 of 3 still free"), "{text}");
+        assert!(text.contains("capture time, captured pairs only"), "{text}");
+        assert!(text.contains("Brown-Forsythe p = "), "{text}");
+        assert!(!text.contains("0.00e0"), "{text}");
     }
 
     #[test]

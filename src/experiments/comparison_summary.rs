@@ -3,7 +3,12 @@
 use serde::{Deserialize, Serialize};
 
 use crate::experiments::contender_order::ContenderOrder;
+use crate::experiments::spread_test::{SpreadTest, spread_test};
 use crate::experiments::statistics::{Describe, PairedDifference, describe, paired_difference};
+use crate::experiments::survival::{LogRank, Observation, log_rank};
+use crate::experiments::survival_summary::{
+    SurvivalSummary, observation, restricted_mean_difference, survival_summary, time_limit_s,
+};
 use crate::experiments::trial_result::TrialResult;
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -19,6 +24,10 @@ pub struct AlgorithmSummary {
     pub capture_rate: f64,
     /// Over captured trials only.
     pub capture_time_s: Describe,
+    /// Every trial, a miss censored at the time limit: the Kaplan-Meier
+    /// median with its interval and the restricted mean.
+    #[serde(default)]
+    pub survival: SurvivalSummary,
     /// Mean hunter energy per trial up to its capture, fraction of the
     /// budget, over captured trials only (a timeout's energy is its time
     /// limit's, not a capture's).
@@ -56,12 +65,26 @@ pub struct AlgorithmSummary {
 pub const NEAR_WALL_CM: f64 = 40.0;
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-/// The paired comparison of the reference with one other contender, on the seeds both captured.
+/// The reference against one other contender: every trial as survival
+/// data, the spread of their capture times, and the paired differences
+/// on the seeds both captured.
 pub struct PairedSummary {
     /// `first - second`, per seed: `first` is the reference contender.
     pub first: String,
     /// The other contender.
     pub second: String,
+    /// min(capture time, limit), a miss counting the limit, on every seed
+    /// both ran: the paired difference of restricted mean times to capture.
+    #[serde(default)]
+    pub restricted_mean_s: PairedDifference,
+    /// The log-rank test of equal capture rates at every time, every trial
+    /// counted (`None` without a capture).
+    #[serde(default)]
+    pub log_rank: Option<LogRank>,
+    /// The spread of the captured times: Brown-Forsythe and a bootstrap
+    /// interval of the difference in standard deviations.
+    #[serde(default)]
+    pub spread: Option<SpreadTest>,
     /// Over the seeds where both captured only, so a timeout is never set
     /// against a capture; `pairs` says how many.
     pub capture_time_s: PairedDifference,
@@ -76,6 +99,9 @@ pub struct ComparisonSummary {
     pub world: String,
     /// Distinct seeds in the rows.
     pub seeds: usize,
+    /// The time limit a miss is censored at (the longest run), s.
+    #[serde(default)]
+    pub time_limit_s: f64,
     /// In the order given.
     pub algorithms: Vec<AlgorithmSummary>,
     /// The contender every other is paired against.
@@ -91,6 +117,7 @@ pub struct ComparisonSummary {
 /// left out).
 pub fn summarize(rows: &[TrialResult], order: &ContenderOrder) -> ComparisonSummary {
     let names = order.names();
+    let limit_s = time_limit_s(rows);
     let algorithms: Vec<AlgorithmSummary> = names
         .iter()
         .map(|name| {
@@ -116,6 +143,7 @@ pub fn summarize(rows: &[TrialResult], order: &ContenderOrder) -> ComparisonSumm
                     captured.len() as f64 / mine.len() as f64
                 },
                 capture_time_s: describe(&captured),
+                survival: survival_summary(&mine, limit_s),
                 energy_used: describe(&energy),
                 collisions_robot_robot_mean: if mine.is_empty() {
                     0.0
@@ -156,7 +184,7 @@ pub fn summarize(rows: &[TrialResult], order: &ContenderOrder) -> ComparisonSumm
     let reference = order.reference();
     let mut paired: Vec<PairedSummary> = order
         .others()
-        .map(|other| paired_summary(rows, reference, other))
+        .map(|other| paired_summary(rows, reference, other, limit_s))
         .collect();
     let holm = |p: &[Option<f64>]| crate::experiments::statistics::holm_adjusted(p);
     let time_p = holm(
@@ -181,14 +209,24 @@ pub fn summarize(rows: &[TrialResult], order: &ContenderOrder) -> ComparisonSumm
     ComparisonSummary {
         world: rows.first().map(|r| r.world.clone()).unwrap_or_default(),
         seeds: seeds.len(),
+        time_limit_s: limit_s,
         algorithms,
         reference: reference.to_owned(),
         paired,
     }
 }
 
+/// `first` against `second`: survival and spread over all their trials,
 /// `first - second` on the seeds both captured.
-fn paired_summary(rows: &[TrialResult], first: &str, second: &str) -> PairedSummary {
+fn paired_summary(rows: &[TrialResult], first: &str, second: &str, limit_s: f64) -> PairedSummary {
+    let of = |name: &str| -> Vec<&TrialResult> { rows.iter().filter(|r| r.algorithm == name).collect() };
+    let as_survival = |mine: &[&TrialResult]| -> Vec<Observation> {
+        mine.iter().map(|r| observation(r, limit_s)).collect()
+    };
+    let captured = |mine: &[&TrialResult]| -> Vec<f64> {
+        mine.iter().filter_map(|r| r.capture_time_s).collect()
+    };
+    let (mine, theirs) = (of(first), of(second));
     let mut time_differences = Vec::new();
     let mut energy_differences = Vec::new();
     for a in rows.iter().filter(|r| r.algorithm == first) {
@@ -204,6 +242,9 @@ fn paired_summary(rows: &[TrialResult], first: &str, second: &str) -> PairedSumm
     PairedSummary {
         first: first.to_owned(),
         second: second.to_owned(),
+        restricted_mean_s: restricted_mean_difference(rows, first, second, limit_s),
+        log_rank: log_rank(&as_survival(&mine), &as_survival(&theirs)),
+        spread: spread_test(&captured(&mine), &captured(&theirs)),
         capture_time_s: paired_difference(&time_differences),
         energy_used: paired_difference(&energy_differences),
     }

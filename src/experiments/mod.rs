@@ -3,6 +3,7 @@
 mod baseline;
 mod comparison;
 mod comparison_summary;
+mod comparison_table;
 mod contender;
 mod contender_order;
 mod convergence;
@@ -11,7 +12,10 @@ mod pdf_backend;
 mod plots;
 mod shard;
 mod shard_manifest;
+mod spread_test;
 mod statistics;
+mod survival;
+mod survival_summary;
 mod sweep;
 mod sweep_summary;
 mod thread_pool;
@@ -32,9 +36,13 @@ pub use convergence::{
 pub use plots::FigureOptions;
 pub use shard::Shard;
 pub use shard_manifest::{MANIFEST_FILE, MAX_TRIALS, ShardManifest};
+pub use spread_test::{BOOTSTRAP_RESAMPLES, SpreadTest, brown_forsythe, spread_test};
 pub use statistics::{
-    Describe, PairedDifference, describe, holm_adjusted, paired_difference, wilcoxon_signed_rank_p,
+    Describe, PairedDifference, describe, format_p, holm_adjusted, paired_difference,
+    wilcoxon_signed_rank_p,
 };
+pub use survival::{KaplanMeier, LogRank, Observation, SurvivalStep, log_rank};
+pub use survival_summary::{SurvivalSummary, observation, time_limit_s};
 pub use sweep::{SweepAxis, combinations, with_setting};
 pub use sweep_summary::{SweepPoint, sweep_table, write_sweep_outputs};
 pub use trial_plan::{TrialSpec, canonical, plan_trials, run_trial, run_trials};

@@ -123,12 +123,13 @@ pub fn wilcoxon_signed_rank_p(differences: &[f64]) -> Option<f64> {
     }
     let z = ((w_plus - mean).abs() - 0.5).max(0.0) / variance.sqrt();
     let normal = Normal::new(0.0, 1.0).expect("the standard normal");
-    Some((2.0 * (1.0 - normal.cdf(z))).min(1.0))
+    // The upper tail directly: 1 - cdf(z) rounds to zero beyond z of 8.
+    Some((2.0 * normal.sf(z)).min(1.0))
 }
 
 /// Mean of paired differences with its 95% confidence interval, and the
 /// Wilcoxon signed-rank p-value.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct PairedDifference {
     /// Pairs compared.
     pub pairs: usize,
@@ -144,15 +145,24 @@ pub struct PairedDifference {
     /// comparison's family (the reference against each other contender);
     /// equal to `wilcoxon_p` when the family holds one test.
     pub wilcoxon_p_holm: Option<f64>,
+    /// Half the width of the 95% interval: the precision reached.
+    #[serde(default)]
+    pub half_width: Option<f64>,
+    /// The smallest true mean difference a two-sided paired t test at the
+    /// 5% level finds with 80% power at this N and spread:
+    /// `(t(0.975) + t(0.80)) * std / sqrt(n)`.
+    #[serde(default)]
+    pub detectable_effect: Option<f64>,
 }
 
 /// The mean, 95% interval and Wilcoxon test of paired `differences`.
 pub fn paired_difference(differences: &[f64]) -> PairedDifference {
     let d = describe(differences);
-    let half = match (d.std, d.n) {
-        (Some(std), n) if n > 1 => Some(t_quantile_975(n - 1) * std / (n as f64).sqrt()),
+    let standard_error = match (d.std, d.n) {
+        (Some(std), n) if n > 1 => Some(std / (n as f64).sqrt()),
         _ => None,
     };
+    let half = standard_error.map(|se| t_quantile_975(d.n - 1) * se);
     PairedDifference {
         pairs: d.n,
         mean_difference: d.mean,
@@ -160,6 +170,31 @@ pub fn paired_difference(differences: &[f64]) -> PairedDifference {
         ci95_high: d.mean.zip(half).map(|(m, h)| m + h),
         wilcoxon_p: wilcoxon_signed_rank_p(differences),
         wilcoxon_p_holm: None,
+        half_width: half,
+        detectable_effect: standard_error
+            .map(|se| (t_quantile_975(d.n - 1) + t_quantile(0.8, d.n - 1)) * se),
+    }
+}
+
+/// The `probability` quantile of Student's t with `df` degrees of freedom.
+fn t_quantile(probability: f64, df: usize) -> f64 {
+    use statrs::distribution::{ContinuousCDF, StudentsT};
+    StudentsT::new(0.0, 1.0, df as f64)
+        .expect("a t distribution with positive degrees of freedom")
+        .inverse_cdf(probability)
+}
+
+/// A p-value as a table prints it: `p = ` and three significant digits
+/// (`0.0170`, `4.17e-5`), `p < 1e-300` below that, `p = -` without one.
+pub fn format_p(p: Option<f64>) -> String {
+    match p {
+        None => "p = -".to_owned(),
+        Some(p) if p < 1e-300 => "p < 1e-300".to_owned(),
+        Some(p) if p >= 1e-3 => {
+            let digits = (2 - p.log10().floor() as i32).max(2) as usize;
+            format!("p = {p:.digits$}")
+        }
+        Some(p) => format!("p = {p:.2e}"),
     }
 }
 
@@ -185,6 +220,39 @@ pub fn holm_adjusted(p_values: &[Option<f64>]) -> Vec<Option<f64>> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn p_values_print_three_significant_digits_and_never_zero() {
+        assert_eq!(format_p(Some(0.01734)), "p = 0.0173");
+        assert_eq!(format_p(Some(0.5)), "p = 0.500");
+        assert_eq!(format_p(Some(1.0)), "p = 1.00");
+        assert_eq!(format_p(Some(4.1696e-5)), "p = 4.17e-5");
+        assert_eq!(format_p(Some(0.0)), "p < 1e-300");
+        assert_eq!(format_p(Some(1e-320)), "p < 1e-300");
+        assert_eq!(format_p(None), "p = -");
+    }
+
+    #[test]
+    fn the_normal_wilcoxon_tail_survives_far_beyond_eight_sigma() {
+        // 400 positive differences, all distinct: z is about 17, where
+        // 1 - cdf(z) is exactly 0 in doubles but the tail is not.
+        let differences: Vec<f64> = (1..=400).map(f64::from).collect();
+        let p = wilcoxon_signed_rank_p(&differences).unwrap();
+        assert!(p > 0.0 && p < 1e-60, "{p}");
+    }
+
+    #[test]
+    fn the_detectable_effect_is_the_power_formula() {
+        // n = 10, std 1: (t(0.975, 9) + t(0.8, 9)) / sqrt(10), with the
+        // table values 2.262157 and 0.883404 (scipy.stats.t.ppf).
+        let differences = [-1.5, -1.0, -0.5, 0.0, 0.5, 1.5, 1.0, 0.5, -0.5, 0.0];
+        let d = paired_difference(&differences);
+        let std = describe(&differences).std.unwrap();
+        let expected = (2.262_157 + 0.883_404) * std / 10f64.sqrt();
+        assert!((d.detectable_effect.unwrap() - expected).abs() < 1e-5);
+        assert!((d.half_width.unwrap() - 2.262_157 * std / 10f64.sqrt()).abs() < 1e-5);
+        assert_eq!(paired_difference(&[1.0]).detectable_effect, None);
+    }
 
     #[test]
     fn describe_small_sample() {
