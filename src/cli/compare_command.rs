@@ -6,8 +6,9 @@ use std::time::Instant;
 
 use corral::WorldSpec;
 use corral::experiments::{
-    COMPARE_OUTPUTS, ContenderOrder, FigureOptions, MANIFEST_FILE, ShardManifest, TrialResult,
-    plan_trials, read_trials, run_trials, table, write_outputs,
+    COMPARE_OUTPUTS, ContenderOrder, FigureOptions, MANIFEST_FILE, PrecisionOn, PrecisionRule,
+    ShardManifest, TrialResult, plan_trials, read_trials, run_to_precision, run_trials, table,
+    write_outputs,
 };
 use corral::provenance::Provenance;
 
@@ -34,6 +35,19 @@ pub(super) struct CompareArgs {
     /// tests on the seeds both share.
     #[arg(long)]
     baseline: Option<PathBuf>,
+    /// Choose the number of trials by precision: run seeds in batches of
+    /// --trials until every pair's 95% CI half-width is at most this many
+    /// seconds (or --max-trials is reached).
+    #[arg(long)]
+    precision_s: Option<f64>,
+    /// With --precision-s: the most seeds to run.
+    #[arg(long, default_value_t = 1000)]
+    max_trials: usize,
+    /// With --precision-s: the difference whose interval is measured,
+    /// restricted-mean (every seed, a miss counting the limit) or
+    /// captured-pairs (the seeds both captured).
+    #[arg(long, default_value = "restricted-mean", value_parser = PrecisionOn::parse)]
+    precision_on: PrecisionOn,
 }
 
 /// The default output of a compare: runs/compare-<stem>, or when that is
@@ -86,26 +100,58 @@ pub(super) fn compare(args: CompareArgs) -> anyhow::Result<ExitCode> {
     prepare_output_directory(&out, "--out")?;
     let outputs = COMPARE_OUTPUTS.into_iter().chain([INVOCATION_FILE]);
     check_outputs(&out, outputs, &[&args.world], "--out")?;
-    let plan = plan_trials(
-        &algorithms,
-        args.trials.seed_base,
-        args.trials.trials,
-        shard,
-    );
-    let bar = progress(plan.len());
+    let rule = precision_rule(&args, shard)?;
     let started = Instant::now();
-    let rows = run_trials(&spec, &plan, jobs, &|| bar.inc(1))?;
-    bar.finish_and_clear();
+    let (rows, precision) = match rule {
+        None => {
+            let plan = plan_trials(
+                &algorithms,
+                args.trials.seed_base,
+                args.trials.trials,
+                shard,
+            );
+            let bar = progress(plan.len());
+            let rows = run_trials(&spec, &plan, jobs, &|| bar.inc(1))?;
+            bar.finish_and_clear();
+            (rows, None)
+        }
+        Some(rule) => {
+            let order = ContenderOrder::new(&study.algorithms, Some(&study.reference))?;
+            let bar = progress(rule.max_trials * algorithms.len());
+            let (rows, reached) = run_to_precision(
+                &spec,
+                &algorithms,
+                &order,
+                args.trials.seed_base,
+                rule,
+                jobs,
+                &|| bar.inc(1),
+            )?;
+            bar.finish_and_clear();
+            (rows, Some(reached))
+        }
+    };
+    // A precision-chosen study is the study of the N it reached: its
+    // outputs are those of `--trials N`.
+    let mut study = study;
+    if let Some(reached) = &precision {
+        study.trials = reached.trials;
+    }
     let wall = started.elapsed().as_secs_f64();
     let figures = FigureOptions {
         titles: args.trials.figure_titles,
     };
     let summary = write_outputs(&out, &rows, &study, &figures)?;
-    Invocation::here(Some(&args.world), Some(shard)).write(&out)?;
+    let mut invocation = Invocation::here(Some(&args.world), Some(shard));
+    invocation.precision = precision;
+    invocation.write(&out)?;
     // Written last: the mark that this output is finished.
     let study_order = (study.algorithms.clone(), study.reference.clone());
     ShardManifest::new(study, shard, rows.len()).write(&out)?;
     out!("{}", table(&summary));
+    if let Some(reached) = &precision {
+        outln!("{}", reached.line());
+    }
     if let Some(baseline) = &baseline {
         let order = ContenderOrder::new(&study_order.0, Some(&study_order.1))?;
         let changes = corral::experiments::compare_to_baseline(baseline, &rows, &order);
@@ -119,11 +165,32 @@ pub(super) fn compare(args: CompareArgs) -> anyhow::Result<ExitCode> {
     }
     outln!(
         "{} on {} in {wall:.2} s; outputs in {}",
-        plural(plan.len(), "run"),
+        plural(rows.len(), "run"),
         plural(jobs, "thread"),
         out.display()
     );
     Ok(ExitCode::SUCCESS)
+}
+
+/// The precision rule the flags ask for (`None` without `--precision-s`).
+fn precision_rule(
+    args: &CompareArgs,
+    shard: corral::experiments::Shard,
+) -> anyhow::Result<Option<PrecisionRule>> {
+    let Some(half_width_s) = args.precision_s else {
+        return Ok(None);
+    };
+    if shard != corral::experiments::Shard::WHOLE {
+        anyhow::bail!(
+            "--precision-s: the stop is decided from every seed, so it cannot run one shard; run it whole, then shard with --trials set to the N it reached"
+        );
+    }
+    Ok(Some(PrecisionRule::new(
+        half_width_s,
+        args.precision_on,
+        args.trials.trials,
+        args.max_trials,
+    )?))
 }
 
 /// The rows of a finished compare output `dir`, checked against its own

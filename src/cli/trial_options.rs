@@ -159,6 +159,9 @@ pub(super) struct Invocation {
     /// For a merge: the invocations of the shards it read, where they kept one.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub inputs: Vec<serde_json::Value>,
+    /// For a compare with --precision-s: the rule and how N was reached.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub precision: Option<corral::experiments::PrecisionReached>,
 }
 
 pub(super) const INVOCATION_FILE: &str = "invocation.json";
@@ -173,6 +176,7 @@ impl Invocation {
             world_path: world_path.map(|p| p.display().to_string()),
             shard: shard.map(|s| format!("{}/{}", s.index, s.count)),
             inputs: Vec::new(),
+            precision: None,
         }
     }
 

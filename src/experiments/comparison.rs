@@ -16,13 +16,16 @@ use crate::provenance::Provenance;
 
 /// Every file [`write_outputs`] writes into its directory, figures in each
 /// of their formats: checked against the inputs before the first run.
-pub const COMPARE_OUTPUTS: [&str; 9] = [
+pub const COMPARE_OUTPUTS: [&str; 12] = [
     "trials.csv",
     "summary.json",
     crate::experiments::shard_manifest::MANIFEST_FILE,
     "time.svg",
     "time.png",
     "time.pdf",
+    "survival.svg",
+    "survival.png",
+    "survival.pdf",
     "energy.svg",
     "energy.png",
     "energy.pdf",
@@ -36,7 +39,7 @@ struct SummaryFile<'a> {
     summary: &'a ComparisonSummary,
 }
 
-/// Write `trials.csv`, `summary.json` and the `time` and `energy` figures
+/// Write `trials.csv`, `summary.json` and the `time`, `survival` and `energy` figures
 /// (SVG, PNG, PDF) into `dir`, contenders in the order `provenance` gives.
 /// Every file is a function of the rows and the study's provenance alone,
 /// so merged shards match an unsharded run byte for byte.
@@ -195,7 +198,10 @@ mod tests {
         let log_rank = pair.log_rank.unwrap();
         assert_eq!(log_rank.observed_first, 3);
         let text = table(&summary);
-        assert!(text.contains("a miss is censored at the 300 s limit"), "{text}");
+        assert!(
+            text.contains("a miss is censored at the 300 s limit"),
+            "{text}"
+        );
         assert!(text.contains("1 of 3 still free"), "{text}");
         assert!(text.contains("capture time, captured pairs only"), "{text}");
         assert!(text.contains("Brown-Forsythe p = "), "{text}");

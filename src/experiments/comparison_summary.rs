@@ -219,7 +219,8 @@ pub fn summarize(rows: &[TrialResult], order: &ContenderOrder) -> ComparisonSumm
 /// `first` against `second`: survival and spread over all their trials,
 /// `first - second` on the seeds both captured.
 fn paired_summary(rows: &[TrialResult], first: &str, second: &str, limit_s: f64) -> PairedSummary {
-    let of = |name: &str| -> Vec<&TrialResult> { rows.iter().filter(|r| r.algorithm == name).collect() };
+    let of =
+        |name: &str| -> Vec<&TrialResult> { rows.iter().filter(|r| r.algorithm == name).collect() };
     let as_survival = |mine: &[&TrialResult]| -> Vec<Observation> {
         mine.iter().map(|r| observation(r, limit_s)).collect()
     };

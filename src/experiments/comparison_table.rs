@@ -158,7 +158,7 @@ fn misses(summary: &ComparisonSummary, counts: &str) -> String {
 /// `holm`).
 fn difference(d: &PairedDifference, scale: f64, unit: &str, holm: bool) -> String {
     let holm = if holm {
-        format!(", Holm {}", format_p(d.wilcoxon_p_holm).trim_start_matches("p "))
+        format!(", Holm {}", format_p(d.wilcoxon_p_holm))
     } else {
         String::new()
     };
@@ -181,4 +181,3 @@ pub fn plural(count: usize, noun: &str) -> String {
         format!("{count} {noun}s")
     }
 }
-

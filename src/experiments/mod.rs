@@ -10,11 +10,13 @@ mod convergence;
 mod drawing;
 mod pdf_backend;
 mod plots;
+mod precision;
 mod shard;
 mod shard_manifest;
 mod spread_test;
 mod statistics;
 mod survival;
+mod survival_plot;
 mod survival_summary;
 mod sweep;
 mod sweep_summary;
@@ -34,6 +36,7 @@ pub use convergence::{
     CONVERGED_RELATIVE, ConvergedQuantity, ConvergenceReport, step_convergence, step_convergence_of,
 };
 pub use plots::FigureOptions;
+pub use precision::{PrecisionOn, PrecisionReached, PrecisionRule, run_to_precision};
 pub use shard::Shard;
 pub use shard_manifest::{MANIFEST_FILE, MAX_TRIALS, ShardManifest};
 pub use spread_test::{BOOTSTRAP_RESAMPLES, SpreadTest, brown_forsythe, spread_test};

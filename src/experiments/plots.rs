@@ -11,6 +11,9 @@ use crate::experiments::contender_order::ContenderOrder;
 use crate::experiments::drawing::{
     Drawing, Drawn, LABEL_PX, Style, TICK_PX, style_of, text_style, tick, write_figure,
 };
+use crate::experiments::survival::KaplanMeier;
+use crate::experiments::survival_plot::{Curve, SurvivalFigure};
+use crate::experiments::survival_summary::{observation, time_limit_s};
 use crate::experiments::trial_result::TrialResult;
 use crate::metrics::Outcome;
 
@@ -316,10 +319,11 @@ fn draw_figure<DB: DrawingBackend>(
     root.present().map_err(err)
 }
 
-/// Write `time` and `energy` figures (each as .svg, .png and .pdf) into
-/// `dir`: every trial of every contender in `order`, a trial not captured
-/// by the time limit as a cross at the limit (time) or at its energy used
-/// up to the limit, and counted so in the box plot.
+/// Write `time`, `survival` and `energy` figures (each as .svg, .png and
+/// .pdf) into `dir`: every trial of every contender in `order`, a trial not
+/// captured by the time limit as a cross at the limit (time) or at its
+/// energy used up to the limit, and counted so in the box plot; the
+/// Kaplan-Meier curves with a miss censored at the limit.
 pub fn draw(
     dir: &Path,
     rows: &[TrialResult],
@@ -350,6 +354,29 @@ pub fn draw(
             data: &series(rows, order, |r| r.capture_time_s.unwrap_or(r.sim_time_s)),
             trials: seeds.len(),
             censored_note: &limit_note,
+        },
+        provenance,
+    )?;
+    let limit_s = time_limit_s(rows);
+    write_figure(
+        &dir.join("survival"),
+        &SurvivalFigure {
+            title: options.titles.then_some("Targets still free by time"),
+            curves: order
+                .names()
+                .iter()
+                .map(|name| Curve {
+                    name: name.clone(),
+                    estimate: KaplanMeier::fit(
+                        &rows
+                            .iter()
+                            .filter(|r| &r.algorithm == name)
+                            .map(|r| observation(r, limit_s))
+                            .collect::<Vec<_>>(),
+                    ),
+                })
+                .collect(),
+            limit_s,
         },
         provenance,
     )?;

@@ -88,7 +88,9 @@ pub fn spread_test(first: &[f64], second: &[f64]) -> Option<SpreadTest> {
         .map(|_| resample(first) - resample(second))
         .collect();
     differences.sort_by(f64::total_cmp);
-    let at = |q: f64| differences[((q * BOOTSTRAP_RESAMPLES as f64) as usize).min(BOOTSTRAP_RESAMPLES - 1)];
+    let at = |q: f64| {
+        differences[((q * BOOTSTRAP_RESAMPLES as f64) as usize).min(BOOTSTRAP_RESAMPLES - 1)]
+    };
     Some(SpreadTest {
         std_first: std(first),
         std_second: std(second),
@@ -128,7 +130,10 @@ mod tests {
         // Same spread, shifted: nothing to find.
         let shifted: Vec<f64> = narrow.iter().map(|x| x + 50.0).collect();
         let same = spread_test(&narrow, &shifted).unwrap();
-        assert!(same.p > 0.99 && same.ci95_low < 0.0 && same.ci95_high > 0.0, "{same:?}");
+        assert!(
+            same.p > 0.99 && same.ci95_low < 0.0 && same.ci95_high > 0.0,
+            "{same:?}"
+        );
         // The interval is a function of the data: asked twice, it agrees.
         assert_eq!(
             spread_test(&narrow, &wide).unwrap().ci95_low.to_bits(),

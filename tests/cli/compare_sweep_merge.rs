@@ -48,6 +48,9 @@ fn compare_writes_outputs_that_agree_with_single_runs() {
         "energy.png",
         "time.pdf",
         "energy.pdf",
+        "survival.svg",
+        "survival.png",
+        "survival.pdf",
     ] {
         let size = std::fs::metadata(dir.join(file))
             .map(|m| m.len())
@@ -163,6 +166,9 @@ fn trials_do_not_depend_on_jobs_and_shards_merge_byte_for_byte() {
         "energy.png",
         "time.pdf",
         "energy.pdf",
+        "survival.svg",
+        "survival.png",
+        "survival.pdf",
     ] {
         assert!(
             read(&merged, file) == read(&one, file),

@@ -146,7 +146,7 @@ fn compare_and_merge_outputs_record_the_build_world_faults_seeds_and_command() {
         .as_str()
         .unwrap()
         .to_owned();
-    check_figures(&whole, &["time", "energy"], &hash, FAULT);
+    check_figures(&whole, &["time", "survival", "energy"], &hash, FAULT);
 
     // Shards carry the same record, and so does their merge.
     let shards: Vec<PathBuf> = (0..2)
@@ -167,6 +167,7 @@ fn compare_and_merge_outputs_record_the_build_world_faults_seeds_and_command() {
         "shard.json",
         "trials.csv",
         "time.svg",
+        "survival.svg",
         "energy.pdf",
     ] {
         assert_eq!(
