@@ -26,6 +26,7 @@ mod arguments;
 mod compare_command;
 mod log_commands;
 mod merge_command;
+mod reproduce_command;
 mod run_command;
 mod sweep_command;
 mod trial_options;
@@ -42,6 +43,7 @@ use corral::world::plan_spawn;
 use compare_command::{CompareArgs, compare};
 use log_commands::{contacts, diff_logs, inspect, verify_log};
 use merge_command::merge;
+use reproduce_command::{ReproduceArgs, reproduce};
 use run_command::{RunArgs, run_world};
 use sweep_command::{SweepArgs, sweep};
 
@@ -141,6 +143,9 @@ enum CommandLine {
     Compare(CompareArgs),
     /// Sweep world parameters (`--set key=v1,v2`), one CSV row per run.
     Sweep(SweepArgs),
+    /// Judge the paper's claims (faster, steadier, cheaper, no blind angle)
+    /// under each condition they depend on; write runs/reproduce/report.md.
+    Reproduce(ReproduceArgs),
     /// Combine shard outputs of `compare --shard` into one trials.csv, summary and plots.
     Merge {
         /// Output directories of the shards.
@@ -267,6 +272,7 @@ fn run_command(command: CommandLine) -> anyhow::Result<ExitCode> {
         }
         CommandLine::Compare(args) => compare(args),
         CommandLine::Sweep(args) => sweep(args),
+        CommandLine::Reproduce(args) => reproduce(args),
         CommandLine::Merge {
             shards,
             out,

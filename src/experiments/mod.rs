@@ -11,6 +11,7 @@ mod drawing;
 mod pdf_backend;
 mod plots;
 mod precision;
+mod reproduction;
 mod shard;
 mod shard_manifest;
 mod spread_test;
@@ -37,6 +38,10 @@ pub use convergence::{
 };
 pub use plots::FigureOptions;
 pub use precision::{PrecisionOn, PrecisionReached, PrecisionRule, run_to_precision};
+pub use reproduction::{
+    CLAIM_LEVEL, CONDITIONS, Claim, ClaimCell, Condition, ConditionResult, ContenderCounts,
+    Verdict, claims_table, judge,
+};
 pub use shard::Shard;
 pub use shard_manifest::{MANIFEST_FILE, MAX_TRIALS, ShardManifest};
 pub use spread_test::{BOOTSTRAP_RESAMPLES, SpreadTest, brown_forsythe, spread_test};

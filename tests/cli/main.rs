@@ -16,6 +16,7 @@ mod logs_inspect_verify;
 mod outputs_and_inputs_are_checked;
 mod outputs_carry_their_provenance;
 mod rejects_bad_input;
+mod reproduce_judges_the_claims;
 
 /// The tests of a binary share a process: a directory name one test takes
 /// cannot be handed to another, which would empty it under the first.
