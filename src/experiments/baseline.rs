@@ -178,8 +178,13 @@ fn number(value: Option<f64>, scale: f64, decimals: usize) -> String {
 
 fn cell(change: &Change, scale: f64, decimals: usize, unit: &str, test: &str) -> String {
     let p = crate::experiments::statistics::format_p(change.paired.wilcoxon_p);
+    // The 95% half-width, where the quantity has a t interval (the rate
+    // change is a count, tested exactly, without one).
+    let half = change.paired.half_width.map_or_else(String::new, |h| {
+        format!(" ± {}{unit}", number(Some(h), scale, decimals))
+    });
     format!(
-        "{} -> {}{unit} (paired {}{unit} over {}, {test} {p}){}",
+        "{} -> {}{unit} (paired {}{unit}{half} over {}, {test} {p}){}",
         number(change.before, scale, decimals),
         number(change.after, scale, decimals),
         change.paired.mean_difference.map_or_else(

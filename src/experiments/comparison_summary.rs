@@ -3,7 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::experiments::contender_order::ContenderOrder;
-use crate::experiments::spread_test::{SpreadTest, spread_test};
+use crate::experiments::spread_comparison::{SpreadComparison, compare_spread};
 use crate::experiments::statistics::{Describe, PairedDifference, describe, paired_difference};
 use crate::experiments::survival::{LogRank, Observation, log_rank};
 use crate::experiments::survival_summary::{
@@ -84,7 +84,7 @@ pub struct PairedSummary {
     /// The spread of the captured times: Brown-Forsythe and a bootstrap
     /// interval of the difference in standard deviations.
     #[serde(default)]
-    pub spread: Option<SpreadTest>,
+    pub spread: Option<SpreadComparison>,
     /// Over the seeds where both captured only, so a timeout is never set
     /// against a capture; `pairs` says how many.
     pub capture_time_s: PairedDifference,
@@ -245,7 +245,7 @@ fn paired_summary(rows: &[TrialResult], first: &str, second: &str, limit_s: f64)
         second: second.to_owned(),
         restricted_mean_s: restricted_mean_difference(rows, first, second, limit_s),
         log_rank: log_rank(&as_survival(&mine), &as_survival(&theirs)),
-        spread: spread_test(&captured(&mine), &captured(&theirs)),
+        spread: compare_spread(&captured(&mine), &captured(&theirs)),
         capture_time_s: paired_difference(&time_differences),
         energy_used: paired_difference(&energy_differences),
     }

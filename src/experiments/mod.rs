@@ -11,10 +11,11 @@ mod drawing;
 mod pdf_backend;
 mod plots;
 mod precision;
+mod reproduce_condition;
 mod reproduction;
 mod shard;
 mod shard_manifest;
-mod spread_test;
+mod spread_comparison;
 mod statistics;
 mod survival;
 mod survival_plot;
@@ -38,13 +39,15 @@ pub use convergence::{
 };
 pub use plots::FigureOptions;
 pub use precision::{PrecisionOn, PrecisionReached, PrecisionRule, run_to_precision};
+pub use reproduce_condition::{CONDITIONS, Condition};
 pub use reproduction::{
-    CLAIM_LEVEL, CONDITIONS, Claim, ClaimCell, Condition, ConditionResult, ContenderCounts,
-    Verdict, claims_table, judge,
+    CLAIM_LEVEL, Claim, ClaimCell, ConditionResult, ContenderCounts, Verdict, claims_table, judge,
 };
 pub use shard::Shard;
 pub use shard_manifest::{MANIFEST_FILE, MAX_TRIALS, ShardManifest};
-pub use spread_test::{BOOTSTRAP_RESAMPLES, SpreadTest, brown_forsythe, spread_test};
+pub use spread_comparison::{
+    BOOTSTRAP_RESAMPLES, SpreadComparison, brown_forsythe, compare_spread,
+};
 pub use statistics::{
     Describe, PairedDifference, describe, format_p, holm_adjusted, paired_difference,
     wilcoxon_signed_rank_p,

@@ -20,7 +20,7 @@ const BOOTSTRAP_SEED: u64 = 0x5eed_b007;
 
 /// The spread of two samples compared.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct SpreadTest {
+pub struct SpreadComparison {
     /// Standard deviation of the first sample.
     pub std_first: f64,
     /// Standard deviation of the second.
@@ -74,7 +74,7 @@ pub fn brown_forsythe(groups: &[&[f64]]) -> Option<(f64, f64)> {
 /// `first` against `second`: their standard deviations, the bootstrap
 /// interval of the difference and the Brown-Forsythe test (`None` with
 /// fewer than two values in either or nothing to test).
-pub fn spread_test(first: &[f64], second: &[f64]) -> Option<SpreadTest> {
+pub fn compare_spread(first: &[f64], second: &[f64]) -> Option<SpreadComparison> {
     let (f, p) = brown_forsythe(&[first, second])?;
     let std = |values: &[f64]| describe(values).std.expect("two values");
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(BOOTSTRAP_SEED);
@@ -91,7 +91,7 @@ pub fn spread_test(first: &[f64], second: &[f64]) -> Option<SpreadTest> {
     let at = |q: f64| {
         differences[((q * BOOTSTRAP_RESAMPLES as f64) as usize).min(BOOTSTRAP_RESAMPLES - 1)]
     };
-    Some(SpreadTest {
+    Some(SpreadComparison {
         std_first: std(first),
         std_second: std(second),
         std_difference: std(first) - std(second),
@@ -122,23 +122,23 @@ mod tests {
     fn a_wider_sample_is_found_wider_and_the_interval_holds_the_difference() {
         let narrow: Vec<f64> = (0..60).map(|k| 20.0 + f64::from(k % 7)).collect();
         let wide: Vec<f64> = (0..60).map(|k| 20.0 + 4.0 * f64::from(k % 7)).collect();
-        let test = spread_test(&narrow, &wide).unwrap();
+        let test = compare_spread(&narrow, &wide).unwrap();
         assert!(test.p < 1e-6, "{test:?}");
         assert!(test.std_difference < 0.0);
         assert!(test.ci95_low < test.std_difference && test.std_difference < test.ci95_high);
         assert!(test.ci95_high < 0.0, "{test:?}");
         // Same spread, shifted: nothing to find.
         let shifted: Vec<f64> = narrow.iter().map(|x| x + 50.0).collect();
-        let same = spread_test(&narrow, &shifted).unwrap();
+        let same = compare_spread(&narrow, &shifted).unwrap();
         assert!(
             same.p > 0.99 && same.ci95_low < 0.0 && same.ci95_high > 0.0,
             "{same:?}"
         );
         // The interval is a function of the data: asked twice, it agrees.
         assert_eq!(
-            spread_test(&narrow, &wide).unwrap().ci95_low.to_bits(),
+            compare_spread(&narrow, &wide).unwrap().ci95_low.to_bits(),
             test.ci95_low.to_bits()
         );
-        assert_eq!(spread_test(&[1.0], &wide), None);
+        assert_eq!(compare_spread(&[1.0], &wide), None);
     }
 }
