@@ -264,11 +264,20 @@ fn run_command(command: CommandLine) -> anyhow::Result<ExitCode> {
                 recovery.metadata,
                 recovery.attachments,
                 match &recovery.stopped {
-                    Some(why) => format!("reading stopped at a record cut short ({why})"),
+                    Some(why) => format!("the file ends inside its last record ({why})"),
                     None => "read to the end of its data".to_owned(),
                 }
             );
-            Ok(ExitCode::SUCCESS)
+            for skip in &recovery.skipped {
+                eprintln!("corral: recover skipped {}", skip.text());
+            }
+            // Exit 1: a finished log was written, but damaged data was
+            // left out of it.
+            Ok(if recovery.dropped_data() {
+                ExitCode::from(1)
+            } else {
+                ExitCode::SUCCESS
+            })
         }
         CommandLine::Compare(args) => compare(args),
         CommandLine::Sweep(args) => sweep(args),

@@ -32,6 +32,9 @@ pub struct LogFile {
     /// Where it was read from.
     pub path: PathBuf,
     bytes: Vec<u8>,
+    /// The summary, once it and every chunk it indexes have been checked
+    /// (or the first problem found).
+    checked: std::cell::OnceCell<std::result::Result<mcap::Summary, String>>,
 }
 
 impl LogFile {
@@ -41,6 +44,7 @@ impl LogFile {
         Ok(Self {
             path: path.to_owned(),
             bytes,
+            checked: std::cell::OnceCell::new(),
         })
     }
 
@@ -49,6 +53,7 @@ impl LogFile {
         Self {
             path: PathBuf::from(name),
             bytes,
+            checked: std::cell::OnceCell::new(),
         }
     }
 
@@ -86,9 +91,27 @@ impl LogFile {
                 self.path.display()
             )));
         }
-        mcap::Summary::read(&self.bytes)
-            .map_err(|e| self.error(e))?
-            .ok_or_else(|| self.error("no summary section (the file was not finished)"))
+        self.checked
+            .get_or_init(|| self.checked_summary())
+            .clone()
+            .map_err(|message| self.error(message))
+    }
+
+    /// The summary, read only after its CRC checks, and every chunk it
+    /// indexes checked (size, decompression, CRC) before any is read: a
+    /// damaged log is refused, naming the first bad chunk by its offset.
+    fn checked_summary(&self) -> std::result::Result<mcap::Summary, String> {
+        use crate::logging::chunk_scan::{check_finished, check_summary_crc};
+        let recover = format!(
+            "; `corral recover {} --out LOG` keeps every intact chunk",
+            self.path.display()
+        );
+        check_summary_crc(&self.bytes).map_err(|why| why + &recover)?;
+        let summary = mcap::Summary::read(&self.bytes)
+            .map_err(|e| e.to_string())?
+            .ok_or("no summary section (the file was not finished)")?;
+        check_finished(&self.bytes, &summary).map_err(|why| why + &recover)?;
+        Ok(summary)
     }
 
     /// Its header, channels, counts and time range.
@@ -168,6 +191,8 @@ impl LogFile {
     pub fn messages(&self, topic: &str) -> Result<Vec<(u64, DynamicMessage)>> {
         let mut descriptor: Option<(u16, MessageDescriptor)> = None;
         let mut decoded = Vec::new();
+        // Every chunk is checked before a message is read.
+        self.summary()?;
         for message in mcap::MessageStream::new(&self.bytes).map_err(|e| self.error(e))? {
             let message = message.map_err(|e| self.error(e))?;
             if message.channel.topic != topic {

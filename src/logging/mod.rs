@@ -1,5 +1,6 @@
 //! Logging: runs recorded through the Foxglove SDK as protobuf MCAP (scene, robots, formation, events, plots), and served live.
 
+mod chunk_scan;
 mod contact_table;
 mod corral_messages;
 mod encoded_channel;
@@ -31,7 +32,7 @@ pub use frame::{Frame, time_ns};
 pub use layout::{ArenaExtent, foxglove_layout, plotted_paths};
 pub use log_diff::{Deviation, Endings, LargestDifference, LogDiff, RobotDifference, diff};
 pub use log_reader::{LogFile, LogOverview};
-pub use log_recovery::{Recovery, recover};
+pub use log_recovery::{Recovery, SkippedBytes, recover};
 pub use log_verifier::{Verification, verify};
 pub use robot_points::{POINT_DRAWN_ROBOTS_ABOVE, ROBOT_POINT_PX, drawn_as_points, robot_points};
 pub use run_info::{RunInfo, build_name, run_info};

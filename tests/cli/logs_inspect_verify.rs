@@ -627,11 +627,16 @@ fn an_unfinished_log_is_named_as_such_and_recover_makes_it_readable() {
     let dir = temp_dir().join("recover");
     std::fs::create_dir_all(&dir).unwrap();
     let log = dir.join("tiny.mcap");
-    // Long enough for more than one chunk, so a cut keeps a whole one.
+    // Long enough for more than one chunk; cut inside the second, so the
+    // first is whole (a chunk cut short cannot have its CRC checked, and
+    // recover writes none of it).
     run_tiny(&log, "20");
     let bytes = std::fs::read(&log).unwrap();
+    let chunks = mcap::Summary::read(&bytes).unwrap().unwrap().chunk_indexes;
+    assert!(chunks.len() >= 2, "{} chunks", chunks.len());
+    let cut_at = (chunks[1].chunk_start_offset + chunks[1].chunk_length / 2) as usize;
     let cut = dir.join("cut.mcap");
-    std::fs::write(&cut, &bytes[..bytes.len() * 6 / 10]).unwrap();
+    std::fs::write(&cut, &bytes[..cut_at]).unwrap();
     let inspect = corral().arg("inspect").arg(&cut).output().unwrap();
     let stderr = String::from_utf8_lossy(&inspect.stderr);
     assert_eq!(inspect.status.code(), Some(2), "{stderr}");

@@ -10,6 +10,7 @@ mod common;
 mod compare_against_a_baseline;
 mod compare_stops_at_a_precision;
 mod compare_sweep_merge;
+mod damaged_logs_are_refused_and_recovered;
 mod diff_compares_two_logs;
 mod kubernetes_job_matches_the_shard_arguments;
 mod logs_inspect_verify;

@@ -439,3 +439,73 @@ pub fn tiny_log() -> Vec<u8> {
     }
     recorder.finish(&sim, false).unwrap().unwrap()
 }
+
+/// A real log of the paper world with patrolling hunters, `seconds` long,
+/// in memory: several chunks, so damage can fall between intact ones.
+pub fn patrol_log(seconds: f64) -> Vec<u8> {
+    let spec = WorldSpec::load(Path::new("worlds/paper.toml")).unwrap();
+    let mut sim = Simulation::new(&spec, None, Some(corral::world::Algorithm::Patrol)).unwrap();
+    let mut recorder = corral::logging::RunRecorder::to_memory(&sim).unwrap();
+    while sim.time_s() < seconds {
+        if sim.step_with(&mut recorder).unwrap().is_some() {
+            break;
+        }
+    }
+    recorder.finish(&sim, false).unwrap().unwrap()
+}
+
+/// A log's messages as (channel topic, log time, payload).
+pub type MessageSet = std::collections::BTreeSet<(String, u64, Vec<u8>)>;
+
+/// Every message of a log as (channel topic, log time, payload).
+pub fn message_set(bytes: &[u8]) -> MessageSet {
+    mcap::MessageStream::new(bytes)
+        .unwrap()
+        .map(|m| {
+            let m = m.unwrap();
+            (m.channel.topic.clone(), m.log_time, m.data.to_vec())
+        })
+        .collect()
+}
+
+/// `log` cut at `cut` (a fraction of its length, 1 for none) and with a
+/// bit flipped at each of `flips` (fractions of its length).
+pub fn damage(log: &[u8], cut: f64, flips: &[(f64, u8)]) -> Vec<u8> {
+    let mut bytes = log.to_vec();
+    for &(at, bit) in flips {
+        let at = ((at * bytes.len() as f64) as usize).clamp(8, bytes.len() - 1);
+        bytes[at] ^= 1 << (bit % 8);
+    }
+    bytes.truncate(((cut * log.len() as f64) as usize).max(8));
+    bytes
+}
+
+/// `recover` on `bytes`, as the command runs it, in a scratch directory:
+/// it must not panic, and what it writes must be a finished log whose
+/// every message is one of `original`'s. Returns the messages kept
+/// (`None` when it refused the input).
+pub fn exercise_recover(
+    bytes: &[u8],
+    original: &MessageSet,
+    dir: &Path,
+    name: &str,
+) -> Option<usize> {
+    let partial = dir.join(format!("{name}.partial"));
+    let out = dir.join(format!("{name}.mcap"));
+    std::fs::write(&partial, bytes).unwrap();
+    let _ = std::fs::remove_file(&out);
+    let recovered = corral::logging::recover(&partial, &out).ok()?;
+    let written = std::fs::read(&out).unwrap();
+    let kept = message_set(&written);
+    assert_eq!(kept.len() as u64, recovered.messages);
+    assert!(
+        kept.is_subset(original),
+        "recover wrote {} messages the log never held",
+        kept.difference(original).count()
+    );
+    // The output is a finished log every reader takes.
+    corral::logging::LogFile::from_bytes("recovered.mcap", written)
+        .overview()
+        .unwrap();
+    Some(kept.len())
+}

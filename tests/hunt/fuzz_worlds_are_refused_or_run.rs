@@ -91,6 +91,38 @@ proptest! {
     }
 }
 
+proptest! {
+    #![proptest_config(cases(60))]
+
+    /// Truncations and bit flips of a real multi-chunk log: recover never
+    /// panics and never writes a message the log did not hold.
+    #[test]
+    fn damaged_logs_recover_without_panic_or_invented_messages(
+        cut in prop_oneof![Just(1.0), 0.0..1.0f64],
+        flips in proptest::collection::vec((0.0..1.0f64, any::<u8>()), 0..3),
+    ) {
+        let dir = common::scratch_dir("fuzz-recover");
+        let bytes = common::fuzz::damage(&PATROL.0, cut, &flips);
+        let name = format!("{:016x}", fnv(&bytes));
+        common::fuzz::exercise_recover(&bytes, &PATROL.1, &dir, &name);
+    }
+}
+
+/// A name for a damaged log's scratch files, from its bytes.
+fn fnv(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, b| {
+        (h ^ u64::from(*b)).wrapping_mul(0x100_0000_01b3)
+    })
+}
+
+/// A 60 s patrol log (four chunks) and its messages.
+static PATROL: std::sync::LazyLock<(Vec<u8>, common::fuzz::MessageSet)> =
+    std::sync::LazyLock::new(|| {
+        let log = common::fuzz::patrol_log(60.0);
+        let messages = common::fuzz::message_set(&log);
+        (log, messages)
+    });
+
 static SHARD: std::sync::LazyLock<(String, String)> =
     std::sync::LazyLock::new(common::fuzz::shard_files);
 static LOG: std::sync::LazyLock<Vec<u8>> = std::sync::LazyLock::new(common::fuzz::tiny_log);
@@ -100,6 +132,11 @@ fn the_fuzz_seeds_themselves_are_accepted() {
     let (trials, manifest) = SHARD.clone();
     assert!(common::fuzz::exercise_shard(&trials, &manifest));
     assert!(common::fuzz::exercise_log(LOG.clone()));
+    let dir = common::scratch_dir("fuzz-recover");
+    assert_eq!(
+        common::fuzz::exercise_recover(&PATROL.0, &PATROL.1, &dir, "undamaged"),
+        Some(PATROL.1.len())
+    );
     assert!(common::fuzz::exercise_fault_string(
         "kind = \"stop\", robot = 2, at_s = 1"
     ));
