@@ -76,7 +76,9 @@ impl RunProvenance {
                 .collect(),
             algorithm: sim.algorithm_name.clone(),
             seed: sim.seed,
-            command_line: std::env::args().collect(),
+            command_line: std::env::args_os()
+                .map(|a| a.to_string_lossy().into_owned())
+                .collect(),
         }
     }
 }

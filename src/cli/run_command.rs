@@ -174,6 +174,9 @@ pub(super) fn run_world(args: RunArgs) -> anyhow::Result<ExitCode> {
         }
     }
     let was_interrupted = interrupted.load(Ordering::SeqCst);
+    if was_interrupted {
+        simulation.interrupt();
+    }
     let finished = recorder.map(|recorder| recorder.finish(&simulation, was_interrupted));
     if let Some(error) = failure {
         // The first error is the one to report; say where the log went.

@@ -169,7 +169,9 @@ pub(super) const INVOCATION_FILE: &str = "invocation.json";
 impl Invocation {
     pub(super) fn here(world_path: Option<&Path>, shard: Option<Shard>) -> Self {
         Self {
-            command_line: std::env::args().collect(),
+            command_line: std::env::args_os()
+                .map(|a| a.to_string_lossy().into_owned())
+                .collect(),
             working_directory: std::env::current_dir()
                 .map(|d| d.display().to_string())
                 .unwrap_or_default(),

@@ -94,8 +94,10 @@ pub(crate) fn write_figure(stem: &Path, figure: &impl Drawing, provenance: &str)
             yppu: 11_811,
             unit: png::Unit::Meter,
         }));
+        // iTXt (UTF-8), not tEXt (Latin-1 only): a world may be named
+        // in any script.
         encoder
-            .add_text_chunk("Description".to_owned(), provenance.to_owned())
+            .add_itxt_chunk("Description".to_owned(), provenance.to_owned())
             .map_err(|e| plot_error("png", e.to_string()))?;
         let mut writer = encoder
             .write_header()

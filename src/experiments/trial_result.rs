@@ -173,6 +173,7 @@ impl TrialResult {
             "captured" => Outcome::Captured,
             "escaped" => Outcome::Escaped,
             "timeout" => Outcome::Timeout,
+            "interrupted" => Outcome::Interrupted,
             _ => return Err(bad("outcome")),
         };
         // Only finite numbers: a NaN or inf row is not a trial's.

@@ -12,6 +12,8 @@ pub enum Outcome {
     Escaped,
     /// The time limit came first.
     Timeout,
+    /// The run was stopped (a signal) before it ended.
+    Interrupted,
 }
 
 impl Outcome {
@@ -21,6 +23,7 @@ impl Outcome {
             Outcome::Captured => "captured",
             Outcome::Escaped => "escaped",
             Outcome::Timeout => "timeout",
+            Outcome::Interrupted => "interrupted",
         }
     }
 }

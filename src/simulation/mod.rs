@@ -140,6 +140,14 @@ impl Simulation {
         self.outcome
     }
 
+    /// End the run as interrupted now (a signal stopped it), unless it had
+    /// already ended: its summary and log then say so, with the time.
+    pub fn interrupt(&mut self) {
+        if self.outcome.is_none() {
+            self.outcome = Some((Outcome::Interrupted, self.time_s()));
+        }
+    }
+
     /// Robots in the run (hunters, then targets).
     pub fn robot_count(&self) -> usize {
         self.scene.robots.len()

@@ -229,9 +229,12 @@ fn interrupted_run_leaves_a_finished_readable_log(signal: &str) {
     let dir = temp_dir().join(signal.trim_start_matches('-'));
     std::fs::create_dir_all(&dir).unwrap();
     let log = dir.join("interrupted.mcap");
+    let summary_json = dir.join("summary.json");
     let child = corral()
         .args(["run", "worlds/swarm.toml", "--duration", "100000", "--out"])
         .arg(&log)
+        .arg("--summary-json")
+        .arg(&summary_json)
         .stdout(std::process::Stdio::piped())
         .spawn()
         .unwrap();
@@ -250,7 +253,7 @@ fn interrupted_run_leaves_a_finished_readable_log(signal: &str) {
     let leftovers: Vec<_> = std::fs::read_dir(&dir)
         .unwrap()
         .map(|e| e.unwrap().file_name())
-        .filter(|n| n != "interrupted.mcap")
+        .filter(|n| n != "interrupted.mcap" && n != "summary.json")
         .collect();
     assert!(leftovers.is_empty(), "{leftovers:?}");
     let bytes = std::fs::read(&log).unwrap();
@@ -263,6 +266,15 @@ fn interrupted_run_leaves_a_finished_readable_log(signal: &str) {
         .overview()
         .unwrap();
     assert_eq!(overview.metadata["corral.outcome"]["interrupted"], "true");
+    // Recorded as interrupted, with the time, not as a timeout.
+    assert_eq!(
+        overview.metadata["corral.outcome"]["outcome"],
+        "interrupted"
+    );
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&summary_json).unwrap()).unwrap();
+    assert_eq!(json["outcome"], "interrupted", "{json}");
+    assert!(json["sim_time_s"].as_f64().unwrap() > 0.0);
     // Every message reads back, CRCs included.
     assert!(mcap::MessageStream::new(&bytes).unwrap().all(|m| m.is_ok()));
 }

@@ -16,6 +16,7 @@ mod kubernetes_job_matches_the_shard_arguments;
 mod logs_inspect_verify;
 mod outputs_and_inputs_are_checked;
 mod outputs_carry_their_provenance;
+mod paths_and_names_beyond_ascii;
 mod rejects_bad_input;
 mod reproduce_judges_the_claims;
 
