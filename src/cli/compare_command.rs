@@ -193,6 +193,50 @@ fn precision_rule(
     )?))
 }
 
+/// The baseline's summary.json must be the one its compare wrote: whole,
+/// with the provenance of its shard.json and the seeds of its rows.
+fn check_baseline_summary(
+    dir: &Path,
+    manifest: &ShardManifest,
+    rows: &[TrialResult],
+) -> anyhow::Result<()> {
+    #[derive(serde::Deserialize)]
+    struct BaselineSummary {
+        provenance: Provenance,
+        #[serde(flatten)]
+        summary: corral::experiments::ComparisonSummary,
+    }
+    let path = dir.join("summary.json");
+    let text = corral::files::read_regular_text(&path)?;
+    let read: BaselineSummary = serde_json::from_str(&text).map_err(|e| {
+        anyhow::anyhow!(
+            "--baseline {}: {e} (not the summary.json a compare writes)",
+            path.display()
+        )
+    })?;
+    if read.provenance != manifest.provenance {
+        let differences = read.provenance.differences(&manifest.provenance);
+        anyhow::bail!(
+            "--baseline {}: its provenance differs from {} ({}); the directory mixes two studies",
+            path.display(),
+            MANIFEST_FILE,
+            differences.join("; ")
+        );
+    }
+    let mut seeds: Vec<u64> = rows.iter().map(|r| r.seed).collect();
+    seeds.sort_unstable();
+    seeds.dedup();
+    if read.summary.seeds != seeds.len() {
+        anyhow::bail!(
+            "--baseline {}: says {} seeds, trials.csv holds {}",
+            path.display(),
+            read.summary.seeds,
+            seeds.len()
+        );
+    }
+    Ok(())
+}
+
 /// The rows of a finished compare output `dir`, checked against its own
 /// manifest and against this run (world `name`, this study's record,
 /// output directory `out`). How the baseline was made differently is
@@ -231,6 +275,7 @@ fn read_baseline(
     let path = dir.join("trials.csv");
     let rows = read_trials(&path)?;
     manifest.check_rows(&rows, &path)?;
+    check_baseline_summary(dir, &manifest, &rows)?;
     let differences = manifest.provenance.differences(study);
     if differences.is_empty() {
         eprintln!(

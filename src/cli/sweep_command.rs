@@ -56,6 +56,16 @@ pub(super) fn sweep(args: SweepArgs) -> anyhow::Result<ExitCode> {
         .out
         .clone()
         .unwrap_or_else(|| default_output(&args.world, "sweep"));
+    // A finished compare output is not a sweep's to write into: it would
+    // replace the compare's summary.json and leave its shard.json, so the
+    // directory would still look like the finished compare.
+    if out.join(corral::experiments::MANIFEST_FILE).exists() {
+        anyhow::bail!(
+            "--out {}: holds a finished compare output ({}); a sweep would replace its summary.json; give another --out",
+            out.display(),
+            corral::experiments::MANIFEST_FILE
+        );
+    }
     prepare_output_directory(&out, "--out")?;
     let figures: Vec<String> = axes
         .iter()

@@ -106,3 +106,73 @@ fn a_missing_baseline_is_refused_before_the_run() {
     assert!(stderr.contains("not a directory"), "{stderr}");
     assert!(!dir.join("x").exists(), "nothing was run");
 }
+
+/// A baseline whose summary.json is cut short, empty, nested past any
+/// reader's depth, or from another study than its shard.json is refused
+/// with one line naming the file, before the run.
+#[test]
+fn a_damaged_or_foreign_baseline_summary_is_refused() {
+    let dir = common::fresh_dir("baseline-summary");
+    let baseline = dir.join("baseline");
+    common::run_ok(
+        corral()
+            .args([
+                "compare",
+                "worlds/tiny.toml",
+                "--trials",
+                "2",
+                "--jobs",
+                "1",
+                "--out",
+            ])
+            .arg(&baseline),
+    );
+    let summary_path = baseline.join("summary.json");
+    let whole = std::fs::read_to_string(&summary_path).unwrap();
+    let other_version = whole.replacen(env!("CARGO_PKG_VERSION"), "9.9.9", 1);
+    assert_ne!(other_version, whole);
+    for (what, text) in [
+        ("cut short", whole[..whole.len() / 2].to_owned()),
+        ("empty", String::new()),
+        ("nested", "[".repeat(100_000)),
+        ("another version", other_version),
+    ] {
+        std::fs::write(&summary_path, &text).unwrap();
+        let out = dir.join("rerun");
+        let output = corral()
+            .args([
+                "compare",
+                "worlds/tiny.toml",
+                "--trials",
+                "2",
+                "--jobs",
+                "1",
+                "--out",
+            ])
+            .arg(&out)
+            .arg("--baseline")
+            .arg(&baseline)
+            .output()
+            .unwrap();
+        let line = common::assert_bad_input(&output, &["summary.json"]);
+        assert!(!out.exists(), "{what}: ran anyway ({line})");
+    }
+    // A sweep into a finished compare output would replace its summary.
+    std::fs::write(&summary_path, &whole).unwrap();
+    let output = corral()
+        .args([
+            "sweep",
+            "worlds/tiny.toml",
+            "--set",
+            "hunters.count=3",
+            "--trials",
+            "1",
+            "--out",
+        ])
+        .arg(&baseline)
+        .output()
+        .unwrap();
+    common::assert_bad_input(&output, &["finished compare output"]);
+    assert_eq!(std::fs::read_to_string(&summary_path).unwrap(), whole);
+    let _ = std::fs::remove_dir_all(&dir);
+}
