@@ -143,6 +143,10 @@ pub(super) fn reproduce(args: ReproduceArgs) -> anyhow::Result<ExitCode> {
                 .collect::<Vec<_>>()
                 .join(" "),
             precision: reached,
+            detectable_effect_s: summary
+                .paired
+                .first()
+                .and_then(|p| p.restricted_mean_s.detectable_effect),
             claims: judge(&summary, condition.at_a_wall),
             contenders: ContenderCounts::of(&summary),
         });

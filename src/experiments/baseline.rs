@@ -180,9 +180,14 @@ fn cell(change: &Change, scale: f64, decimals: usize, unit: &str, test: &str) ->
     let p = crate::experiments::statistics::format_p(change.paired.wilcoxon_p);
     // The 95% half-width, where the quantity has a t interval (the rate
     // change is a count, tested exactly, without one).
-    let half = change.paired.half_width.map_or_else(String::new, |h| {
-        format!(" ± {}{unit}", number(Some(h), scale, decimals))
-    });
+    let half = match (change.paired.half_width, change.paired.detectable_effect) {
+        (Some(h), Some(d)) => format!(
+            " ± {}{unit}, detectable {}{unit}",
+            number(Some(h), scale, decimals),
+            number(Some(d), scale, decimals)
+        ),
+        _ => String::new(),
+    };
     format!(
         "{} -> {}{unit} (paired {}{unit}{half} over {}, {test} {p}){}",
         number(change.before, scale, decimals),

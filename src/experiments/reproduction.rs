@@ -195,6 +195,9 @@ pub struct ConditionResult {
     pub world: String,
     /// How N was chosen.
     pub precision: PrecisionReached,
+    /// The smallest restricted-mean difference detectable at 80% power
+    /// with that N, s.
+    pub detectable_effect_s: Option<f64>,
     /// Each claim.
     pub claims: Vec<ClaimCell>,
     /// Each contender's captures and containment, for the report's text.
@@ -256,11 +259,14 @@ impl ConditionResult {
             .precision
             .half_width_s
             .map_or_else(|| "-".to_owned(), |h| format!("{h:.2}"));
-        if self.precision.reached {
-            format!("{} (half-width {half} s)", self.precision.trials)
-        } else {
-            format!("{} (cap; half-width {half} s)", self.precision.trials)
-        }
+        let detectable = self
+            .detectable_effect_s
+            .map_or_else(|| "-".to_owned(), |d| format!("{d:.2}"));
+        let cap = if self.precision.reached { "" } else { "cap; " };
+        format!(
+            "{} ({cap}half-width {half} s, detects {detectable} s)",
+            self.precision.trials
+        )
     }
 
     /// The row of the report's table.
