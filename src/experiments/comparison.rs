@@ -103,8 +103,9 @@ pub fn read_trials(path: &Path) -> Result<Vec<TrialResult>> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::metrics::Outcome;
 
+    /// A test row, with seed 2's capture not contained and the capture
+    /// 10 cm per seed from a wall.
     fn row(
         algorithm: &str,
         seed: u64,
@@ -112,44 +113,33 @@ mod tests {
         energy_used: f64,
     ) -> TrialResult {
         TrialResult {
-            world: "w.toml".into(),
-            algorithm: algorithm.into(),
-            seed,
-            outcome: if capture_time_s.is_some() {
-                Outcome::Captured
-            } else {
-                Outcome::Timeout
-            },
-            capture_time_s,
-            sim_time_s: capture_time_s.unwrap_or(300.0),
-            energy_used,
-            collisions_robot_robot: 0,
-            collisions_robot_wall: 0,
-            hunter_distance_cm: 0.0,
-            max_impact_speed_cm_s: 0.0,
-            hunters: 8,
             contained: capture_time_s.map(|_| seed != 2),
             capture_clearance_cm: capture_time_s.map(|_| 10.0 * seed as f64),
-            collisions_robot_obstacle: 0,
-            collisions_hunter_hunter: 0,
-            collisions_hunter_target: 0,
-            collisions_target_target: 0,
-            hold_contacts: None,
-            hold_energy_used: None,
+            ..crate::experiments::trial_result::test_row(
+                algorithm,
+                seed,
+                capture_time_s,
+                energy_used,
+            )
         }
+    }
+
+    /// Three seeds; rigid times out on seed 2 (its whole limit's energy).
+    fn rigid_misses_seed_2() -> Vec<TrialResult> {
+        vec![
+            row("adaptive", 1, Some(10.0), 0.10),
+            row("rigid", 1, Some(12.0), 0.20),
+            row("adaptive", 2, Some(11.0), 0.10),
+            row("rigid", 2, None, 0.90),
+            row("adaptive", 3, Some(9.0), 0.10),
+            row("rigid", 3, Some(13.0), 0.30),
+        ]
     }
 
     #[test]
     fn pairs_are_only_the_seeds_both_captured_and_a_timeout_costs_no_energy() {
-        let rows = vec![
-            row("adaptive", 1, Some(10.0), 0.10),
-            row("rigid", 1, Some(12.0), 0.20),
-            row("adaptive", 2, Some(11.0), 0.10),
-            // A timeout burns its whole time limit's energy: it must not pair.
-            row("rigid", 2, None, 0.90),
-            row("adaptive", 3, Some(9.0), 0.10),
-            row("rigid", 3, Some(13.0), 0.30),
-        ];
+        // A timeout burns its whole time limit's energy: it must not pair.
+        let rows = rigid_misses_seed_2();
         let order =
             ContenderOrder::new(&["adaptive".to_owned(), "rigid".to_owned()], None).unwrap();
         let summary = summarize(&rows, &order);
@@ -171,15 +161,8 @@ mod tests {
 
     #[test]
     fn every_trial_counts_in_the_survival_lines_a_miss_at_the_limit() {
-        let rows = vec![
-            row("adaptive", 1, Some(10.0), 0.10),
-            row("rigid", 1, Some(12.0), 0.20),
-            // Rigid misses seed 2: censored at the 300 s limit its run reached.
-            row("adaptive", 2, Some(11.0), 0.10),
-            row("rigid", 2, None, 0.90),
-            row("adaptive", 3, Some(9.0), 0.10),
-            row("rigid", 3, Some(13.0), 0.30),
-        ];
+        // Rigid misses seed 2: censored at the 300 s limit its run reached.
+        let rows = rigid_misses_seed_2();
         let order =
             ContenderOrder::new(&["adaptive".to_owned(), "rigid".to_owned()], None).unwrap();
         let summary = summarize(&rows, &order);

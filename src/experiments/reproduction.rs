@@ -299,31 +299,14 @@ mod tests {
     use crate::experiments::comparison_summary::summarize;
     use crate::experiments::contender_order::ContenderOrder;
     use crate::experiments::trial_result::TrialResult;
-    use crate::metrics::Outcome;
 
     fn row(algorithm: &str, seed: u64, capture_time_s: f64, energy_used: f64) -> TrialResult {
-        TrialResult {
-            world: "w.toml".into(),
-            algorithm: algorithm.into(),
+        crate::experiments::trial_result::test_row(
+            algorithm,
             seed,
-            outcome: Outcome::Captured,
-            capture_time_s: Some(capture_time_s),
-            sim_time_s: capture_time_s,
+            Some(capture_time_s),
             energy_used,
-            collisions_robot_robot: 0,
-            collisions_robot_wall: 0,
-            hunter_distance_cm: 0.0,
-            max_impact_speed_cm_s: 0.0,
-            hunters: 8,
-            contained: None,
-            capture_clearance_cm: None,
-            collisions_robot_obstacle: 0,
-            collisions_hunter_hunter: 0,
-            collisions_hunter_target: 0,
-            collisions_target_target: 0,
-            hold_contacts: None,
-            hold_energy_used: None,
-        }
+        )
     }
 
     /// Adaptive captures each seed `faster_by` s sooner than rigid, with a

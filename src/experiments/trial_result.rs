@@ -229,6 +229,44 @@ impl TrialResult {
     }
 }
 
+/// A row for unit tests: `algorithm` on `seed` of a w.toml run with 8
+/// hunters, captured at `capture_time_s` or timed out at 300 s, every
+/// count zero.
+#[cfg(test)]
+pub(crate) fn test_row(
+    algorithm: &str,
+    seed: u64,
+    capture_time_s: Option<f64>,
+    energy_used: f64,
+) -> TrialResult {
+    TrialResult {
+        world: "w.toml".into(),
+        algorithm: algorithm.into(),
+        seed,
+        outcome: if capture_time_s.is_some() {
+            Outcome::Captured
+        } else {
+            Outcome::Timeout
+        },
+        capture_time_s,
+        sim_time_s: capture_time_s.unwrap_or(300.0),
+        energy_used,
+        collisions_robot_robot: 0,
+        collisions_robot_wall: 0,
+        hunter_distance_cm: 0.0,
+        max_impact_speed_cm_s: 0.0,
+        hunters: 8,
+        contained: None,
+        capture_clearance_cm: None,
+        collisions_robot_obstacle: 0,
+        collisions_hunter_hunter: 0,
+        collisions_hunter_target: 0,
+        collisions_target_target: 0,
+        hold_contacts: None,
+        hold_energy_used: None,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
