@@ -192,11 +192,22 @@ pub fn run() -> anyhow::Result<ExitCode> {
 /// names, if any.
 fn one_line_usage_error(rendered: &str) -> String {
     let mut lines = rendered.lines().map(str::trim).filter(|l| !l.is_empty());
-    let first = lines
+    let mut first = lines
         .next()
         .unwrap_or("bad arguments")
         .trim_start_matches("error: ")
         .to_owned();
+    // "the following required arguments were not provided:" names them
+    // on the lines after it, up to the usage.
+    if first.ends_with(':') {
+        let named: Vec<&str> = lines
+            .by_ref()
+            .take_while(|l| !l.starts_with("Usage: "))
+            .collect();
+        if !named.is_empty() {
+            first = format!("{} {}", first, named.join(", "));
+        }
+    }
     let usage = rendered
         .lines()
         .map(str::trim)

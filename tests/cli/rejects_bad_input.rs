@@ -437,3 +437,15 @@ fn a_live_speed_outside_what_a_clock_can_pace_is_refused() {
         assert!(line.len() < 120, "{line}");
     }
 }
+
+/// A command missing its required arguments names them on its one line.
+#[test]
+fn missing_required_arguments_are_named() {
+    for (sub, words) in [
+        ("recover", vec!["<PARTIAL>", "--out"]),
+        ("verify", vec!["<LOG>"]),
+    ] {
+        let output = corral().arg(sub).output().unwrap();
+        crate::common::assert_bad_input(&output, &words);
+    }
+}
