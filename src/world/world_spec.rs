@@ -161,7 +161,33 @@ fn parse(path: &Path, source: &str) -> Result<WorldFile> {
 }
 
 fn one_line(text: &str) -> String {
-    text.split_whitespace().collect::<Vec<_>>().join(" ")
+    shorten_digit_runs(&text.split_whitespace().collect::<Vec<_>>().join(" "))
+}
+
+/// A run of more digits than a reader can take in (the parser writes
+/// 1e308 out in full, 309 digits) as its first digits and a count.
+fn shorten_digit_runs(text: &str) -> String {
+    const LONGEST: usize = 24;
+    let mut out = String::with_capacity(text.len().min(256));
+    let mut run = String::new();
+    let flush = |run: &mut String, out: &mut String| {
+        if run.len() > LONGEST {
+            out.push_str(&format!("{}... ({} digits)", &run[..8], run.len()));
+        } else {
+            out.push_str(run);
+        }
+        run.clear();
+    };
+    for c in text.chars() {
+        if c.is_ascii_digit() {
+            run.push(c);
+        } else {
+            flush(&mut run, &mut out);
+            out.push(c);
+        }
+    }
+    flush(&mut run, &mut out);
+    out
 }
 
 #[cfg(test)]
@@ -170,6 +196,19 @@ mod tests {
 
     fn load(text: &str) -> Result<WorldSpec> {
         WorldSpec::from_toml(Path::new("test.toml"), text)
+    }
+
+    #[test]
+    fn long_digit_runs_are_shortened_and_short_ones_kept() {
+        let long = format!("floating point `1{}.0`, expected usize", "0".repeat(308));
+        assert_eq!(
+            shorten_digit_runs(&long),
+            "floating point `10000000... (309 digits).0`, expected usize"
+        );
+        assert_eq!(
+            shorten_digit_runs("line 3, column 12: 1e308"),
+            "line 3, column 12: 1e308"
+        );
     }
 
     #[test]

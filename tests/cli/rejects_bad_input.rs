@@ -449,3 +449,15 @@ fn missing_required_arguments_are_named() {
         crate::common::assert_bad_input(&output, &words);
     }
 }
+
+/// A number the parser writes out in full (1e308 as 309 digits, where an
+/// integer was expected) is shown short.
+#[test]
+fn a_huge_float_where_an_integer_belongs_is_shown_short() {
+    let path = temp_world(
+        "huge-substeps.toml",
+        "seed = 1\n[physics]\nsubsteps = 1e308\n",
+    );
+    let line = expect_bad_input("check", &path, &["physics.substeps", "309 digits"]);
+    assert!(line.len() < 200, "{line}");
+}
