@@ -80,6 +80,7 @@ impl WorldSpec {
             problem,
         };
         let mut file = self.file;
+        let own = file.faults.len();
         for text in entries {
             // One inline table's keys: a line break or brace could close it
             // and add top-level TOML.
@@ -93,7 +94,23 @@ impl WorldSpec {
                 .map_err(|e| bad(text, e.message().replace('\n', " ")))?;
             file.faults.push(one.fault);
         }
-        Self::from_file(&self.path, file)
+        // A problem in an added entry is the flag's, not the world file's.
+        Self::from_file(&self.path, file).map_err(|error| match error {
+            CorralError::Invalid { key, problem, .. } | CorralError::Spawn { key, problem, .. }
+                if added_fault(&key, own).is_some() =>
+            {
+                let (k, rest) = added_fault(&key, own).expect("just matched");
+                CorralError::Argument {
+                    what: format!("--fault `{}`", entries[k - own].escape_default()),
+                    problem: if rest.is_empty() {
+                        problem
+                    } else {
+                        format!("key `{rest}`: {problem}")
+                    },
+                }
+            }
+            other => other,
+        })
     }
 
     /// Validate `file` as if read from `path`.
@@ -128,6 +145,16 @@ impl WorldSpec {
             .sensing_radius_cm
             .unwrap_or(self.file.sensing.detection_radius_cm)
     }
+}
+
+/// The index of the `[[faults]]` entry a key such as `faults[3].robot`
+/// names, and the key inside it, when it is one added after the world's
+/// own `own` entries.
+fn added_fault(key: &str, own: usize) -> Option<(usize, &str)> {
+    let rest = key.strip_prefix("faults[")?;
+    let (index, rest) = rest.split_once(']')?;
+    let index: usize = index.parse().ok()?;
+    (index >= own).then(|| (index, rest.trim_start_matches('.')))
 }
 
 /// Parse TOML strictly, naming the key path and the line of any problem.

@@ -461,3 +461,16 @@ fn a_huge_float_where_an_integer_belongs_is_shown_short() {
     let line = expect_bad_input("check", &path, &["physics.substeps", "309 digits"]);
     assert!(line.len() < 200, "{line}");
 }
+
+/// A `--fault` that parses but cannot hold (no such robot) is reported
+/// against the flag, not against the world file.
+#[test]
+fn an_impossible_fault_flag_is_reported_against_the_flag() {
+    let output = corral()
+        .args(["run", "worlds/tiny.toml", "--no-log", "--fault"])
+        .arg("kind = \"stop\", robot = 99, at_s = 1")
+        .output()
+        .unwrap();
+    let line = crate::common::assert_bad_input(&output, &["--fault", "robot 99"]);
+    assert!(line.starts_with("corral: --fault"), "{line}");
+}
