@@ -234,7 +234,11 @@ fn faults_can_be_given_on_the_command_line() {
         .unwrap();
     let stderr = String::from_utf8_lossy(&bad.stderr);
     assert_eq!(bad.status.code(), Some(2), "{stderr}");
-    assert!(stderr.contains("faults[0].robot"), "{stderr}");
+    // The problem is the flag's: it names the flag and the key inside it.
+    assert!(
+        stderr.contains("--fault `kind") && stderr.contains("key `robot`"),
+        "{stderr}"
+    );
 }
 
 /// Robot `index`'s speed, cm/s.
