@@ -15,7 +15,7 @@ use corral::files::write_atomically;
 use corral::provenance::Provenance;
 use corral::world::Algorithm;
 
-use super::trial_options::{prepare_output_directory, progress, world_name};
+use super::trial_options::{job_count, prepare_output_directory, progress, world_name};
 
 #[derive(Debug, clap::Args)]
 pub(super) struct ReproduceArgs {
@@ -94,11 +94,7 @@ pub(super) fn reproduce(args: ReproduceArgs) -> anyhow::Result<ExitCode> {
         args.batch,
         args.max_trials,
     )?;
-    let jobs = match args.jobs {
-        Some(0) => anyhow::bail!("--jobs: must be at least 1"),
-        Some(jobs) => jobs,
-        None => std::thread::available_parallelism().map_or(1, |n| n.get()),
-    };
+    let jobs = job_count(args.jobs)?;
     // Every world is loaded and checked before the first run.
     let worlds: Vec<WorldSpec> = conditions
         .iter()

@@ -84,15 +84,19 @@ pub(super) fn trial_settings(args: &TrialArgs) -> anyhow::Result<(Vec<Algorithm>
             args.trials
         );
     }
-    let jobs = match args.jobs {
+    Ok((algorithms, shard, job_count(args.jobs)?))
+}
+
+/// The threads `--jobs` asks for, checked (default: all cores).
+pub(super) fn job_count(jobs: Option<usize>) -> anyhow::Result<usize> {
+    Ok(match jobs {
         Some(0) => anyhow::bail!("--jobs: must be at least 1"),
         Some(jobs) if jobs > MAX_JOBS => {
             anyhow::bail!("--jobs: at most {MAX_JOBS} threads, got {jobs}")
         }
         Some(jobs) => jobs,
         None => std::thread::available_parallelism().map_or(1, |n| n.get()),
-    };
-    Ok((algorithms, shard, jobs))
+    })
 }
 
 /// A progress bar on a terminal, nothing otherwise.

@@ -76,7 +76,13 @@ pub fn brown_forsythe(groups: &[&[f64]]) -> Option<(f64, f64)> {
 /// fewer than two values in either or nothing to test).
 pub fn compare_spread(first: &[f64], second: &[f64]) -> Option<SpreadComparison> {
     let (f, p) = brown_forsythe(&[first, second])?;
-    let std = |values: &[f64]| describe(values).std.expect("two values");
+    // describe's formula without its sort (the median is not needed):
+    // 4000 resamples a comparison would otherwise sort.
+    let std = |values: &[f64]| {
+        let n = values.len() as f64;
+        let mean = values.iter().sum::<f64>() / n;
+        (values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt()
+    };
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(BOOTSTRAP_SEED);
     let mut resample = |values: &[f64]| {
         let drawn: Vec<f64> = (0..values.len())
@@ -140,5 +146,10 @@ mod tests {
             test.ci95_low.to_bits()
         );
         assert_eq!(compare_spread(&[1.0], &wide), None);
+        // The standard deviations are describe's, to the bit.
+        assert_eq!(
+            test.std_second.to_bits(),
+            describe(&wide).std.unwrap().to_bits()
+        );
     }
 }

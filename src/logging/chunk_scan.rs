@@ -20,14 +20,10 @@ const KNOWN: std::ops::RangeInclusive<u8> = 0x01..=0x0F;
 
 /// One stretch of the file, in order.
 #[derive(Debug)]
-pub enum Piece<'a> {
-    /// An intact record: its opcode and body.
-    Record {
-        /// The opcode.
-        opcode: u8,
-        /// The body (length-prefixed bytes).
-        body: &'a [u8],
-    },
+pub enum Piece {
+    /// An intact record: the records it holds (a chunk's, checked and
+    /// decompressed once, or the record itself).
+    Record(Vec<Record<'static>>),
     /// Bytes `start .. end` that hold no intact record.
     Damaged {
         /// First byte skipped.
@@ -36,6 +32,9 @@ pub enum Piece<'a> {
         end: u64,
         /// What was wrong at `start`.
         why: String,
+        /// The record at `start` runs past the end of the file with nothing
+        /// intact after it: the file was cut short, not damaged.
+        cut_short: bool,
     },
 }
 
@@ -105,22 +104,44 @@ pub fn chunk_records(body: &[u8]) -> Result<Vec<Record<'static>>, String> {
     Err("it ends inside its records".to_owned())
 }
 
+/// An intact record: its opcode, the records it holds and where it ends.
+type Intact = (u8, Vec<Record<'static>>, usize);
+
+/// Why the record at an offset is not intact, and whether that is only
+/// because its length runs past the end of the file.
+struct NotIntact {
+    why: String,
+    cut_short: bool,
+}
+
 /// Whether the record framed at `at` is intact: a chunk whose records
 /// check, or another record that parses.
-fn intact(bytes: &[u8], at: usize) -> Result<(u8, &[u8], usize), String> {
+fn intact(bytes: &[u8], at: usize) -> Result<Intact, NotIntact> {
+    let damaged = |why: String| NotIntact {
+        why,
+        cut_short: false,
+    };
     let Some((opcode, body, end)) = framed(bytes, at) else {
-        return Err("a record cut short (its length runs past the end of the file)".to_owned());
+        return Err(NotIntact {
+            why: "a record cut short (its length runs past the end of the file)".to_owned(),
+            cut_short: true,
+        });
     };
     if !KNOWN.contains(&opcode) {
-        return Err(format!("no MCAP record starts here (opcode {opcode:#04x})"));
+        return Err(damaged(format!(
+            "no MCAP record starts here (opcode {opcode:#04x})"
+        )));
     }
-    if opcode == CHUNK {
-        chunk_records(body).map_err(|why| format!("a damaged chunk: {why}"))?;
+    let records = if opcode == CHUNK {
+        chunk_records(body).map_err(|why| damaged(format!("a damaged chunk: {why}")))?
     } else {
-        mcap::read::parse_record(opcode, body)
-            .map_err(|e| format!("a damaged record (opcode {opcode:#04x}): {e}"))?;
-    }
-    Ok((opcode, body, end))
+        vec![
+            mcap::read::parse_record(opcode, body)
+                .map_err(|e| damaged(format!("a damaged record (opcode {opcode:#04x}): {e}")))?
+                .into_owned(),
+        ]
+    };
+    Ok((opcode, records, end))
 }
 
 /// Whether the records from `at` on are intact up to a footer that ends
@@ -152,24 +173,25 @@ fn next_intact(bytes: &[u8], from: usize) -> Option<usize> {
 /// records as they are, damaged stretches skipped to the next intact
 /// chunk. A walk that ends in damage with nothing intact
 /// after it ends with that damage.
-pub fn scan(bytes: &[u8]) -> Vec<Piece<'_>> {
+pub fn scan(bytes: &[u8]) -> Vec<Piece> {
     let mut pieces = Vec::new();
     let mut at = mcap::MAGIC.len();
     while at < bytes.len() {
         match intact(bytes, at) {
-            Ok((opcode, body, end)) => {
-                pieces.push(Piece::Record { opcode, body });
+            Ok((opcode, records, end)) => {
+                pieces.push(Piece::Record(records));
                 if opcode == FOOTER {
                     break;
                 }
                 at = end;
             }
-            Err(why) => {
+            Err(NotIntact { why, cut_short }) => {
                 let resumed = next_intact(bytes, at);
                 pieces.push(Piece::Damaged {
                     start: at as u64,
                     end: resumed.unwrap_or(bytes.len()) as u64,
                     why,
+                    cut_short: cut_short && resumed.is_none(),
                 });
                 match resumed {
                     Some(next) => at = next,
@@ -194,7 +216,7 @@ pub fn check_finished(bytes: &[u8], summary: &mcap::Summary) -> Result<(), Strin
                     "chunk {k} at byte {at}: the index points at a record of opcode {opcode:#04x}, not a chunk"
                 ));
             }
-            Err(why) => return Err(format!("chunk {k} at byte {at}: {why}")),
+            Err(NotIntact { why, .. }) => return Err(format!("chunk {k} at byte {at}: {why}")),
         }
     }
     Ok(())

@@ -70,7 +70,7 @@ impl LogFile {
         self.bytes.starts_with(mcap::MAGIC) && !self.bytes.ends_with(mcap::MAGIC)
     }
 
-    fn summary(&self) -> Result<mcap::Summary> {
+    fn summary(&self) -> Result<&mcap::Summary> {
         if !self.bytes.starts_with(mcap::MAGIC) {
             let looks_like_toml = self.path.extension().is_some_and(|e| e == "toml")
                 || std::str::from_utf8(&self.bytes).ok().is_some_and(|text| {
@@ -93,7 +93,7 @@ impl LogFile {
         }
         self.checked
             .get_or_init(|| self.checked_summary())
-            .clone()
+            .as_ref()
             .map_err(|message| self.error(message))
     }
 

@@ -111,29 +111,18 @@ pub fn recover(partial: &Path, out: &Path) -> Result<Recovery> {
     };
     let (mut schemas, mut channels) = (BTreeSet::new(), BTreeSet::new());
     let pieces = crate::logging::chunk_scan::scan(&bytes);
-    let records_of = |opcode: u8, body: &[u8]| -> Vec<Record<'static>> {
-        if opcode == 0x06 {
-            crate::logging::chunk_scan::chunk_records(body).expect("checked by the scan")
-        } else {
-            vec![
-                mcap::read::parse_record(opcode, body)
-                    .expect("checked by the scan")
-                    .into_owned(),
-            ]
-        }
-    };
     // Schemas and channels first, from every intact chunk and the summary
     // section: a damaged chunk that held a channel's first record must not
     // take the channel's later messages with it. Each is added once.
     for piece in &pieces {
-        let Piece::Record { opcode, body } = piece else {
+        let Piece::Record(records) = piece else {
             continue;
         };
-        for record in records_of(*opcode, body) {
+        for record in records {
             match record {
                 Record::Schema { header, data } if schemas.insert(header.id) => {
                     writer
-                        .add_schema_with_id(header.id, &header.name, &header.encoding, &data)
+                        .add_schema_with_id(header.id, &header.name, &header.encoding, data)
                         .map_err(write_error)?;
                     recovery.schemas += 1;
                 }
@@ -201,21 +190,26 @@ pub fn recover(partial: &Path, out: &Path) -> Result<Recovery> {
         }
         Ok(true)
     };
-    let last = pieces.len().saturating_sub(1);
-    'pieces: for (k, piece) in pieces.into_iter().enumerate() {
+    'pieces: for piece in pieces {
         match piece {
-            Piece::Record { opcode, body } => {
-                for record in records_of(opcode, body) {
+            Piece::Record(records) => {
+                for record in records {
                     if !keep(record, &mut recovery, &mut writer)? {
                         break 'pieces;
                     }
                 }
             }
             // The file ends inside its last record: what a run cut short leaves.
-            Piece::Damaged { why, .. } if k == last && why.contains("cut short") => {
+            Piece::Damaged {
+                why,
+                cut_short: true,
+                ..
+            } => {
                 recovery.stopped = Some(why);
             }
-            Piece::Damaged { start, end, why } => recovery.skipped.push(SkippedBytes {
+            Piece::Damaged {
+                start, end, why, ..
+            } => recovery.skipped.push(SkippedBytes {
                 start,
                 end,
                 why,
