@@ -3,6 +3,9 @@
 use std::path::Path;
 use std::process::Command;
 
+#[path = "src/commit_stamp.rs"]
+mod commit_stamp;
+
 fn git(args: &[&str]) -> Option<String> {
     let output = Command::new("git").args(args).output().ok()?;
     output
@@ -35,28 +38,28 @@ fn main() {
             println!("cargo:rerun-if-changed={path}");
         }
     }
-    let commit = if Path::new(".git").exists() {
-        git(&["rev-parse", "--short=12", "HEAD"]).map(|commit| {
-            // --no-optional-locks: a plain `git status` in a fresh clone
-            // rewrites .git/index (it refreshes the stat data checkout
-            // left), which this script watches: the next cargo command
-            // would then rebuild the whole crate for nothing.
-            let dirty = git(&[
-                "--no-optional-locks",
-                "status",
-                "--porcelain",
-                "--untracked-files=no",
-            ])
-            .is_some_and(|status| !status.is_empty());
-            if dirty {
-                format!("{commit}-dirty")
-            } else {
-                commit
-            }
-        })
-    } else {
-        None
+    let checkout_present = Path::new(".git").exists();
+    // --no-optional-locks: a plain `git status` in a fresh clone rewrites
+    // .git/index (it refreshes the stat data checkout left), which this
+    // script watches: the next cargo command would then rebuild the whole
+    // crate for nothing.
+    let answers = commit_stamp::GitAnswers {
+        checkout_present,
+        head: checkout_present
+            .then(|| git(&["rev-parse", "--short=12", "HEAD"]))
+            .flatten(),
+        status: checkout_present
+            .then(|| {
+                git(&[
+                    "--no-optional-locks",
+                    "status",
+                    "--porcelain",
+                    "--untracked-files=no",
+                ])
+            })
+            .flatten(),
     };
+    let commit = commit_stamp::commit_stamp(&answers);
     let features: Vec<&str> = [
         ("CARGO_FEATURE_ENHANCED_DETERMINISM", "enhanced-determinism"),
         ("CARGO_FEATURE_PARALLEL", "parallel"),

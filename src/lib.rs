@@ -29,6 +29,7 @@
 
 #![warn(missing_docs)]
 
+pub mod commit_stamp;
 pub mod control;
 pub mod error;
 pub mod experiments;

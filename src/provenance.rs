@@ -10,8 +10,10 @@ pub fn world_hash(text: &str) -> String {
     format!("{hash:016x}")
 }
 
-/// The commit corral was built from (`-dirty` when its tree had changes),
-/// or `None` when it was not built from a git checkout (set by build.rs).
+/// The commit corral was built from (`-dirty` when its tree had changes,
+/// `-unknown` when git could not say, `unknown` when git could not name
+/// the commit), or `None` when it was not built from a git checkout (set
+/// by build.rs through [`crate::commit_stamp::commit_stamp`]).
 pub fn git_commit() -> Option<&'static str> {
     option_env!("CORRAL_GIT_COMMIT").filter(|c| !c.is_empty())
 }
@@ -42,7 +44,7 @@ pub struct RunProvenance {
     pub build_features: Vec<String>,
     /// The world file, as given.
     pub world_path: String,
-    /// SHA-256 of the world file's text.
+    /// FNV-1a hash of the world file's text ([`world_hash`]).
     pub world_hash: String,
     /// The run's `[[faults]]` entries (the world's and `--fault`'s), as TOML.
     pub faults: Vec<String>,
@@ -99,7 +101,7 @@ pub struct Provenance {
     pub build_features: Vec<String>,
     /// The world file's name and a hash of the text that ran (FNV-1a, 64 bits).
     pub world: String,
-    /// SHA-256 of the world file's text.
+    /// FNV-1a hash of the world file's text ([`world_hash`]).
     pub world_hash: String,
     /// `--fault` entries added to the world's own, as given.
     pub faults: Vec<String>,
