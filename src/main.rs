@@ -28,9 +28,9 @@ fn main() -> ExitCode {
                     line = format!("{line}: {cause}");
                 }
             }
-            // One line even when a value in it holds a newline.
-            let line = line.replace('\r', "\\r").replace('\n', "\\n");
-            eprintln!("corral: {line}");
+            // One line even when a value in it holds a newline, and no
+            // byte from a file (a NUL, an ESC sequence) acts on the terminal.
+            eprintln!("corral: {}", cli::printable(&line, false));
             // Every error that reaches here is bad input: a file, key or argument.
             ExitCode::from(2)
         }

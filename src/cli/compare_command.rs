@@ -82,7 +82,7 @@ pub(super) fn compare(args: CompareArgs) -> anyhow::Result<ExitCode> {
         None => {
             let out = default_compare_output(&args.world, args.baseline.as_deref());
             if args.baseline.is_some() && out != default_output(&args.world, "compare") {
-                eprintln!(
+                noteln!(
                     "corral: note: writing to {} ({} is the baseline)",
                     out.display(),
                     default_output(&args.world, "compare").display()
@@ -278,17 +278,17 @@ fn read_baseline(
     check_baseline_summary(dir, &manifest, &rows)?;
     let differences = manifest.provenance.differences(study);
     if differences.is_empty() {
-        eprintln!(
+        noteln!(
             "corral: note: --baseline {}: the same study (build, world, faults, seeds)",
             dir.display()
         );
     } else {
-        eprintln!(
+        noteln!(
             "corral: note: --baseline {} differs from this run in:",
             dir.display()
         );
         for line in differences {
-            eprintln!("corral: note:   {line}");
+            noteln!("corral: note:   {line}");
         }
     }
     Ok(rows)

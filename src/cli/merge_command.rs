@@ -120,7 +120,7 @@ pub(super) fn merge(
                 "merge: {which} missing or incomplete{unfinished_note}; re-run just those ({rerun}) or pass --allow-partial"
             );
         }
-        eprintln!("corral: merge: writing a partial result: {which} missing{unfinished_note}");
+        noteln!("corral: merge: writing a partial result: {which} missing{unfinished_note}");
     }
     // Made only once every row is checked: bad input leaves nothing behind.
     prepare_output_directory(out, "merge --out")?;

@@ -5,7 +5,9 @@
 macro_rules! outln {
     ($($arg:tt)*) => {{
         use std::io::Write as _;
-        writeln!(std::io::stdout(), $($arg)*).map_err($crate::cli::stdout_error)?;
+        let text = format!($($arg)*);
+        writeln!(std::io::stdout(), "{}", $crate::cli::printable(&text, true))
+            .map_err($crate::cli::stdout_error)?;
     }};
 }
 
@@ -13,7 +15,18 @@ macro_rules! outln {
 macro_rules! out {
     ($($arg:tt)*) => {{
         use std::io::Write as _;
-        write!(std::io::stdout(), $($arg)*).map_err($crate::cli::stdout_error)?;
+        let text = format!($($arg)*);
+        write!(std::io::stdout(), "{}", $crate::cli::printable(&text, true))
+            .map_err($crate::cli::stdout_error)?;
+    }};
+}
+
+/// `eprintln!` of one note line, with any control character from a file
+/// or an argument shown escaped.
+macro_rules! noteln {
+    ($($arg:tt)*) => {{
+        let text = format!($($arg)*);
+        eprintln!("{}", $crate::cli::printable(&text, false));
     }};
 }
 
@@ -26,10 +39,13 @@ mod arguments;
 mod compare_command;
 mod log_commands;
 mod merge_command;
+mod printable;
 mod reproduce_command;
 mod run_command;
 mod sweep_command;
 mod trial_options;
+
+pub(crate) use printable::printable;
 
 use std::path::PathBuf;
 use std::process::ExitCode;

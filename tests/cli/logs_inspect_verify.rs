@@ -649,11 +649,19 @@ fn an_unfinished_log_is_named_as_such_and_recover_makes_it_readable() {
     let cut_at = (chunks[1].chunk_start_offset + chunks[1].chunk_length / 2) as usize;
     let cut = dir.join("cut.mcap");
     std::fs::write(&cut, &bytes[..cut_at]).unwrap();
-    let inspect = corral().arg("inspect").arg(&cut).output().unwrap();
-    let stderr = String::from_utf8_lossy(&inspect.stderr);
-    assert_eq!(inspect.status.code(), Some(2), "{stderr}");
-    assert!(stderr.contains("unfinished log"), "{stderr}");
-    assert!(stderr.contains("corral recover"), "{stderr}");
+    // Every reader names the log as unfinished and points to recover.
+    for command in [
+        vec!["inspect"],
+        vec!["contacts"],
+        vec!["verify"],
+        vec!["diff", log.to_str().unwrap()],
+    ] {
+        let output = corral().args(&command).arg(&cut).output().unwrap();
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert_eq!(output.status.code(), Some(2), "{command:?}: {stderr}");
+        assert!(stderr.contains("unfinished log"), "{command:?}: {stderr}");
+        assert!(stderr.contains("corral recover"), "{command:?}: {stderr}");
+    }
     let recovered = dir.join("recovered.mcap");
     let output = corral()
         .arg("recover")

@@ -55,3 +55,65 @@ fn a_world_named_outside_latin1_writes_every_output() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Whether `bytes` hold a character that acts on a terminal: NUL, ESC or
+/// any other control byte apart from the newline ending a line.
+fn holds_a_control_byte(bytes: &[u8]) -> bool {
+    bytes
+        .iter()
+        .any(|&b| (b < 0x20 && b != b'\n' && b != b'\t') || b == 0x7f)
+}
+
+#[test]
+fn control_bytes_from_a_world_file_are_shown_escaped_in_its_error() {
+    let dir = common::fresh_dir("control-bytes-error");
+    let world = dir.join("world.toml");
+    // An ESC sequence and a NUL inside a bad value: before, both went to the
+    // terminal as they were (the ESC turned the rest of the line red).
+    std::fs::write(
+        &world,
+        "algorithm = \"\\u001b[31mred\\u0000\"\n[arena]\nwidth_cm = 200.0\nheight_cm = 150.0\n",
+    )
+    .unwrap();
+    let output = common::corral_command()
+        .arg("check")
+        .arg(&world)
+        .output()
+        .unwrap();
+    assert_eq!(output.status.code(), Some(2));
+    assert!(
+        !holds_a_control_byte(&output.stderr),
+        "{:?}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(stderr.contains("\\u{1b}[31mred"), "{stderr}");
+    assert_eq!(stderr.lines().count(), 1, "{stderr}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[cfg(unix)]
+#[test]
+fn a_world_named_with_an_escape_sequence_prints_its_log_line_escaped() {
+    let dir = common::fresh_dir("control-bytes-name");
+    let world = dir.join("a\u{1b}[2Jb.toml");
+    std::fs::copy("worlds/tiny.toml", &world).unwrap();
+    let log = dir.join("x\u{1b}]0;title\u{7}.mcap");
+    let output = common::corral_command()
+        .arg("run")
+        .arg(&world)
+        .args(["--duration", "1", "--out"])
+        .arg(&log)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    assert!(output.status.success(), "{stdout}");
+    assert!(!holds_a_control_byte(&output.stdout), "{stdout:?}");
+    assert!(
+        stdout.contains("log: ") && stdout.contains("x\\u{1b}]0;title\\u{7}.mcap"),
+        "{stdout}"
+    );
+    // The log itself is written where it was asked for, name and all.
+    assert!(log.is_file());
+    let _ = std::fs::remove_dir_all(&dir);
+}
