@@ -97,7 +97,7 @@ pub(super) fn compare(args: CompareArgs) -> anyhow::Result<ExitCode> {
         Some(dir) => Some(read_baseline(dir, &name, &study, &out)?),
         None => None,
     };
-    prepare_output_directory(&out, "--out")?;
+    let _lock = prepare_output_directory(&out, "--out")?;
     let outputs = COMPARE_OUTPUTS.into_iter().chain([INVOCATION_FILE]);
     check_outputs(&out, outputs, &[&args.world], "--out")?;
     let rule = precision_rule(&args, shard)?;

@@ -123,7 +123,7 @@ pub(super) fn merge(
         noteln!("corral: merge: writing a partial result: {which} missing{unfinished_note}");
     }
     // Made only once every row is checked: bad input leaves nothing behind.
-    prepare_output_directory(out, "merge --out")?;
+    let _lock = prepare_output_directory(out, "merge --out")?;
     let summary = write_outputs(out, &rows, &first.provenance, figures)?;
     let mut invocation = Invocation::here(None, None);
     invocation.inputs = inputs;

@@ -100,7 +100,7 @@ pub(super) fn reproduce(args: ReproduceArgs) -> anyhow::Result<ExitCode> {
         .iter()
         .map(|c| condition_world(&args.worlds, c))
         .collect::<anyhow::Result<_>>()?;
-    prepare_output_directory(&args.out, "--out")?;
+    let _lock = prepare_output_directory(&args.out, "--out")?;
     let algorithms = [Algorithm::Adaptive, Algorithm::Rigid];
     let names: Vec<String> = algorithms.iter().map(|a| a.name().to_owned()).collect();
     let order = ContenderOrder::new(&names, None)?;

@@ -66,7 +66,7 @@ pub(super) fn sweep(args: SweepArgs) -> anyhow::Result<ExitCode> {
             corral::experiments::MANIFEST_FILE
         );
     }
-    prepare_output_directory(&out, "--out")?;
+    let _lock = prepare_output_directory(&out, "--out")?;
     let figures: Vec<String> = axes
         .iter()
         .flat_map(|axis| {

@@ -193,12 +193,17 @@ impl Invocation {
     }
 }
 
-/// Make `out` and check it takes files, before any run.
-pub(super) fn prepare_output_directory(out: &Path, flag: &str) -> anyhow::Result<()> {
+/// Make `out`, lock it against a second writer, and check it takes files,
+/// before any run. The lock is held as long as the guard returned lives.
+pub(super) fn prepare_output_directory(
+    out: &Path,
+    flag: &str,
+) -> anyhow::Result<corral::experiments::OutputLock> {
     std::fs::create_dir_all(out)
         .with_context(|| format!("{flag} {}: cannot create", out.display()))?;
+    let lock = corral::experiments::OutputLock::acquire(out, flag)?;
     corral::files::check_writable(&out.join("trials.csv"), &[], flag)?;
-    Ok(())
+    Ok(lock)
 }
 
 /// Check, before any run, that every file named in `names` can be written

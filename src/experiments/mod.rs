@@ -8,6 +8,7 @@ mod contender;
 mod contender_order;
 mod convergence;
 mod drawing;
+mod output_lock;
 mod pdf_backend;
 mod plots;
 mod precision;
@@ -37,6 +38,7 @@ pub use contender_order::ContenderOrder;
 pub use convergence::{
     CONVERGED_RELATIVE, ConvergedQuantity, ConvergenceReport, step_convergence, step_convergence_of,
 };
+pub use output_lock::OutputLock;
 pub use plots::FigureOptions;
 pub use precision::{PrecisionOn, PrecisionReached, PrecisionRule, run_to_precision};
 pub use reproduce_condition::{CONDITIONS, Condition};

@@ -451,3 +451,58 @@ fn a_figure_path_that_cannot_be_written_is_refused_before_any_run() {
     assert_bad_input(&output, &["time.pdf", "not a regular file"]);
     assert_eq!(names_in(&dir), vec!["time.pdf".to_owned()]);
 }
+
+#[test]
+fn a_second_writer_into_one_output_directory_is_refused() {
+    let dir = common::fresh_dir("locked-out");
+    std::fs::create_dir_all(&dir).unwrap();
+    // The lock a running compare holds (an flock on the directory), taken
+    // here by the test as a first writer would.
+    let first_writer = std::fs::File::open(&dir).unwrap();
+    first_writer.try_lock().unwrap();
+    for command in [
+        vec![
+            "compare",
+            "worlds/tiny.toml",
+            "--trials",
+            "1",
+            "--jobs",
+            "1",
+        ],
+        vec![
+            "sweep",
+            "worlds/tiny.toml",
+            "--trials",
+            "1",
+            "--jobs",
+            "1",
+            "--set",
+            "timing.max_time_s=5,6",
+        ],
+    ] {
+        let output = common::corral_command()
+            .args(&command)
+            .arg("--out")
+            .arg(&dir)
+            .output()
+            .unwrap();
+        common::assert_bad_input(&output, &["--out", "another corral is writing there"]);
+    }
+    // Nothing was written beside the first writer's files.
+    assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 0);
+    drop(first_writer);
+    common::run_ok(
+        common::corral_command()
+            .args([
+                "compare",
+                "worlds/tiny.toml",
+                "--trials",
+                "1",
+                "--jobs",
+                "1",
+                "--out",
+            ])
+            .arg(&dir),
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
