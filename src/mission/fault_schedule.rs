@@ -78,15 +78,15 @@ impl FaultSchedule {
         Self { faults }
     }
 
-    /// Faults due by `time_s` that have not started, with their indices, in
+    /// The indices of the faults due by `time_s` that have not started, in
     /// file order. The caller starts each with [`FaultSchedule::start`]; a
     /// fault on a role (`"leader"`) waits until some robot has that role.
-    pub fn due(&self, time_s: f64) -> Vec<(usize, FaultFile)> {
+    pub fn due(&self, time_s: f64) -> Vec<usize> {
         self.faults
             .iter()
             .enumerate()
             .filter(|(_, f)| !f.started && time_s >= f.start_s - 1e-9)
-            .map(|(k, f)| (k, f.file.clone()))
+            .map(|(k, _)| k)
             .collect()
     }
 

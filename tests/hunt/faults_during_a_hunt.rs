@@ -315,3 +315,65 @@ fn a_fault_given_on_the_command_line_is_one_entry_only() {
         common::assert_bad_input(&output, &["--fault", "one line"]);
     }
 }
+
+#[test]
+fn many_faults_ending_together_leave_each_robot_to_those_still_active() {
+    // Thousands of copies ending on one step (once worked out once per
+    // copy, which grew as the square of their number) and single ones
+    // ending later: each robot keeps exactly what is still active.
+    let paper = std::fs::read_to_string("worlds/paper.toml").unwrap();
+    let fault = |text: &str, copies: usize| format!("\n[[faults]]\n{text}\n").repeat(copies);
+    let world = format!(
+        "{paper}{}{}{}{}{}",
+        fault(
+            "kind = \"weak_motor\"\nrobot = 2\nat_s = 1.0\nduration_s = 2.0\nmax_wheel_speed_cm_s = 2.0",
+            1
+        ),
+        fault(
+            "kind = \"weak_motor\"\nrobot = 2\nat_s = 1.0\nduration_s = 4.0\nmax_wheel_speed_cm_s = 4.0",
+            2000
+        ),
+        fault(
+            "kind = \"weak_motor\"\nrobot = 2\nat_s = 1.0\nduration_s = 6.0\nmax_wheel_speed_cm_s = 6.0",
+            1
+        ),
+        fault(
+            "kind = \"stop\"\nrobot = 3\nat_s = 1.0\nduration_s = 1.0",
+            1000
+        ),
+        fault(
+            "kind = \"stop\"\nrobot = 3\nat_s = 1.0\nduration_s = 2.0",
+            1
+        ),
+    );
+    let spec = common::world(&world);
+    let mut sim = Simulation::new(&spec, Some(3), Some(Algorithm::Patrol)).unwrap();
+    let limit = |sim: &Simulation| sim.scene.robots[2].drive.limits.max_wheel_speed_cm_s;
+    let mut fault_events = 0;
+    let mut run_for = |sim: &mut Simulation, seconds: f64| {
+        let end = sim.time_s() + seconds - 1e-9;
+        while sim.time_s() < end {
+            assert!(sim.step().is_none(), "the patrol ended");
+            fault_events += sim
+                .step_events()
+                .iter()
+                .filter(|e| e.kind == EventKind::Fault)
+                .count();
+        }
+    };
+    run_for(&mut sim, 2.5);
+    assert_eq!(limit(&sim), 2.0);
+    assert!(
+        sim.is_failed(3),
+        "the longer stop ended with the 1,000 short ones"
+    );
+    run_for(&mut sim, 1.0);
+    assert_eq!(limit(&sim), 4.0);
+    assert!(!sim.is_failed(3), "still stopped after every stop ended");
+    run_for(&mut sim, 2.0);
+    assert_eq!(limit(&sim), 6.0, "the 2,000 copies did not let go together");
+    run_for(&mut sim, 2.0);
+    assert_eq!(limit(&sim), 30.0, "the limit did not come back");
+    // Each fault is logged once as it starts and once as it ends.
+    assert_eq!(fault_events, 2 * (1 + 2000 + 1 + 1000 + 1));
+}
