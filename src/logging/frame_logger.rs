@@ -81,6 +81,9 @@ pub enum LogItem {
     Contacts(Vec<(u64, Contact)>),
     /// Send the scenery and every robot with the next frame (a viewer connected).
     Refresh,
+    /// Close the MCAP chunk being written, so everything logged so far is
+    /// on disk and recoverable (the logger thread hands it to the writer).
+    EndChunk,
 }
 
 /// Per-run state of the messages: channels and what was last sent.
@@ -153,6 +156,8 @@ impl FrameLogger {
             LogItem::Events(events) => self.events(&events),
             LogItem::Contacts(contacts) => self.contacts(&contacts),
             LogItem::Refresh => self.next_refresh_ns = 0,
+            // The logger queue's thread ends chunks itself; nothing to send.
+            LogItem::EndChunk => {}
         }
     }
 

@@ -28,15 +28,23 @@ pub(super) struct LoggerQueue {
 }
 
 impl LoggerQueue {
-    /// Start a thread that logs every item through `logger`, in order.
-    pub(super) fn spawn(mut logger: FrameLogger) -> std::io::Result<Self> {
+    /// Start a thread that logs every item through `logger`, in order, and
+    /// calls `end_chunk` for each [`LogItem::EndChunk`] (after every item
+    /// queued before it).
+    pub(super) fn spawn(
+        mut logger: FrameLogger,
+        end_chunk: Option<Box<dyn Fn() + Send>>,
+    ) -> std::io::Result<Self> {
         let (sender, queue) = sync_channel::<Vec<LogItem>>(QUEUE);
         let thread = std::thread::Builder::new()
             .name("corral-log".to_owned())
             .spawn(move || {
                 for batch in queue {
                     for item in batch {
-                        logger.log(item);
+                        match (&item, &end_chunk) {
+                            (LogItem::EndChunk, Some(end_chunk)) => end_chunk(),
+                            _ => logger.log(item),
+                        }
                     }
                 }
             })?;

@@ -8,6 +8,7 @@ mod formation_scene;
 mod frame;
 mod frame_logger;
 mod layout;
+mod live_serving;
 mod log_diff;
 mod log_reader;
 mod log_recovery;

@@ -37,14 +37,25 @@ fn display_path(paths: Option<&LogPaths>) -> PathBuf {
 
 /// Writes a run. Log time is simulation time in ns from 0.
 pub struct RunRecorder {
-    context: Arc<Context>,
-    mcap: Option<McapWriterHandle<PositionedWriter<LogTarget>>>,
+    pub(super) context: Arc<Context>,
+    /// Shared with the logger thread, which ends chunks on it; the only
+    /// owner again once that thread is stopped.
+    mcap: Option<Arc<McapWriterHandle<PositionedWriter<LogTarget>>>>,
     paths: Option<LogPaths>,
     io_error: IoErrorSlot,
-    live: Option<(foxglove::WebSocketServerHandle, SubprotocolRelay)>,
+    pub(super) live: Option<(foxglove::WebSocketServerHandle, SubprotocolRelay)>,
     logger: LoggerQueue,
     steps_per_frame: u64,
+    /// The span of CHUNK_SPAN_S the chunk being written began in.
+    chunk_span: u64,
 }
+
+/// A chunk is closed at least this often, simulated s, so a run killed
+/// with SIGKILL (or a machine that stops) leaves all but the last second
+/// recoverable by `corral recover`; size-limited chunks alone held 19 to
+/// 37 s of the paper world, so a live run killed in its first half-minute
+/// left nothing.
+pub const CHUNK_SPAN_S: f64 = 1.0;
 
 fn mcap_options() -> McapWriteOptions {
     McapWriteOptions::new()
@@ -130,7 +141,7 @@ impl RunRecorder {
                         data: std::borrow::Cow::Owned(info.world_text.into_bytes()),
                     })
                     .map_err(|e| error(e.to_string()))?;
-                (Some(handle), paths)
+                (Some(Arc::new(handle)), paths)
             }
             None => (None, None),
         };
@@ -140,10 +151,19 @@ impl RunRecorder {
             sim.robot_count(),
             sim.spec.file.arena.width_cm,
         );
-        let logger = LoggerQueue::spawn(logger).map_err(|source| CorralError::Write {
-            path: display_path(paths.as_ref()),
-            source,
-        })?;
+        let end_chunk = mcap.as_ref().map(|handle| {
+            let handle = Arc::clone(handle);
+            // A write error here is caught by the I/O slot, which the
+            // simulation reads after every hand-over.
+            Box::new(move || {
+                let _ = handle.flush();
+            }) as Box<dyn Fn() + Send>
+        });
+        let logger =
+            LoggerQueue::spawn(logger, end_chunk).map_err(|source| CorralError::Write {
+                path: display_path(paths.as_ref()),
+                source,
+            })?;
         let rate = sim.spec.file.logging.rate_hz;
         let steps_per_frame = ((1.0 / (rate * sim.spec.dt_s())).round() as u64).max(1);
         let mut recorder = Self {
@@ -154,54 +174,15 @@ impl RunRecorder {
             live: None,
             logger,
             steps_per_frame,
+            chunk_span: 0,
         };
         recorder.send(LogItem::Frame(Box::new(Frame::capture(sim))))?;
         Ok(recorder)
     }
 
-    /// Serve this run's channels over the Foxglove WebSocket protocol on
-    /// `host:port` (port 0: any free port); returns the bound port.
-    ///
-    /// corral binds the public port itself and relays each connection to
-    /// the SDK server on a loopback port, so that clients offering the
-    /// older subprotocol name `foxglove.websocket.v1` connect too.
-    pub fn serve(&mut self, host: &str, port: u16) -> Result<u16> {
-        let address = format!("{host}:{port}");
-        let live_error = |message: String| CorralError::Live {
-            address: address.clone(),
-            message,
-        };
-        let listener =
-            std::net::TcpListener::bind((host, port)).map_err(|e| live_error(e.to_string()))?;
-        let bound = listener
-            .local_addr()
-            .map_err(|e| live_error(e.to_string()))?
-            .port();
-        let handle = self
-            .context
-            .websocket_server()
-            .name("corral")
-            .bind("127.0.0.1", 0)
-            .capabilities([foxglove::websocket::Capability::Time])
-            .start_blocking()
-            .map_err(|e| live_error(e.to_string()))?;
-        let backend = std::net::SocketAddr::from(([127, 0, 0, 1], handle.port()));
-        let relay = match SubprotocolRelay::start(listener, backend) {
-            Ok(relay) => relay,
-            Err(e) => {
-                handle.stop().wait_blocking();
-                return Err(live_error(e.to_string()));
-            }
-        };
-        self.live = Some((handle, relay));
-        // A client that connects now sees the scene at once.
-        self.send(LogItem::Refresh)?;
-        Ok(bound)
-    }
-
     /// Queue `item` for the logger thread; hand over the batch when it is
     /// full (waiting while the thread's queue is full).
-    fn send(&mut self, item: LogItem) -> Result<()> {
+    pub(super) fn send(&mut self, item: LogItem) -> Result<()> {
         let full = self.logger.push(item);
         if full || self.live.is_some() {
             match self.logger.flush() {
@@ -221,14 +202,6 @@ impl RunRecorder {
     /// The log file's path, if the log goes to one.
     fn name(&self) -> PathBuf {
         display_path(self.paths.as_ref())
-    }
-
-    /// Stop the live server, if one is running, after its last messages.
-    fn stop_live(&mut self) {
-        if let Some((server, relay)) = self.live.take() {
-            relay.stop();
-            server.stop().wait_blocking();
-        }
     }
 
     /// The first write error the file met, if any.
@@ -299,7 +272,7 @@ impl RunRecorder {
         closing.insert("steps".to_owned(), sim.steps().to_string());
         closing.insert("interrupted".to_owned(), interrupted.to_string());
         self.stop_live();
-        let Some(mcap) = self.mcap.take() else {
+        let Some(mcap) = self.mcap.take().map(sole_handle) else {
             return Ok(None);
         };
         let name = self.name();
@@ -353,6 +326,7 @@ impl Drop for RunRecorder {
         self.logger.stop();
         self.stop_live();
         if let Some(mcap) = self.mcap.take()
+            && let Ok(mcap) = Arc::try_unwrap(mcap)
             && let Ok(mut writer) = mcap.close()
             && writer.flush().is_ok()
             && let Some(paths) = self.paths.take()
@@ -360,6 +334,13 @@ impl Drop for RunRecorder {
             let _ = std::fs::rename(&paths.partial, &paths.path);
         }
     }
+}
+
+/// The MCAP writer, once the logger thread that shared it has stopped.
+fn sole_handle<T>(handle: Arc<T>) -> T {
+    Arc::try_unwrap(handle).unwrap_or_else(|_| {
+        panic!("the logger thread still holds the MCAP writer after it stopped")
+    })
 }
 
 impl RunLog for RunRecorder {
@@ -370,6 +351,13 @@ impl RunLog for RunRecorder {
         self.contacts(sim)?;
         if sim.steps().is_multiple_of(self.steps_per_frame) {
             self.frame(sim)?;
+        }
+        // Whole simulated spans of CHUNK_SPAN_S: the same steps end chunks
+        // in every run of a world and seed, so logs stay byte-identical.
+        let span = (sim.time_s() / CHUNK_SPAN_S).floor() as u64;
+        if span > self.chunk_span {
+            self.chunk_span = span;
+            self.send(LogItem::EndChunk)?;
         }
         Ok(())
     }
