@@ -97,6 +97,9 @@ pub struct RobotState {
     pub wheel_right_cm_s: f32,
     /// Energy used, as a fraction of the robot's budget.
     pub energy_used: f64,
+    /// Energy drawn from the battery (net of regeneration), J, to about
+    /// 1 nJ at any budget.
+    pub energy_drawn_j: f64,
     /// The target this hunter hunts, and its leader.
     pub target: Option<u32>,
     /// Its leader, for a follower (robot index).

@@ -44,6 +44,9 @@ pub fn quantize(value: f64, bits: i32) -> f64 {
 pub const PLOT_BITS: i32 = 10;
 /// Energy (a fraction of the budget) is kept to 2^-24 (about 6e-8).
 pub const ENERGY_BITS: i32 = 24;
+/// Energy in joules is kept to 2^-30 J (about 1 nJ), whatever the budget:
+/// the fraction alone resolved 2^-24 of a 1e6 J budget, 60 mJ.
+pub const ENERGY_J_BITS: i32 = 30;
 
 fn plotted(value: f32) -> f32 {
     quantize(f64::from(value), PLOT_BITS) as f32
@@ -89,6 +92,7 @@ impl Frame {
                 wheel_left_cm_s: plotted(robot.drive.wheel_speed_cm_s[0]),
                 wheel_right_cm_s: plotted(robot.drive.wheel_speed_cm_s[1]),
                 energy_used: quantize(sim.energy_used(i), ENERGY_BITS),
+                energy_drawn_j: quantize(sim.energy_drawn_j(i), ENERGY_J_BITS),
                 target: status.map(|s| s.target as u32),
                 leader: status.and_then(|s| s.leader.map(|l| l as u32)),
             });

@@ -340,6 +340,9 @@ impl LogFile {
             energy_used: field("energy_used")?
                 .and_then(|v| v.as_f64())
                 .unwrap_or(0.0),
+            energy_drawn_j: field("energy_drawn_j")?
+                .and_then(|v| v.as_f64())
+                .unwrap_or(0.0),
             target: optional_u32("target")?,
             leader: optional_u32("leader")?,
         })

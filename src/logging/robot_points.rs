@@ -92,6 +92,7 @@ mod tests {
             wheel_left_cm_s: 0.0,
             wheel_right_cm_s: 0.0,
             energy_used: 0.0,
+            energy_drawn_j: 0.0,
             target: None,
             leader: None,
         }

@@ -163,6 +163,12 @@ impl Simulation {
         self.commands[index]
     }
 
+    /// Energy robot `index` has drawn from its battery (net of what
+    /// regenerative braking returned), J.
+    pub fn energy_drawn_j(&self, index: usize) -> f64 {
+        self.stats[index].energy_drawn * crate::physics::units::JOULES_PER_INTERNAL_ENERGY
+    }
+
     /// Energy robot `index` has used, fraction of its budget.
     pub fn energy_used(&self, index: usize) -> f64 {
         self.stats[index].energy_drawn / self.energy_budget
