@@ -128,7 +128,9 @@ impl InvariantCheck {
             if !energy.is_finite() {
                 return violation(i, "energy used (finite)", energy, f64::MAX);
             }
-            if energy < self.energy_before[i] {
+            // Only a regenerating motor gives energy back.
+            let regenerates = sim.scene.robots[i].drive.limits.regenerative_braking;
+            if energy < self.energy_before[i] && !regenerates {
                 return violation(
                     i,
                     "energy used (never decreasing)",

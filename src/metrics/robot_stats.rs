@@ -5,8 +5,10 @@ use nalgebra::Point2;
 /// Accumulated per step in the simulation's measure stage.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RobotStats {
-    /// Energy drawn by the motors, internal units (kg*cm^2/s^2): never more
-    /// than the budget, which is all the battery holds.
+    /// Energy drawn by the motors, net of what regenerative braking gave
+    /// back, internal units (kg*cm^2/s^2): never more than the budget,
+    /// which is all the battery holds, and never below zero (a full
+    /// battery takes no more).
     pub energy_drawn: f64,
     /// Distance driven, cm.
     pub distance_cm: f64,
@@ -44,7 +46,7 @@ impl RobotStats {
         self.distance_cm += (position_cm - self.last_position_cm).norm();
         self.last_position_cm = position_cm;
         self.max_speed_cm_s = self.max_speed_cm_s.max(speed_cm_s);
-        self.energy_drawn = (self.energy_drawn + energy).min(budget);
+        self.energy_drawn = (self.energy_drawn + energy).clamp(0.0, budget);
         if self.exhausted_at_s.is_none() && self.energy_drawn >= budget {
             self.exhausted_at_s = Some(time_s);
             return true;

@@ -253,11 +253,13 @@ impl DiffDrive {
     /// `W_i = F_i * (u_i,before + u_i,after) / 2 * dt`, metered as
     /// [`DriveLimits::meter`] says:
     /// - mechanical: `sum |W_i| / efficiency`;
-    /// - electrical: `sum (max(W_i, 0) + I_i^2 R dt) + P_electronics dt`
-    ///   with `I_i = F_i r / k_t` (with regenerative braking, a negative
-    ///   `W_i` is returned instead of dropped; a step never draws less
-    ///   than zero in all). The forces are held over the step, so the
-    ///   copper losses are exact.
+    /// - electrical: each motor's electrical energy `E_i = W_i + I_i^2 R dt`
+    ///   with `I_i = F_i r / k_t`, plus `P_electronics dt`. A generating
+    ///   motor (`E_i < 0`) charges the battery by `eta * |E_i|` with
+    ///   regenerative braking (the step's draw is then negative) and costs
+    ///   nothing without it, where the drive still pays the copper losses
+    ///   of braking (`max(W_i, 0) + I_i^2 R dt`). The forces are held over
+    ///   the step, so the copper losses are exact.
     pub fn drawn_energy(&self, body_after: &RigidBody, dt_s: f32) -> f64 {
         let after = wheel_ground_speeds(body_after, self.limits.wheel_base_cm);
         let step = &self.last_step;
@@ -283,14 +285,18 @@ impl DiffDrive {
                     let current_a = f64::from(step.force[i]) * limits.amps_per_force;
                     let copper_j = current_a * current_a * limits.winding_resistance_ohm * dt;
                     let mechanical_j = work(i) * JOULES_PER_INTERNAL_ENERGY;
-                    drawn_j += copper_j
-                        + if limits.regenerative_braking {
-                            mechanical_j
+                    drawn_j += if limits.regenerative_braking {
+                        let electrical_j = mechanical_j + copper_j;
+                        if electrical_j < 0.0 {
+                            electrical_j * limits.regeneration_efficiency
                         } else {
-                            mechanical_j.max(0.0)
-                        };
+                            electrical_j
+                        }
+                    } else {
+                        copper_j + mechanical_j.max(0.0)
+                    };
                 }
-                drawn_j.max(0.0) / JOULES_PER_INTERNAL_ENERGY
+                drawn_j / JOULES_PER_INTERNAL_ENERGY
             }
         }
     }

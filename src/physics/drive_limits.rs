@@ -34,8 +34,10 @@ pub struct DriveLimits {
     pub winding_resistance_ohm: f64,
     /// Constant draw of the electronics, W.
     pub electronics_power_w: f64,
-    /// A braking motor returns its mechanical power.
+    /// A generating motor charges the battery.
     pub regenerative_braking: bool,
+    /// Share of a generating motor's electrical power the battery takes back.
+    pub regeneration_efficiency: f64,
 }
 
 impl DriveLimits {
@@ -63,6 +65,7 @@ impl DriveLimits {
             winding_resistance_ohm: model.motor.winding_resistance_ohm,
             electronics_power_w: model.motor.electronics_power_w,
             regenerative_braking: model.motor.regenerative_braking,
+            regeneration_efficiency: model.motor.regeneration_efficiency,
         }
     }
 

@@ -194,6 +194,52 @@ impl WorldSpec {
             0.0,
             1e6,
         )?;
+        self.positive(&key("motor.supply_voltage_v"), model.motor.supply_voltage_v)?;
+        self.in_range(
+            &key("motor.regeneration_efficiency"),
+            model.motor.regeneration_efficiency,
+            0.0,
+            1.0,
+        )?;
+        if self.file.energy.meter == crate::world::EnergyMeter::Electrical {
+            self.validate_motor_limits(prefix, model)?;
+        }
+        Ok(())
+    }
+
+    /// Under the electrical meter the motor is real: no wheel force above
+    /// its stall force, no wheel speed above its no-load speed (a 50 N
+    /// limit on the default 0.75 A motor drew 6.1 A and more than the whole
+    /// budget in a step).
+    fn validate_motor_limits(&self, prefix: &str, model: &RobotModelFile) -> Result<()> {
+        let motor = &model.motor;
+        let constants = format!(
+            "motor.supply_voltage_v {}, motor.torque_constant_n_m_per_a {}, motor.winding_resistance_ohm {}, wheel_radius_cm {}",
+            motor.supply_voltage_v,
+            motor.torque_constant_n_m_per_a,
+            motor.winding_resistance_ohm,
+            model.wheel_radius_cm
+        );
+        let stall_n = model.stall_force_n();
+        if model.max_drive_force_n > stall_n {
+            return Err(self.invalid(
+                format!("{prefix}.max_drive_force_n"),
+                format!(
+                    "{} N is more than the motor gives: its stall force at the wheel is {stall_n:.3} N ({constants}); lower it or give a stronger {prefix}.motor",
+                    model.max_drive_force_n
+                ),
+            ));
+        }
+        let no_load_cm_s = model.no_load_speed_cm_s();
+        if model.max_wheel_speed_cm_s > no_load_cm_s {
+            return Err(self.invalid(
+                format!("{prefix}.max_wheel_speed_cm_s"),
+                format!(
+                    "{} cm/s is faster than the motor turns: its no-load speed at the wheel is {no_load_cm_s:.3} cm/s ({constants}); lower it or give a faster {prefix}.motor",
+                    model.max_wheel_speed_cm_s
+                ),
+            ));
+        }
         Ok(())
     }
 

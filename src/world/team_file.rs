@@ -54,9 +54,35 @@ pub struct MotorFile {
     pub winding_resistance_ohm: f64,
     /// The robot's electronics (sensors, radio, controller): a constant draw, W.
     pub electronics_power_w: f64,
-    /// A braking motor returns its mechanical power to the battery (less
-    /// its copper losses). Off: braking costs its copper losses only.
+    /// The battery's voltage across the motor at full drive, V: with `R`
+    /// and `k_t` it bounds the wheel force (stall) and speed (no load).
+    pub supply_voltage_v: f64,
+    /// A braking motor's electrical power, when negative (its mechanical
+    /// power returned exceeds its copper losses), charges the battery,
+    /// times `regeneration_efficiency`. Off: braking costs its copper
+    /// losses only.
     pub regenerative_braking: bool,
+    /// Share of a generating motor's electrical power the battery takes
+    /// back (the driver's and the battery's charging losses), in [0, 1].
+    pub regeneration_efficiency: f64,
+}
+
+impl RobotModelFile {
+    /// The most traction force one wheel's motor can give, N: its stall
+    /// torque `k_t V / R` at the wheel (infinite for `R = 0`).
+    pub fn stall_force_n(&self) -> f64 {
+        let motor = &self.motor;
+        motor.torque_constant_n_m_per_a * motor.supply_voltage_v
+            / motor.winding_resistance_ohm
+            / (0.01 * self.wheel_radius_cm)
+    }
+
+    /// The fastest a wheel's motor can turn it, as ground speed, cm/s: the
+    /// no-load speed `V / k_e` with the back-EMF constant `k_e` equal to
+    /// `k_t` (SI units, an ideal DC motor).
+    pub fn no_load_speed_cm_s(&self) -> f64 {
+        self.motor.supply_voltage_v / self.motor.torque_constant_n_m_per_a * self.wheel_radius_cm
+    }
 }
 
 impl Default for MotorFile {
@@ -65,7 +91,9 @@ impl Default for MotorFile {
             torque_constant_n_m_per_a: 0.0981 / 0.75,
             winding_resistance_ohm: 16.0,
             electronics_power_w: 0.0,
+            supply_voltage_v: 12.0,
             regenerative_braking: false,
+            regeneration_efficiency: 1.0,
         }
     }
 }

@@ -474,3 +474,46 @@ fn an_impossible_fault_flag_is_reported_against_the_flag() {
     let line = crate::common::assert_bad_input(&output, &["--fault", "robot 99"]);
     assert!(line.starts_with("corral: --fault"), "{line}");
 }
+
+#[test]
+fn drive_limits_beyond_the_motor_are_refused_naming_both_keys() {
+    // The default motor stalls at 0.75 A: 6.13 N at the wheel. 50 N drew
+    // 6.1 A and more than the whole budget in one step.
+    let path = temp_world("strong.toml", "[hunters.model]\nmax_drive_force_n = 50.0\n");
+    expect_bad_input(
+        "check",
+        &path,
+        &[
+            "hunters.model.max_drive_force_n",
+            "stall force",
+            "6.13",
+            "motor.winding_resistance_ohm",
+        ],
+    );
+    let path = temp_world(
+        "fast.toml",
+        "[targets.model]\nmax_wheel_speed_cm_s = 200.0\n",
+    );
+    expect_bad_input(
+        "check",
+        &path,
+        &[
+            "targets.model.max_wheel_speed_cm_s",
+            "no-load speed",
+            "146.789",
+            "motor.supply_voltage_v",
+        ],
+    );
+    // A motor that can give it is accepted; so is any force under the
+    // paper's mechanical meter, which has no motor.
+    let stronger = temp_world(
+        "stronger.toml",
+        "[hunters.model]\nmax_drive_force_n = 50.0\nmotor.winding_resistance_ohm = 1.0\n",
+    );
+    common::run_ok(corral().arg("check").arg(&stronger));
+    let mechanical = temp_world(
+        "mechanical.toml",
+        "[hunters.model]\nmax_drive_force_n = 50.0\n[energy]\nmeter = \"mechanical\"\n",
+    );
+    common::run_ok(corral().arg("check").arg(&mechanical));
+}

@@ -1,5 +1,6 @@
 //! Energy is the motors' work: kinetic energy plus the documented losses,
-//! nothing while standing still, and never decreasing.
+//! nothing while standing still, never decreasing without regeneration,
+//! and given back by a regenerating motor.
 
 use crate::common;
 
@@ -215,4 +216,109 @@ fn the_meters_are_exact_against_an_analytic_steady_push() {
             "dt {dt}: electrical meter {charged} J against F v t + I^2 R t = {expected} J"
         );
     }
+}
+
+/// Joules a 0 -> 20 cm/s -> 0 start-stop draws (no rolling resistance),
+/// with regeneration at `efficiency` (or none), at step `dt_s`.
+fn start_stop_joules(regeneration: Option<f64>, dt_s: f64) -> f64 {
+    let motor = match regeneration {
+        Some(efficiency) => format!(
+            "motor.regenerative_braking = true\nmotor.regeneration_efficiency = {efficiency}\n"
+        ),
+        None => String::new(),
+    };
+    let toml = scripted_world(
+        "[[100.0, 500.0, 0.0]]",
+        "[{ duration_s = 1.0, v_cm_s = 20.0 }, { duration_s = 2.0, v_cm_s = 0.0 }]",
+        &format!("[hunters.model]\nrolling_resistance = 0.0\n{motor}[energy]\nbudget = 1.0e6"),
+    )
+    .replace(
+        "max_time_s = 1000.0",
+        &format!("max_time_s = 1000.0\nphysics_dt_s = {dt_s}"),
+    );
+    let mut sim = simulation(&toml);
+    sim.run_for(3.0);
+    assert!(forward_speed(&sim, 0).abs() < 1e-3, "still moving");
+    sim.energy_drawn_j(0)
+}
+
+#[test]
+fn regenerative_braking_returns_the_kinetic_energy_times_its_efficiency() {
+    // Accelerating and braking at the wheel-acceleration limit a: each
+    // wheel pushes m a / 2 for v / a, twice. At efficiency 1 the kinetic
+    // energy comes back whole and only the copper losses are paid.
+    let model = corral::world::RobotModelFile::default();
+    let (v_m_s, a_m_s2) = (0.2, model.max_wheel_accel_cm_s2 / 100.0);
+    let force_n = 0.5 * model.mass_kg * a_m_s2;
+    let copper_j = 2.0
+        * current_a(force_n).powi(2)
+        * model.motor.winding_resistance_ohm
+        * (2.0 * v_m_s / a_m_s2);
+    let kinetic_j = 0.5 * model.mass_kg * v_m_s * v_m_s;
+    for dt in [1.0 / 60.0, 1.0 / 240.0] {
+        let ideal = start_stop_joules(Some(1.0), dt);
+        assert!(
+            (ideal - copper_j).abs() <= 1e-3 * copper_j,
+            "dt {dt}: {ideal} J with ideal regeneration, copper losses {copper_j} J"
+        );
+        // Without regeneration the kinetic energy is lost, and braking
+        // still pays its copper losses.
+        let without = start_stop_joules(None, dt);
+        assert!(
+            (without - (kinetic_j + copper_j)).abs() <= 1e-3 * (kinetic_j + copper_j),
+            "dt {dt}: {without} J without regeneration, 1/2 m v^2 + copper = {} J",
+            kinetic_j + copper_j
+        );
+        // At efficiency 0.5 the battery takes back half of what each motor
+        // generates while its braking power exceeds its copper losses
+        // (above u* = I^2 R / F), and pays the copper losses below u*.
+        let eta = 0.5;
+        let heat_w = current_a(force_n).powi(2) * model.motor.winding_resistance_ohm;
+        let u_star = heat_w / force_n;
+        let accelerating = (force_n * v_m_s * v_m_s / 2.0 + heat_w * v_m_s) / a_m_s2;
+        let generated = (force_n * (v_m_s * v_m_s - u_star * u_star) / 2.0
+            - heat_w * (v_m_s - u_star))
+            / a_m_s2;
+        let consumed = (heat_w * u_star - force_n * u_star * u_star / 2.0) / a_m_s2;
+        let expected = 2.0 * (accelerating + consumed - eta * generated);
+        let half = start_stop_joules(Some(eta), dt);
+        assert!(
+            (half - expected).abs() <= 1e-3 * expected,
+            "dt {dt}: {half} J at efficiency {eta}, analytic {expected} J"
+        );
+    }
+}
+
+#[test]
+fn the_log_keeps_energy_in_joules_whatever_the_budget() {
+    // A 1e6 budget: the logged fraction resolves 2^-24 of it (6 mJ), less
+    // than the whole start-stop costs; the joules are kept to 1 nJ.
+    let toml = scripted_world(
+        "[[100.0, 500.0, 0.0]]",
+        "[{ duration_s = 1.0, v_cm_s = 20.0 }, { duration_s = 1.0, v_cm_s = 0.0 }]",
+        "[energy]\nbudget = 1.0e6\nunit_j = 1.0",
+    );
+    let mut sim = simulation(&toml);
+    let mut recorder = corral::logging::RunRecorder::to_memory(&sim).unwrap();
+    for _ in 0..120 {
+        sim.step_with(&mut recorder).unwrap();
+    }
+    let bytes = recorder.finish(&sim, false).unwrap().unwrap();
+    let log = corral::logging::LogFile::from_bytes("energy", bytes);
+    let (_, last) = log
+        .robot_states()
+        .unwrap()
+        .into_iter()
+        .filter(|(_, s)| s.id == 0)
+        .last()
+        .unwrap();
+    let drawn_j = sim.energy_drawn_j(0);
+    assert!(drawn_j > 1e-3, "{drawn_j} J");
+    assert!(
+        (last.energy_drawn_j - drawn_j).abs() <= 2f64.powi(-30),
+        "logged {} J, drawn {drawn_j} J",
+        last.energy_drawn_j
+    );
+    // The fraction alone could not have told this run from nothing.
+    assert!((last.energy_used * 1.0e6 - drawn_j).abs() > 0.1 * drawn_j);
 }

@@ -23,6 +23,8 @@ model.mass_kg = {hunter_kg}
 model.max_drive_force_n = {force_n}
 model.max_wheel_speed_cm_s = {hunter_speed}
 model.max_wheel_accel_cm_s2 = 10000.0
+# A motor for speeds far past the default one's 147 cm/s no-load speed.
+model.motor.supply_voltage_v = 200.0
 [targets]
 count = 1
 policy = "still"

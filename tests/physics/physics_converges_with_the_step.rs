@@ -234,6 +234,8 @@ count = 1
 spawn.poses = [[560.0, 300.0, 0.0]]
 model.mass_kg = 5.0
 model.max_drive_force_n = 50.0
+# A motor that gives 50 N: 98 N at stall.
+model.motor.winding_resistance_ohm = 1.0
 model.lateral_grip = 3.0
 [targets]
 count = 1

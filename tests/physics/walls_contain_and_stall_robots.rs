@@ -18,6 +18,8 @@ count = 12
 model.max_wheel_speed_cm_s = {max_speed}
 model.max_wheel_accel_cm_s2 = {accel}
 model.max_drive_force_n = 5.0
+# A motor for speeds far past the default one's 147 cm/s no-load speed.
+model.motor.supply_voltage_v = 200.0
 [targets]
 count = 0
 [timing]
