@@ -8,20 +8,34 @@ use crate::world::{Algorithm, WorldSpec};
 
 /// How far a quantity may move between the world's step and the finest
 /// step for the world's step to count as converged: this share of the
-/// finest value, or the quantity's own absolute floor, whichever is larger.
+/// finest value (the targets: impacts within 10%).
 pub const CONVERGED_RELATIVE: f64 = 0.10;
 
 /// One summary quantity at every step tried.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ConvergedQuantity {
     /// What was measured.
-    pub name: &'static str,
+    pub name: String,
     /// The value at each step, coarsest (the world's own) first; `None`
     /// where the run has none (no capture).
     pub values: Vec<Option<f64>>,
-    /// Below this absolute difference a quantity counts as converged
-    /// whatever its relative change (a count of 0 against 1, say).
+    /// The smallest value this quantity resolves: well below any value
+    /// worth judging. A quantity whose finest value is below its floor is
+    /// not judged at all (a 0.5 cm tolerance on a 0.45 cm slide said
+    /// nothing), and a change below the floor is no change.
     pub floor: f64,
+}
+
+/// How one quantity fared at the world's step.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Judgement {
+    /// Within [`CONVERGED_RELATIVE`] of the finest step's value.
+    Converged,
+    /// Farther than that, or present at one step and absent at the other.
+    NotConverged,
+    /// Absent at every step, or smaller than its floor at the finest: too
+    /// small to judge.
+    Unjudged,
 }
 
 impl ConvergedQuantity {
@@ -35,11 +49,59 @@ impl ConvergedQuantity {
         }
     }
 
-    /// Whether the world's step is within [`CONVERGED_RELATIVE`] (or the floor) of the finest.
+    /// The world's step against the finest, relative to the finest value.
+    pub fn judgement(&self) -> Judgement {
+        let (Some(first), Some(last)) = (self.values.first(), self.values.last()) else {
+            return Judgement::Unjudged;
+        };
+        match (first, last) {
+            (None, None) => Judgement::Unjudged,
+            (Some(_), None) | (None, Some(_)) => Judgement::NotConverged,
+            (Some(coarse), Some(fine)) => {
+                if fine.abs() < self.floor && coarse.abs() < self.floor {
+                    Judgement::Unjudged
+                } else if (coarse - fine).abs() <= (CONVERGED_RELATIVE * fine.abs()).max(self.floor)
+                {
+                    Judgement::Converged
+                } else {
+                    Judgement::NotConverged
+                }
+            }
+        }
+    }
+
+    /// Whether the world's step is within [`CONVERGED_RELATIVE`] of the
+    /// finest (false for a quantity too small to judge).
     pub fn converged(&self) -> bool {
-        let fine = self.values.last().copied().flatten().unwrap_or(0.0);
-        self.moved()
-            .is_some_and(|moved| moved <= (CONVERGED_RELATIVE * fine.abs()).max(self.floor))
+        self.judgement() == Judgement::Converged
+    }
+
+    /// The convergence order the three finest steps show, `log2` of how
+    /// much the change shrinks per halving: `Some(Ok(p))`, `Some(Err(()))`
+    /// when the changes swap sign (not monotone), `None` with fewer than
+    /// three values or changes below the floor.
+    pub fn observed_order(&self) -> Option<std::result::Result<f64, ()>> {
+        let n = self.values.len();
+        if n < 3 {
+            return None;
+        }
+        let values: Vec<f64> = self.values.iter().copied().collect::<Option<_>>()?;
+        // Every change from one step to the next, where it is measurable,
+        // must go the same way: 0.407, 0.422, 0.474, 0.447, 0.434 does not.
+        let changes: Vec<f64> = values
+            .windows(2)
+            .map(|w| w[0] - w[1])
+            .filter(|change| change.abs() >= self.floor)
+            .collect();
+        if changes.windows(2).any(|w| w[0] * w[1] < 0.0) {
+            return Some(Err(()));
+        }
+        let coarse_change = values[n - 3] - values[n - 2];
+        let fine_change = values[n - 2] - values[n - 1];
+        if coarse_change.abs() < self.floor || fine_change.abs() < self.floor {
+            return None;
+        }
+        Some(Ok((coarse_change / fine_change).log2()))
     }
 }
 
@@ -53,43 +115,67 @@ pub struct ConvergenceReport {
 }
 
 impl ConvergenceReport {
-    /// Whether every quantity is converged at the world's own step.
+    /// Whether every quantity that can be judged is converged at the
+    /// world's own step.
     pub fn converged(&self) -> bool {
-        self.quantities.iter().all(ConvergedQuantity::converged)
+        self.quantities
+            .iter()
+            .all(|q| q.judgement() != Judgement::NotConverged)
     }
 
     /// The table `corral converge` prints.
     pub fn to_text(&self) -> String {
-        let mut text = format!("{:<34}", "quantity");
+        let mut text = format!("{:<40}", "quantity");
         for dt in &self.steps_s {
             text += &format!(" {:>12}", format!("dt 1/{:.0}", 1.0 / dt));
         }
-        text += &format!(" {:>10}  converged\n", "moved");
+        text += &format!(" {:>9} {:>13}  converged\n", "moved", "order");
         for quantity in &self.quantities {
-            text += &format!("{:<34}", quantity.name);
+            text += &format!("{:<40}", quantity.name);
             for value in &quantity.values {
                 text += &match value {
                     Some(v) => format!(" {v:>12.4}"),
                     None => format!(" {:>12}", "none"),
                 };
             }
-            let moved = quantity
-                .moved()
-                .map_or("-".to_owned(), |m| format!("{m:.4}"));
-            let verdict = if quantity.converged() { "yes" } else { "no" };
-            text += &format!(" {moved:>10}  {verdict}\n");
+            // The world's step against the finest, signed, as a share of
+            // the finest value where it is large enough.
+            let first = quantity.values.first().copied().flatten();
+            let fine = quantity.values.last().copied().flatten();
+            let moved = match (first, fine) {
+                (Some(coarse), Some(fine)) if fine.abs() >= quantity.floor => {
+                    format!("{:+.1}%", 100.0 * (coarse - fine) / fine.abs())
+                }
+                (Some(coarse), Some(fine)) => format!("{:+.4}", coarse - fine),
+                (None, None) => "0".to_owned(),
+                _ => "-".to_owned(),
+            };
+            let order = match quantity.observed_order() {
+                Some(Ok(p)) => format!("{p:.2}"),
+                Some(Err(())) => "not monotone".to_owned(),
+                None => "-".to_owned(),
+            };
+            let verdict = match quantity.judgement() {
+                Judgement::Converged => "yes".to_owned(),
+                Judgement::NotConverged => "no".to_owned(),
+                Judgement::Unjudged if quantity.values.iter().all(Option::is_none) => {
+                    "none at any step".to_owned()
+                }
+                Judgement::Unjudged => format!("too small to judge (floor {})", quantity.floor),
+            };
+            text += &format!(" {moved:>9} {order:>13}  {verdict}\n");
         }
         let dt = self.steps_s.first().copied().unwrap_or(0.0);
         text += &if self.converged() {
             format!(
-                "the world's step (1/{:.0} s) is converged: every quantity is within {:.0}% (or its floor) of its value at 1/{:.0} s\n",
+                "the world's step (1/{:.0} s) is converged: every quantity large enough to judge is within {:.0}% of its value at 1/{:.0} s\n",
                 1.0 / dt,
                 CONVERGED_RELATIVE * 100.0,
                 1.0 / self.steps_s.last().copied().unwrap_or(dt)
             )
         } else {
             format!(
-                "the world's step (1/{:.0} s) is not converged: the quantities marked no move by more than {:.0}% (or their floor) at smaller steps\n",
+                "the world's step (1/{:.0} s) is not converged: the quantities marked no move by more than {:.0}% at smaller steps\n",
                 1.0 / dt,
                 CONVERGED_RELATIVE * 100.0
             )
@@ -116,27 +202,26 @@ pub fn step_convergence(
 ) -> Result<ConvergenceReport> {
     let mut steps_s = Vec::new();
     let mut columns: Vec<Vec<Option<f64>>> = Vec::new();
-    let mut first_positions: Option<Vec<(f64, f64)>> = None;
-    let mut position_moves: Vec<Vec<Option<f64>>> = Vec::new();
+    let mut displacements: Vec<Vec<f64>> = Vec::new();
     for level in 0..levels.max(2) {
         let spec = with_step_divided(spec, f64::from(1u32 << level))?;
         let mut sim = Simulation::new(&spec, seed, algorithm)?;
-        let summary = sim.run_to_end(None);
-        steps_s.push(spec.dt_s());
-        let positions: Vec<(f64, f64)> = (0..sim.robot_count())
+        let starts: Vec<(f64, f64)> = (0..sim.robot_count())
             .map(|i| {
                 let p = sim.scene.body(i).translation();
                 (f64::from(p.x), f64::from(p.y))
             })
             .collect();
-        let first = first_positions.get_or_insert_with(|| positions.clone());
-        // Each robot's final position, as its distance from where it ended
-        // at the world's own step.
-        position_moves.push(
-            positions
+        let summary = sim.run_to_end(None);
+        steps_s.push(spec.dt_s());
+        displacements.push(
+            starts
                 .iter()
-                .zip(first.iter())
-                .map(|(p, q)| Some(((p.0 - q.0).powi(2) + (p.1 - q.1).powi(2)).sqrt()))
+                .enumerate()
+                .map(|(i, start)| {
+                    let p = sim.scene.body(i).translation();
+                    (f64::from(p.x) - start.0).hypot(f64::from(p.y) - start.1)
+                })
                 .collect(),
         );
         columns.push(vec![
@@ -155,38 +240,46 @@ pub fn step_convergence(
             ),
         ]);
     }
+    // Floors: what each quantity resolves, far below what is worth judging.
     const NAMES: [(&str, f64); 7] = [
-        ("capture_time_s", 0.1),
-        ("contacts robot-robot", 1.0),
-        ("contacts robot-wall", 1.0),
-        ("max_impact_speed_cm_s", 0.5),
-        ("hunter_energy_used_mean (budget)", 1e-4),
-        ("distance_cm (all robots)", 1.0),
-        ("contact_impulse_n_s (all robots)", 1e-3),
+        ("capture_time_s", 0.01),
+        ("contacts robot-robot", 0.5),
+        ("contacts robot-wall", 0.5),
+        ("max_impact_speed_cm_s", 0.01),
+        ("hunter_energy_used_mean (budget)", 1e-7),
+        ("distance_cm (all robots)", 0.01),
+        ("contact_impulse_n_s (all robots)", 1e-5),
     ];
     let mut quantities: Vec<ConvergedQuantity> = NAMES
         .iter()
         .enumerate()
         .map(|(k, (name, floor))| ConvergedQuantity {
-            name,
+            name: (*name).to_owned(),
             values: columns.iter().map(|column| column[k]).collect(),
             floor: *floor,
         })
         .collect();
-    // The robot whose final position moves most decides.
-    let robots = position_moves.first().map_or(0, Vec::len);
-    let worst = (0..robots).max_by(|&a, &b| {
-        let last = |i: usize| position_moves.last().and_then(|m| m[i]).unwrap_or(0.0);
-        last(a).total_cmp(&last(b))
-    });
-    if let Some(worst) = worst {
-        // As a position: the final x, y distance from the world step's own,
-        // so the finest step's value is how far it moved and the floor
-        // (0.5 cm, a tenth of a paper robot's radius) decides.
+    // Where each robot ended, as its displacement from its start: the
+    // robot whose displacement changes most with the step, relative to
+    // it, decides (a struck target's 0.4 cm slide, not the hunter's 10 cm).
+    const POSITION_FLOOR_CM: f64 = 0.001;
+    let robots = displacements.first().map_or(0, Vec::len);
+    let relative_change = |i: usize| {
+        let coarse = displacements.first().map_or(0.0, |d| d[i]);
+        let fine = displacements.last().map_or(0.0, |d| d[i]);
+        if fine.abs().max(coarse.abs()) < POSITION_FLOOR_CM {
+            0.0
+        } else {
+            (coarse - fine).abs() / fine.abs().max(POSITION_FLOOR_CM)
+        }
+    };
+    if let Some(worst) =
+        (0..robots).max_by(|&a, &b| relative_change(a).total_cmp(&relative_change(b)))
+    {
         quantities.push(ConvergedQuantity {
-            name: "final position, farthest robot (cm)",
-            values: position_moves.iter().map(|m| m[worst]).collect(),
-            floor: 0.5,
+            name: format!("final displacement, robot {worst} (cm)"),
+            values: displacements.iter().map(|d| Some(d[worst])).collect(),
+            floor: POSITION_FLOOR_CM,
         });
     }
     Ok(ConvergenceReport {
@@ -210,16 +303,58 @@ mod tests {
     use super::*;
 
     #[test]
-    fn a_quantity_converges_within_its_share_or_floor() {
-        let quantity = |values: Vec<Option<f64>>| ConvergedQuantity {
-            name: "q",
+    fn a_quantity_is_judged_relative_to_itself_and_not_below_its_floor() {
+        let quantity = |values: Vec<Option<f64>>, floor: f64| ConvergedQuantity {
+            name: "q".to_owned(),
             values,
-            floor: 0.5,
+            floor,
         };
-        assert!(quantity(vec![Some(9.5), Some(10.0)]).converged());
-        assert!(!quantity(vec![Some(8.0), Some(10.0)]).converged());
-        assert!(quantity(vec![Some(0.0), Some(0.4)]).converged());
-        assert!(!quantity(vec![None, Some(1.0)]).converged());
-        assert!(quantity(vec![None, None]).converged());
+        assert!(quantity(vec![Some(9.5), Some(10.0)], 0.01).converged());
+        assert!(!quantity(vec![Some(8.0), Some(10.0)], 0.01).converged());
+        // The side strike's slide: 0.488 cm at 1/60 against 1.060 at 1/960.
+        assert_eq!(
+            quantity(vec![Some(0.488), Some(1.060)], 0.001).judgement(),
+            Judgement::NotConverged
+        );
+        // Below its floor at every step: not judged, either way.
+        assert_eq!(
+            quantity(vec![Some(0.0004), Some(0.0009)], 0.001).judgement(),
+            Judgement::Unjudged
+        );
+        assert_eq!(
+            quantity(vec![None, None], 0.1).judgement(),
+            Judgement::Unjudged
+        );
+        assert!(!quantity(vec![None, Some(1.0)], 0.1).converged());
+    }
+
+    #[test]
+    fn the_observed_order_is_how_fast_changes_shrink_per_halving() {
+        let quantity = |values: Vec<f64>| ConvergedQuantity {
+            name: "q".to_owned(),
+            values: values.into_iter().map(Some).collect(),
+            floor: 1e-6,
+        };
+        // First order: the change halves with the step.
+        let order = quantity(vec![1.4, 1.2, 1.1])
+            .observed_order()
+            .unwrap()
+            .unwrap();
+        assert!((order - 1.0).abs() < 1e-9, "{order}");
+        let order = quantity(vec![2.0, 1.25, 1.0625])
+            .observed_order()
+            .unwrap()
+            .unwrap();
+        assert!((order - 2.0).abs() < 1e-9, "{order}");
+        assert_eq!(
+            quantity(vec![0.4, 0.47, 0.45]).observed_order(),
+            Some(Err(()))
+        );
+        // The golden slide: monotone over its finest three steps, not over all.
+        assert_eq!(
+            quantity(vec![0.407, 0.422, 0.474, 0.447, 0.434]).observed_order(),
+            Some(Err(()))
+        );
+        assert_eq!(quantity(vec![1.0, 1.0]).observed_order(), None);
     }
 }

@@ -36,7 +36,8 @@ pub use comparison_summary::{AlgorithmSummary, ComparisonSummary, PairedSummary,
 pub use contender::{Contender, contender_order, run_contenders};
 pub use contender_order::ContenderOrder;
 pub use convergence::{
-    CONVERGED_RELATIVE, ConvergedQuantity, ConvergenceReport, step_convergence, step_convergence_of,
+    CONVERGED_RELATIVE, ConvergedQuantity, ConvergenceReport, Judgement, step_convergence,
+    step_convergence_of,
 };
 pub use output_lock::OutputLock;
 pub use plots::FigureOptions;

@@ -266,10 +266,44 @@ segments = [{ duration_s = 4.0, v_cm_s = 30.0 }]
 
 #[test]
 fn the_golden_impact_worlds_converge_at_their_own_step() {
-    for name in ["impact_slide", "head_on", "wall_impact"] {
+    for name in ["head_on", "wall_impact"] {
         let report = step_convergence(&golden(name), None, None, 3).unwrap();
         assert!(report.converged(), "{name}:\n{}", report.to_text());
     }
+}
+
+#[test]
+fn a_slide_smaller_than_the_old_position_tolerance_is_judged_relative_to_itself() {
+    // The golden strike slides its target 0.41 cm at 1/60 and 0.47 at
+    // 1/240: inside the 0.5 cm tolerance `converge` once had, so it was
+    // called converged; judged against itself it moves 14%.
+    let report = step_convergence(&golden("impact_slide"), None, None, 3).unwrap();
+    let slide = report
+        .quantities
+        .iter()
+        .find(|q| q.name.starts_with("final displacement"))
+        .unwrap();
+    assert_eq!(
+        slide.name,
+        "final displacement, robot 1 (cm)",
+        "{}",
+        report.to_text()
+    );
+    let fine = slide.values.last().unwrap().unwrap();
+    assert!(fine > 0.3 && fine < 0.6, "{}", report.to_text());
+    assert_eq!(
+        slide.judgement(),
+        corral::experiments::Judgement::NotConverged,
+        "{}",
+        report.to_text()
+    );
+    assert!(!report.converged());
+    // A quantity no run has (no capture) is not judged either way.
+    let capture = &report.quantities[0];
+    assert_eq!(
+        capture.judgement(),
+        corral::experiments::Judgement::Unjudged
+    );
 }
 
 #[test]
