@@ -145,7 +145,7 @@ impl InvariantCheck {
             let limit_now = f64::from(limits.max_wheel_speed_cm_s);
             let previous = self.wheel_allowance_cm_s[i];
             let braked = if previous.is_finite() {
-                previous - f64::from(limits.max_wheel_accel_cm_s2) * dt
+                previous - f64::from(limits.ramp_accel_cm_s2()) * dt
             } else {
                 limit_now
             };

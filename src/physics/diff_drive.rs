@@ -141,7 +141,7 @@ impl DiffDrive {
                 let raw_shortfall = [0, 1].map(|i| self.wheel_speed_cm_s[i] - speeds[i]);
                 let shortfall = raw_shortfall
                     .map(|short| short - short.clamp(-SERVO_DEAD_BAND_CM_S, SERVO_DEAD_BAND_CM_S));
-                let max_change = limits.max_wheel_accel_cm_s2 * dt_s;
+                let max_change = limits.ramp_accel_cm_s2() * dt_s;
                 let setpoint_before = self.wheel_speed_cm_s;
                 for (setpoint, wanted) in self.wheel_speed_cm_s.iter_mut().zip(wanted) {
                     *setpoint += (wanted - *setpoint).clamp(-max_change, max_change);

@@ -77,6 +77,24 @@ impl DriveLimits {
             .min(self.lateral_grip * 0.5 * self.mass_kg * GRAVITY_CM_S2)
     }
 
+    /// How fast a wheel's setpoint may ramp, cm/s^2: the acceleration
+    /// limit, or the acceleration the two wheels' traction limits give the
+    /// robot against its rolling resistance, whichever is lower. A setpoint
+    /// ramped faster than the body can follow left the speed servo short
+    /// for steps on end; its integral wound up on that shortfall and drove
+    /// the golden strike's hunter (10000 cm/s^2 asked, 647 possible) to
+    /// 30.74 cm/s against its 30 cm/s limit.
+    pub fn ramp_accel_cm_s2(&self) -> f32 {
+        let traction = (2.0 * self.traction_limit()
+            - self.rolling_resistance * self.mass_kg * GRAVITY_CM_S2)
+            / self.mass_kg;
+        if traction > 0.0 {
+            self.max_wheel_accel_cm_s2.min(traction)
+        } else {
+            self.max_wheel_accel_cm_s2
+        }
+    }
+
     /// Largest sideways grip force of the tyres, internal units: Coulomb
     /// friction, the grip coefficient times the weight.
     pub fn grip_limit(&self) -> f32 {

@@ -12,6 +12,7 @@ mod compare_stops_at_a_precision;
 mod compare_sweep_merge;
 mod damaged_logs_are_refused_and_recovered;
 mod diff_compares_two_logs;
+mod every_world_keeps_its_invariants;
 mod killed_runs_leave_recent_chunks;
 mod kubernetes_job_matches_the_shard_arguments;
 mod logs_inspect_verify;

@@ -272,12 +272,36 @@ fn the_golden_impact_worlds_converge_at_their_own_step() {
     }
 }
 
+/// A default hunter at 30 cm/s strikes the side of a still default target
+/// (#47's world): the target slides about 0.5 cm at 1/60 and 1.06 at 1/960.
+const SIDE_STRIKE: &str = r#"
+algorithm = "scripted"
+[arena]
+width_cm = 600.0
+height_cm = 400.0
+[hunters]
+count = 1
+spawn.poses = [[285.0, 200.0, 0.0]]
+[targets]
+count = 1
+policy = "still"
+spawn.poses = [[300.0, 200.0, 90.0]]
+[capture]
+hold_s = 100.0
+[timing]
+max_time_s = 5.0
+[scripted]
+segments = [{ duration_s = 5.0, v_cm_s = 30.0 }]
+"#;
+
 #[test]
 fn a_slide_smaller_than_the_old_position_tolerance_is_judged_relative_to_itself() {
-    // The golden strike slides its target 0.41 cm at 1/60 and 0.47 at
-    // 1/240: inside the 0.5 cm tolerance `converge` once had, so it was
-    // called converged; judged against itself it moves 14%.
-    let report = step_convergence(&golden("impact_slide"), None, None, 3).unwrap();
+    // The struck target's slide moves 0.5 cm with the step, as much as the
+    // whole slide and as much as the 0.5 cm tolerance `converge` once had:
+    // judged against itself it is far from converged. The hunter's 10 cm
+    // of driving does not hide it: the robot that moves most relative to
+    // itself is the one judged.
+    let report = step_convergence(&common::world(SIDE_STRIKE), None, None, 3).unwrap();
     let slide = report
         .quantities
         .iter()
@@ -289,8 +313,13 @@ fn a_slide_smaller_than_the_old_position_tolerance_is_judged_relative_to_itself(
         "{}",
         report.to_text()
     );
+    let coarse = slide.values[0].unwrap();
     let fine = slide.values.last().unwrap().unwrap();
-    assert!(fine > 0.3 && fine < 0.6, "{}", report.to_text());
+    assert!(
+        fine > 0.6 && fine < 1.5 && coarse < fine,
+        "{}",
+        report.to_text()
+    );
     assert_eq!(
         slide.judgement(),
         corral::experiments::Judgement::NotConverged,
@@ -298,6 +327,13 @@ fn a_slide_smaller_than_the_old_position_tolerance_is_judged_relative_to_itself(
         report.to_text()
     );
     assert!(!report.converged());
+    // The moved share is printed against the finest value.
+    let share = format!("{:+.1}%", 100.0 * (coarse - fine) / fine);
+    assert!(
+        report.to_text().contains(&share),
+        "{share}: {}",
+        report.to_text()
+    );
     // A quantity no run has (no capture) is not judged either way.
     let capture = &report.quantities[0];
     assert_eq!(
