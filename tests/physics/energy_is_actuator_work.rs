@@ -309,8 +309,7 @@ fn the_log_keeps_energy_in_joules_whatever_the_budget() {
         .robot_states()
         .unwrap()
         .into_iter()
-        .filter(|(_, s)| s.id == 0)
-        .last()
+        .rfind(|(_, s)| s.id == 0)
         .unwrap();
     let drawn_j = sim.energy_drawn_j(0);
     assert!(drawn_j > 1e-3, "{drawn_j} J");
