@@ -41,9 +41,12 @@ The reward (``rewards=`` overrides any of ``DEFAULT_REWARDS``), per step:
 captured target; ``time`` taken from each hunter and given to each free
 target; ``energy`` times the fraction of its budget the agent drew; and
 ``collision`` times the impact speed (cm/s) of each contact it took part in,
-taken. ``terminations`` are set when every target is captured (or one
-escapes), ``truncations`` at the world's time limit. ``infos[agent]``
-holds ``contacts``, ``max_impact_speed_cm_s``, ``energy_used_fraction`` and
+taken. An agent's ``termination`` is set at the step it leaves: a target
+at its capture, a hunter when it fails or runs out of energy, and every
+agent when every target is captured (or one escapes); it then leaves
+``agents`` with that step's reward and info, and its robot stands still.
+``truncations`` are set at the world's time limit. ``infos[agent]``
+holds ``contacts``, ``max_impact_speed_cm_s``, ``energy_used_fraction``, ``terminated`` and
 the step's ``events`` (time, kind, text).
 
 ``render_mode="mcap"`` writes each episode's log to
@@ -114,6 +117,7 @@ class CorralParallelEnv(ParallelEnv):
         indices, self._obs_dim = self._core.probe()
         self._kind = {"hunters": "hunter", "targets": "target", "none": "robot"}[controlled]
         self.possible_agents = [f"{self._kind}_{i}" for i in indices]
+        self._index = {a: k for k, a in enumerate(self.possible_agents)}
         self.agents = []
 
     @functools.lru_cache(maxsize=None)
@@ -147,14 +151,16 @@ class CorralParallelEnv(ParallelEnv):
             if agent in actions and actions[agent] is not None:
                 batch[k] = np.asarray(actions[agent], dtype=np.float32).reshape(2)
         observations, rewards, terminated, truncated, info = self._core.step(batch)
-        agents = self.agents
-        obs = {a: observations[k] for k, a in enumerate(agents)}
-        rew = {a: float(rewards[k]) for k, a in enumerate(agents)}
-        terms = {a: bool(terminated) for a in agents}
-        truncs = {a: bool(truncated) for a in agents}
-        infos = {a: dict(info["agents"][k], events=info["events"]) for k, a in enumerate(agents)}
-        if terminated or truncated:
-            self.agents = []
+        # Each agent still in the episode, by its index among the possible ones.
+        live = [(self._index[a], a) for a in self.agents]
+        obs = {a: observations[k] for k, a in live}
+        rew = {a: float(rewards[k]) for k, a in live}
+        terms = {a: bool(terminated) or bool(info["agents"][k]["terminated"]) for k, a in live}
+        truncs = {a: bool(truncated) and not terms[a] for k, a in live}
+        infos = {a: dict(info["agents"][k], events=info["events"]) for k, a in live}
+        # A captured target, a failed or an exhausted hunter leaves at once,
+        # with its last reward and info; the rest leave when the episode ends.
+        self.agents = [a for _, a in live if not (terms[a] or truncs[a])]
         return obs, rew, terms, truncs, infos
 
     def step_without_agents(self):

@@ -87,6 +87,7 @@ fn infos<'py>(py: Python<'py>, step: &EpisodeStep) -> PyResult<Bound<'py, PyDict
         info.set_item("contacts", a.contacts)?;
         info.set_item("max_impact_speed_cm_s", a.max_impact_speed_cm_s)?;
         info.set_item("energy_used_fraction", a.energy_used_fraction)?;
+        info.set_item("terminated", a.terminated)?;
         agents.append(info)?;
     }
     dict.set_item("agents", agents)?;

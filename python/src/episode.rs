@@ -54,6 +54,10 @@ pub struct AgentStep {
     pub contacts: usize,
     pub max_impact_speed_cm_s: f64,
     pub energy_used_fraction: f64,
+    /// The agent left the episode in this step (or had left before): a
+    /// captured target, a failed or exhausted hunter, or every agent once
+    /// the episode ends.
+    pub terminated: bool,
 }
 
 /// The outcome of one control period.
@@ -73,6 +77,9 @@ pub struct Episode {
     pub agents: Vec<usize>,
     pub recorder: Option<RunRecorder>,
     pub done: bool,
+    /// Per agent: it has left the episode (captured, failed or out of
+    /// energy); its robot stands still and its actions are ignored.
+    pub left: Vec<bool>,
     limits: Vec<(f64, f64)>,
 }
 
@@ -144,6 +151,7 @@ impl Episode {
         };
         let mut episode = Self {
             settings: settings.clone(),
+            left: vec![false; made.len()],
             agents: made.iter().map(|(i, _, _)| *i).collect(),
             limits: made.iter().map(|(_, _, l)| *l).collect(),
             slots: made.into_iter().map(|(_, s, _)| s).collect(),
@@ -177,8 +185,19 @@ impl Episode {
             result.terminated = true;
             return Ok(result);
         }
-        for ((slot, action), (max_v, max_omega)) in self.slots.iter().zip(actions).zip(&self.limits)
+        for (((slot, action), (max_v, max_omega)), &left) in self
+            .slots
+            .iter()
+            .zip(actions)
+            .zip(&self.limits)
+            .zip(&self.left)
         {
+            if left {
+                // A captured target, a failed or an exhausted hunter acts
+                // no more: it stands where it left.
+                slot.lock().expect("not poisoned").twist = Twist::default();
+                continue;
+            }
             let clamp = |a: f32| {
                 f64::from(if a.is_finite() {
                     a.clamp(-1.0, 1.0)
@@ -191,6 +210,7 @@ impl Episode {
                 omega_rad_s: clamp(action[1]) * max_omega,
             };
         }
+        let left_before = self.left.clone();
         let energy_before: Vec<f64> = self
             .agents
             .iter()
@@ -220,6 +240,9 @@ impl Episode {
                     }
                 }
             }
+            // An agent that leaves now (captured, failed, out of energy)
+            // gets no more twists from the next control tick on.
+            self.mark_leavers(&mut result);
             if outcome.is_some() {
                 break;
             }
@@ -230,6 +253,11 @@ impl Episode {
         let w = self.settings.rewards;
         for (k, &agent) in self.agents.iter().enumerate() {
             let a = &mut result.agents[k];
+            if left_before[k] {
+                // Gone before this step: nothing more is its due.
+                a.terminated = true;
+                continue;
+            }
             let used = self.sim.energy_used(agent);
             a.energy_used_fraction = used;
             a.reward -= w.energy * (used - energy_before[k]);
@@ -249,9 +277,34 @@ impl Episode {
         if let Some(outcome) = outcome {
             result.terminated = outcome != Outcome::Timeout;
             result.truncated = outcome == Outcome::Timeout;
+            if result.terminated {
+                for a in &mut result.agents {
+                    a.terminated = true;
+                }
+            }
             self.finish()?;
         }
         Ok(result)
+    }
+
+    /// Mark the agents whose robots left the hunt in the last physics step
+    /// (a captured target, a failed or exhausted hunter) and stop them: a
+    /// zero twist is what the next control tick reads.
+    fn mark_leavers(&mut self, result: &mut EpisodeStep) {
+        for (k, &agent) in self.agents.iter().enumerate() {
+            if self.left[k] {
+                continue;
+            }
+            let leaves = match self.sim.scene.robots[agent].kind {
+                RobotKind::Target => self.sim.is_captured(agent),
+                RobotKind::Hunter => self.sim.is_out_of_hunt(agent),
+            };
+            if leaves {
+                self.left[k] = true;
+                result.agents[k].terminated = true;
+                self.slots[k].lock().expect("not poisoned").twist = Twist::default();
+            }
+        }
     }
 
     /// End the episode: its log, if any, is finished.

@@ -65,15 +65,32 @@ pub fn read_tables(path: &std::path::Path) -> Result<BTreeMap<&'static str, Tabl
     let log = LogFile::open(path).map_err(|e| e.to_string())?;
     let mut tables = BTreeMap::new();
 
+    // Every column any robot has (a follower's `leader`, a driven robot's
+    // `cmd_v_cm_s`), NaN in the rows of robots without it: each column
+    // one row per robot per frame. (Taken row by row, the fields only some
+    // roles carry came out shorter than `time_s`, and out of line.)
     let mut states = Table::new();
-    for (_, frame) in log
+    let frames = log
         .messages_json("/robot_states")
-        .map_err(|e| e.to_string())?
-    {
+        .map_err(|e| e.to_string())?;
+    fn robots(frame: &serde_json::Value) -> &[serde_json::Value] {
+        frame["robots"].as_array().map_or(&[], Vec::as_slice)
+    }
+    let names: Vec<String> = {
+        let mut all: Vec<String> = frames
+            .iter()
+            .flat_map(|(_, frame)| robots(frame))
+            .flat_map(scalar_names)
+            .collect();
+        all.sort();
+        all.dedup();
+        all
+    };
+    for (_, frame) in &frames {
         let time_s = frame["time_s"].as_f64().unwrap_or(f64::NAN);
-        for robot in frame["robots"].as_array().into_iter().flatten() {
+        for robot in robots(frame) {
             push_number(&mut states, "time_s", time_s);
-            push_fields(&mut states, robot, &scalar_names(robot));
+            push_fields(&mut states, robot, &names);
         }
     }
     tables.insert("robot_states", states);

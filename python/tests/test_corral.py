@@ -184,3 +184,73 @@ def test_the_readme_example_runs_and_writes_a_log_corral_reads():
     log = done.stdout.strip().split("log: ")[1]
     inspect = corral_cli("inspect", str(ROOT / log))
     assert inspect.returncode == 0 and "outcome" in inspect.stdout, inspect.stdout + inspect.stderr
+
+
+def test_a_captured_target_leaves_at_its_capture_and_acts_no_more(tmp_path):
+    # Before, a captured target stayed in env.agents, not terminated, for
+    # the rest of the episode, and drove on under Python's actions.
+    env = corral.parallel_env(
+        world=str(ROOT / "worlds" / "two_targets.toml"), controlled="targets",
+        render_mode="mcap", log_stem=str(tmp_path / "targets"),
+    )
+    env.reset(seed=7)
+    rng = np.random.default_rng(0)
+    left_at = {}
+    steps = 0
+    while env.agents and steps < 3000:
+        before = list(env.agents)
+        actions = {a: rng.uniform(-1, 1, 2).astype(np.float32) for a in env.possible_agents}
+        _, rewards, terms, truncs, infos = env.step(actions)
+        steps += 1
+        # Only the agents in the episode at this step are answered for.
+        assert set(rewards) == set(before)
+        for agent in before:
+            if terms[agent] and env.agents:
+                left_at[agent] = env.time_s
+                assert infos[agent]["terminated"]
+                assert agent not in env.agents
+        for agent in left_at:
+            assert agent not in env.agents
+        if left_at and env.time_s > min(left_at.values()) + 20:
+            break
+    assert left_at, f"no target was captured in {steps} steps"
+    path = env.render()
+    env.close()
+    states = corral.read_log(path, frames=False)["robot_states"]
+    for agent, left_s in left_at.items():
+        robot = int(agent.split("_")[1])
+        assert env.summary()["robots"][robot]["role"] == "captured target"
+        # From the control tick after its capture, its commanded twist is
+        # zero: only bumps from the hunters around it move it.
+        after = (states["id"] == robot) & (states["time_s"] > left_s + env.control_period_s + 0.01)
+        assert after.sum() > 100
+        assert np.all(states["cmd_v_cm_s"][after] == 0.0), agent
+        assert np.all(states["cmd_omega_rad_s"][after] == 0.0), agent
+        # Before it left, Python drove it.
+        driven = (states["id"] == robot) & (states["time_s"] < left_s - 1.0)
+        assert np.any(states["cmd_v_cm_s"][driven] != 0.0)
+
+
+def test_read_log_gives_one_row_per_robot_per_frame_in_every_column():
+    # Fields only some roles carry (a follower's leader, a driven robot's
+    # commanded twist) were left out of other rows, so the columns came out
+    # shorter than time_s and out of line, and pandas refused them.
+    log = ROOT / "runs" / "python-read-log-adaptive.mcap"
+    result = corral_cli("run", PAPER, "--seed", "3", "--out", str(log))
+    assert result.returncode == 0, result.stderr
+    states = corral.read_log(log, frames=False)["robot_states"]
+    rows = len(states["time_s"])
+    assert rows > 100 * 11 and rows % 11 == 0
+    for name, column in states.items():
+        assert len(column) == rows, name
+    # One row per robot per frame, in id order within each frame.
+    assert np.array_equal(states["id"], np.tile(np.arange(11), rows // 11))
+    # NaN exactly where a robot has no leader: everyone but followers.
+    followers = states["role"] == 2
+    assert followers.any()
+    assert not np.isnan(states["leader"][followers]).any()
+    assert np.isnan(states["leader"][~followers]).all()
+    pandas = pytest.importorskip("pandas")
+    frames = corral.read_log(log)
+    assert isinstance(frames["robot_states"], pandas.DataFrame)
+    assert len(frames["robot_states"]) == rows
