@@ -105,6 +105,14 @@ class CorralParallelEnv(ParallelEnv):
     ):
         if render_mode not in (None, "mcap"):
             raise ValueError(f"render_mode: {render_mode!r} is not None or 'mcap'")
+        # What the env is rebuilt from when it is pickled or copied.
+        self._init_kwargs = dict(
+            world=world, controlled=controlled, seed=seed, algorithm=algorithm,
+            k_hunters=k_hunters, k_targets=k_targets, k_surfaces=k_surfaces,
+            k_messages=k_messages, global_state=global_state,
+            rewards=None if rewards is None else dict(rewards),
+            render_mode=render_mode, log_stem=log_stem,
+        )
         self.render_mode = render_mode
         self._log_stem = log_stem if render_mode == "mcap" else None
         self._core = CoreEnv(
@@ -119,6 +127,13 @@ class CorralParallelEnv(ParallelEnv):
         self.possible_agents = [f"{self._kind}_{i}" for i in indices]
         self._index = {a: k for k, a in enumerate(self.possible_agents)}
         self.agents = []
+
+    def __reduce__(self):
+        """Pickled (and copied) as its constructor's arguments, as other
+        Rust-backed environments are: the copy is a new env that has not
+        been reset, so SuperSuit's ``concat_vec_envs_v1(num_cpus=2)``,
+        ``multiprocessing`` and ``copy.deepcopy`` can each build their own."""
+        return (_rebuild_parallel_env, (self._init_kwargs,))
 
     @functools.lru_cache(maxsize=None)
     def observation_space(self, agent):
@@ -189,6 +204,10 @@ class CorralParallelEnv(ParallelEnv):
 
     def close(self):
         self._core.close()
+
+
+def _rebuild_parallel_env(kwargs: dict) -> CorralParallelEnv:
+    return CorralParallelEnv(**kwargs)
 
 
 def parallel_env(**kwargs) -> CorralParallelEnv:

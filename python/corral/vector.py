@@ -38,6 +38,12 @@ class VectorEnv:
         global_state: bool = False,
         rewards: Optional[Dict[str, float]] = None,
     ):
+        self._init_kwargs = dict(
+            world=world, num_envs=num_envs, controlled=controlled, algorithm=algorithm,
+            k_hunters=k_hunters, k_targets=k_targets, k_surfaces=k_surfaces,
+            k_messages=k_messages, global_state=global_state,
+            rewards=None if rewards is None else dict(rewards),
+        )
         self.num_envs = int(num_envs)
         self._core = CoreVectorEnv(
             world, self.num_envs, controlled, algorithm, k_hunters, k_targets, k_surfaces,
@@ -48,6 +54,11 @@ class VectorEnv:
             -np.inf, np.inf, shape=(self.num_agents, self.obs_dim), dtype=np.float32
         )
         self.single_action_space = spaces.Box(-1.0, 1.0, shape=(self.num_agents, 2), dtype=np.float32)
+
+    def __reduce__(self):
+        """Pickled (and copied) as its constructor's arguments: the copy is
+        a new batch that has not been reset."""
+        return (_rebuild_vector_env, (self._init_kwargs,))
 
     def reset(self, seed: int = 0):
         """Episodes on seeds ``seed .. seed + num_envs - 1``."""
@@ -65,3 +76,7 @@ class VectorEnv:
 
     def close(self):
         pass
+
+
+def _rebuild_vector_env(kwargs: dict) -> VectorEnv:
+    return VectorEnv(**kwargs)

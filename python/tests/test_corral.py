@@ -254,3 +254,55 @@ def test_read_log_gives_one_row_per_robot_per_frame_in_every_column():
     frames = corral.read_log(log)
     assert isinstance(frames["robot_states"], pandas.DataFrame)
     assert len(frames["robot_states"]) == rows
+
+
+def _episode_observations(env, seed, steps=30):
+    """The observations of `steps` zero-action steps after reset(seed)."""
+    observations, _ = env.reset(seed=seed)
+    seen = [observations[a].copy() for a in sorted(observations)]
+    for _ in range(steps):
+        observations, *_ = env.step({a: np.zeros(2, dtype=np.float32) for a in env.agents})
+        seen.extend(observations[a].copy() for a in sorted(observations))
+    return np.concatenate(seen)
+
+
+def _observations_in_a_child(pickled):
+    import pickle
+    return _episode_observations(pickle.loads(pickled), seed=4)
+
+
+def test_envs_pickle_copy_and_run_in_other_processes():
+    # Before: "cannot pickle 'builtins.CoreEnv' object", so SuperSuit's
+    # concat_vec_envs_v1 with num_cpus >= 2 and copy.deepcopy failed.
+    import copy
+    import multiprocessing
+    import pickle
+    env = corral.parallel_env(world=TINY, controlled="hunters", rewards={"time": 0.5})
+    reference = _episode_observations(env, seed=4)
+    for twin in (pickle.loads(pickle.dumps(env)), copy.deepcopy(env)):
+        assert twin is not env
+        assert twin.possible_agents == env.possible_agents
+        np.testing.assert_array_equal(_episode_observations(twin, seed=4), reference)
+    with multiprocessing.get_context("spawn").Pool(2) as pool:
+        for result in pool.map(_observations_in_a_child, [pickle.dumps(env)] * 2):
+            np.testing.assert_array_equal(result, reference)
+    batch = corral.VectorEnv(world=TINY, num_envs=2)
+    twin = pickle.loads(pickle.dumps(batch))
+    np.testing.assert_array_equal(twin.reset(seed=3)[0], batch.reset(seed=3)[0])
+
+
+def test_supersuit_concatenates_envs_over_two_processes():
+    ss = pytest.importorskip("supersuit")
+    env = corral.parallel_env(world=TINY, controlled="hunters")
+    # Agents leave when they fail or run out of energy: SuperSuit's vector
+    # wrappers want every agent present, which black_death provides.
+    vec = ss.pettingzoo_env_to_vec_env_v1(ss.black_death_v3(env))
+    vec = ss.concat_vec_envs_v1(vec, 4, num_cpus=2, base_class="gymnasium")
+    observations, _ = vec.reset(seed=1)
+    assert observations.shape[0] == 4 * len(env.possible_agents)
+    rng = np.random.default_rng(1)
+    for _ in range(50):
+        actions = rng.uniform(-1, 1, (observations.shape[0], 2)).astype(np.float32)
+        observations, rewards, terminations, truncations, infos = vec.step(actions)
+        assert np.isfinite(rewards).all()
+    vec.close()
