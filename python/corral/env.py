@@ -56,7 +56,6 @@ the step's ``events`` (time, kind, text).
 
 from __future__ import annotations
 
-import functools
 import json
 from typing import Any, Dict, Optional
 
@@ -126,6 +125,8 @@ class CorralParallelEnv(ParallelEnv):
         self._kind = {"hunters": "hunter", "targets": "target", "none": "robot"}[controlled]
         self.possible_agents = [f"{self._kind}_{i}" for i in indices]
         self._index = {a: k for k, a in enumerate(self.possible_agents)}
+        self._observation_space = spaces.Box(-np.inf, np.inf, shape=(self._obs_dim,), dtype=np.float32)
+        self._action_space = spaces.Box(-1.0, 1.0, shape=(2,), dtype=np.float32)
         self.agents = []
 
     def __reduce__(self):
@@ -135,13 +136,13 @@ class CorralParallelEnv(ParallelEnv):
         ``multiprocessing`` and ``copy.deepcopy`` can each build their own."""
         return (_rebuild_parallel_env, (self._init_kwargs,))
 
-    @functools.lru_cache(maxsize=None)
     def observation_space(self, agent):
-        return spaces.Box(-np.inf, np.inf, shape=(self._obs_dim,), dtype=np.float32)
+        # Built once per env and held by it (an lru_cache on the method held
+        # every env that ever asked, forever: 1,000 envs leaked 73 MiB).
+        return self._observation_space
 
-    @functools.lru_cache(maxsize=None)
     def action_space(self, agent):
-        return spaces.Box(-1.0, 1.0, shape=(2,), dtype=np.float32)
+        return self._action_space
 
     def slot_names(self):
         """The observation vector's slot names, in order."""

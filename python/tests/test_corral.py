@@ -306,3 +306,25 @@ def test_supersuit_concatenates_envs_over_two_processes():
         observations, rewards, terminations, truncations, infos = vec.step(actions)
         assert np.isfinite(rewards).all()
     vec.close()
+
+
+def test_a_dropped_env_is_freed_and_finishes_its_log(tmp_path):
+    # observation_space() had an lru_cache on the method, which held every
+    # env that called it for good: memory grew with each one and a dropped
+    # env's log stayed .partial until the interpreter exited.
+    import gc
+    import weakref
+    env = corral.parallel_env(world=TINY, controlled="hunters", render_mode="mcap", log_stem=str(tmp_path / "dropped"))
+    env.reset(seed=2)
+    for agent in env.agents:
+        env.observation_space(agent)
+        env.action_space(agent)
+    env.step({a: np.zeros(2, dtype=np.float32) for a in env.agents})
+    path = env.render()
+    alive = weakref.ref(env)
+    del env
+    gc.collect()
+    assert alive() is None, "something still holds the env"
+    assert os.path.isfile(path)
+    assert not [p for p in os.listdir(tmp_path) if ".partial" in p]
+    assert corral_cli("inspect", path).returncode == 0
