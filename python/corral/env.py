@@ -63,6 +63,7 @@ import numpy as np
 from gymnasium import spaces
 from pettingzoo import ParallelEnv
 
+from corral import checks
 from corral._corral import CoreEnv
 
 DEFAULT_REWARDS: Dict[str, float] = {
@@ -78,7 +79,7 @@ def _reward_tuple(rewards: Optional[Dict[str, float]]):
     for key, value in (rewards or {}).items():
         if key not in DEFAULT_REWARDS:
             raise ValueError(f"rewards: unknown term {key!r} (capture, time, energy, collision)")
-        merged[key] = float(value)
+        merged[key] = checks.finite_number(value, f"rewards[{key!r}]")
     return (merged["capture"], merged["time"], merged["energy"], merged["collision"])
 
 
@@ -112,6 +113,14 @@ class CorralParallelEnv(ParallelEnv):
             rewards=None if rewards is None else dict(rewards),
             render_mode=render_mode, log_stem=log_stem,
         )
+        world = checks.path(world, "world")
+        log_stem = checks.path(log_stem, "log_stem")
+        for name, value in (("k_hunters", k_hunters), ("k_targets", k_targets),
+                            ("k_surfaces", k_surfaces), ("k_messages", k_messages)):
+            checks.integer(value, name, 0, 1024)
+        if seed is not None:
+            seed = checks.seed(seed)
+        self._owner = checks.OwnerThread()
         self.render_mode = render_mode
         self._log_stem = log_stem if render_mode == "mcap" else None
         self._core = CoreEnv(
@@ -125,6 +134,7 @@ class CorralParallelEnv(ParallelEnv):
         self._kind = {"hunters": "hunter", "targets": "target", "none": "robot"}[controlled]
         self.possible_agents = [f"{self._kind}_{i}" for i in indices]
         self._index = {a: k for k, a in enumerate(self.possible_agents)}
+        self._was_reset = False
         self._observation_space = spaces.Box(-np.inf, np.inf, shape=(self._obs_dim,), dtype=np.float32)
         self._action_space = spaces.Box(-1.0, 1.0, shape=(2,), dtype=np.float32)
         self.agents = []
@@ -149,23 +159,38 @@ class CorralParallelEnv(ParallelEnv):
         return self._core.slot_names()
 
     def reset(self, seed: Optional[int] = None, options: Optional[dict] = None):
+        self._owner.check("reset")
         if seed is not None:
-            self._next_seed = int(seed)
+            self._next_seed = checks.seed(seed)
+        elif self._next_seed > checks.MAX_SEED:
+            raise ValueError(f"seed: the next one, {self._next_seed}, is past {checks.MAX_SEED}")
         self._seed = self._next_seed
         self._next_seed += 1
         _, observations = self._core.reset(self._seed)
+        self._was_reset = True
         self.agents = list(self.possible_agents)
         obs = {a: observations[k] for k, a in enumerate(self.agents)}
         infos = {a: {"seed": self._seed} for a in self.agents}
         return obs, infos
 
     def step(self, actions: Dict[str, Any]):
+        self._owner.check("step")
+        if not self._was_reset:
+            raise RuntimeError("step: call reset() first")
         if not self.agents:
             return {}, {}, {}, {}, {}
+        if not isinstance(actions, dict):
+            raise TypeError(f"actions: {type(actions).__name__}, expected a dict of agent to action")
         batch = np.zeros((len(self.possible_agents), 2), dtype=np.float32)
-        for k, agent in enumerate(self.possible_agents):
-            if agent in actions and actions[agent] is not None:
-                batch[k] = np.asarray(actions[agent], dtype=np.float32).reshape(2)
+        for agent, value in actions.items():
+            if agent not in self._index:
+                raise ValueError(
+                    f"actions: no agent {agent!r} (the agents are {', '.join(self.possible_agents)})"
+                )
+            # An agent that has left may still be given one (SuperSuit's
+            # black_death does): it is ignored, as the robot stands still.
+            if value is not None and agent in self.agents:
+                batch[self._index[agent]] = checks.action(value, f"actions[{agent!r}]")
         observations, rewards, terminated, truncated, info = self._core.step(batch)
         # Each agent still in the episode, by its index among the possible ones.
         live = [(self._index[a], a) for a in self.agents]

@@ -20,6 +20,7 @@ from typing import Dict, Optional
 import numpy as np
 from gymnasium import spaces
 
+from corral import checks
 from corral._corral import CoreVectorEnv
 from corral.env import _reward_tuple
 
@@ -44,12 +45,27 @@ class VectorEnv:
             k_messages=k_messages, global_state=global_state,
             rewards=None if rewards is None else dict(rewards),
         )
-        self.num_envs = int(num_envs)
+        world = checks.path(world, "world")
+        self.num_envs = checks.integer(num_envs, "num_envs", 1, 10**7)
+        for name, value in (("k_hunters", k_hunters), ("k_targets", k_targets),
+                            ("k_surfaces", k_surfaces), ("k_messages", k_messages)):
+            checks.integer(value, name, 0, 1024)
+        self._owner = checks.OwnerThread()
         self._core = CoreVectorEnv(
             world, self.num_envs, controlled, algorithm, k_hunters, k_targets, k_surfaces,
             k_messages, global_state, _reward_tuple(rewards),
         )
         self.num_agents, self.obs_dim = self._core.shape()
+        # A world takes 60-120 KiB with the paper's 11 robots; twice that,
+        # growing with the agents, is the estimate a batch must fit in half
+        # of the memory free now (10**6 paper worlds aborted the interpreter).
+        per_world = 128 * 1024 + 16 * 1024 * (self.num_agents + 1)
+        available = checks.available_memory_bytes()
+        if available and self.num_envs * per_world > available // 2:
+            raise ValueError(
+                f"num_envs: {self.num_envs} worlds need about {self.num_envs * per_world / 2**30:.1f} GiB "
+                f"({per_world // 1024} KiB each), more than half of the {available / 2**30:.1f} GiB free"
+            )
         self.single_observation_space = spaces.Box(
             -np.inf, np.inf, shape=(self.num_agents, self.obs_dim), dtype=np.float32
         )
@@ -62,11 +78,14 @@ class VectorEnv:
 
     def reset(self, seed: int = 0):
         """Episodes on seeds ``seed .. seed + num_envs - 1``."""
-        observations = self._core.reset(int(seed), self.num_envs)
+        self._owner.check("reset")
+        seed = checks.seed(seed, count=self.num_envs)
+        observations = self._core.reset(seed, self.num_envs)
         return observations, {"seed": np.arange(seed, seed + self.num_envs)}
 
     def step(self, actions):
-        actions = np.ascontiguousarray(actions, dtype=np.float32)
+        self._owner.check("step")
+        actions = checks.actions_array(actions, "actions", (self.num_envs, self.num_agents, 2))
         observations, rewards, terminated, truncated, final = self._core.step(actions)
         ended = terminated | truncated
         return observations, rewards, terminated, truncated, {

@@ -177,6 +177,60 @@ def test_bad_input_is_a_clear_error():
         env.step(np.zeros((3, env.num_agents, 2), dtype=np.float32))
 
 
+def test_every_bad_input_is_a_value_or_type_error_naming_it():
+    # Each of these once passed in silence, changed the input, or killed
+    # the interpreter.
+    import pathlib
+    import threading
+    env = corral.parallel_env(world=TINY, controlled="hunters")
+    with pytest.raises(RuntimeError, match="reset"):
+        env.step({})
+    env.reset(seed=1)
+    agent = env.agents[0]
+    for bad in (np.inf, np.nan):
+        with pytest.raises(ValueError, match=f"actions\\['{agent}'\\]"):
+            env.step({agent: np.array([bad, 0.0], dtype=np.float32)})
+    with pytest.raises(ValueError, match="hunter0"):
+        env.step({"hunter0": np.zeros(2)})
+    with pytest.raises(ValueError, match="3 numbers"):
+        env.step({agent: np.zeros(3)})
+    for seed in (1.5, "3", True):
+        with pytest.raises(TypeError, match="seed"):
+            env.reset(seed=seed)
+    for seed in (-1, 2**64):
+        with pytest.raises(ValueError, match="seed"):
+            env.reset(seed=seed)
+    with pytest.raises(ValueError, match="rewards\\['time'\\]"):
+        corral.parallel_env(world=TINY, rewards={"time": float("nan")})
+    with pytest.raises(ValueError, match="k_hunters"):
+        corral.parallel_env(world=TINY, k_hunters=2**62)
+    with pytest.raises(TypeError, match="world"):
+        corral.parallel_env(world=3)
+    # A path object is a path.
+    corral.parallel_env(world=pathlib.Path(TINY)).reset(seed=0)
+    # Another thread gets a clear error, not a PanicException.
+    failures = []
+    def use():
+        try:
+            env.step({agent: np.zeros(2)})
+        except RuntimeError as error:
+            failures.append(str(error))
+    thread = threading.Thread(target=use)
+    thread.start()
+    thread.join()
+    assert failures and "another thread" in failures[0]
+    # Batches: an impossible size is refused before anything is built, and
+    # the last seed of a batch may not wrap.
+    with pytest.raises(ValueError, match="num_envs"):
+        corral.VectorEnv(world=TINY, num_envs=10**6)
+    batch = corral.VectorEnv(world=TINY, num_envs=2)
+    with pytest.raises(ValueError, match="seed"):
+        batch.reset(seed=2**64 - 1)
+    batch.reset(seed=2**64 - 2)
+    with pytest.raises(ValueError, match="NaN"):
+        batch.step(np.full((2, batch.num_agents, 2), np.nan, dtype=np.float32))
+
+
 def test_the_readme_example_runs_and_writes_a_log_corral_reads():
     example = ROOT / "python" / "examples" / "random_hunters.py"
     done = subprocess.run([os.sys.executable, str(example)], cwd=ROOT, capture_output=True, text=True)
