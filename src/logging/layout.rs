@@ -75,7 +75,7 @@ pub fn foxglove_layout(arena: ArenaExtent) -> Value {
             "title": title,
             "paths": paths,
             "showLegend": true,
-            "legendDisplay": "top",
+            "legendDisplay": "floating",
             "xAxisVal": "timestamp",
             "yAxisLabel": unit,
         })
@@ -226,5 +226,29 @@ mod tests {
         assert_eq!(swarm["topics"]["/robot_points"]["colorField"], "rgba");
         assert!(swarm["topics"]["/robots"].is_null());
         assert!(swarm["topics"]["/labels"].is_null());
+    }
+
+    #[test]
+    fn no_plot_gives_its_legend_a_row_of_its_own() {
+        // A legend at the top took the panel: in Foxglove 1.48 at
+        // 1600x1000 the energy, formation-error and slot-angle plots kept a
+        // 10 px strip with a single "0" tick. Floating, it sits over the
+        // drawing's corner.
+        let layout = foxglove_layout(ArenaExtent::default());
+        let plots: Vec<_> = layout["configById"]
+            .as_object()
+            .unwrap()
+            .iter()
+            .filter(|(id, _)| id.starts_with("Plot!"))
+            .collect();
+        assert_eq!(plots.len(), 4);
+        for (id, plot) in plots {
+            let hidden = plot["showLegend"] == false;
+            assert!(
+                hidden || plot["legendDisplay"] == "floating",
+                "{id}: legend {}",
+                plot["legendDisplay"]
+            );
+        }
     }
 }
