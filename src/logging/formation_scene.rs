@@ -1,28 +1,17 @@
 //! `/formation`: each leader's slot circle, real and virtual slots, holders' links and its sensing and radio ranges, drawn at a legible size at any zoom.
 
 use foxglove::schemas::{
-    Color, CubePrimitive, CylinderPrimitive, KeyValuePair, LinePrimitive, Point3, SceneEntity,
-    SceneEntityDeletion, SceneUpdate, line_primitive, scene_entity_deletion,
+    CubePrimitive, KeyValuePair, LinePrimitive, Point3, SceneEntity, SceneEntityDeletion,
+    SceneUpdate, line_primitive, scene_entity_deletion,
 };
 
 use crate::control::{FormationView, Slot};
+use crate::logging::arena_disc::{ArenaDisc, arena_disc};
 use crate::logging::corral_messages::{RobotState, Role};
 use crate::logging::frame::Frame;
 use crate::logging::scene_primitives::{CM, entity, planar, point, rgba, scene, timestamp, vector};
 
 const RING_Z_M: f64 = 0.002;
-
-/// A flat translucent disc that moves with a robot.
-fn disc(cx_cm: f64, cy_cm: f64, radius_cm: f64, color: Option<Color>) -> CylinderPrimitive {
-    let d = 2.0 * radius_cm * CM;
-    CylinderPrimitive {
-        pose: planar(scene(cx_cm * CM), scene(cy_cm * CM), 0.0005, 0.0),
-        size: vector(d, d, 0.001),
-        bottom_scale: 1.0,
-        top_scale: 1.0,
-        color,
-    }
-}
 
 /// The smaller slot marker's size, m.
 const REAL_SLOT_M: f64 = 0.035;
@@ -158,19 +147,22 @@ fn formation_entity(
         });
     }
     if let Some(leader) = leader {
-        let (x, y) = (f64::from(leader.x_cm), f64::from(leader.y_cm));
-        entity.cylinders.push(disc(
-            x,
-            y,
-            frame.detection_radius_cm,
-            rgba(0.85, 0.1, 0.1, 0.12),
-        ));
-        entity.cylinders.push(disc(
-            x,
-            y,
-            frame.communication_range_cm,
-            rgba(0.85, 0.1, 0.1, 0.05),
-        ));
+        let centre = (f64::from(leader.x_cm), f64::from(leader.y_cm));
+        for (radius_cm, alpha) in [
+            (frame.detection_radius_cm, 0.12),
+            (frame.communication_range_cm, 0.05),
+        ] {
+            match arena_disc(
+                centre,
+                radius_cm,
+                rgba(0.85, 0.1, 0.1, alpha),
+                frame.arena_cm,
+            ) {
+                ArenaDisc::Whole(cylinder) => entity.cylinders.push(cylinder),
+                ArenaDisc::Clipped(triangles) => entity.triangles.push(triangles),
+                ArenaDisc::Outside => {}
+            }
+        }
     }
     entity.metadata = vec![KeyValuePair {
         key: "location".to_owned(),

@@ -25,6 +25,8 @@ pub struct Frame {
     pub detection_radius_cm: f64,
     /// The radio range R, cm.
     pub communication_range_cm: f64,
+    /// The arena's width and height, cm.
+    pub arena_cm: (f64, f64),
 }
 
 /// Simulation time in integer nanoseconds, the log's one clock.
@@ -176,6 +178,7 @@ impl Frame {
             metrics,
             detection_radius_cm: sim.spec.file.sensing.detection_radius_cm,
             communication_range_cm: sim.spec.file.communication.range_cm,
+            arena_cm: (sim.spec.file.arena.width_cm, sim.spec.file.arena.height_cm),
         }
     }
 }

@@ -1,5 +1,6 @@
 //! Logging: runs recorded through the Foxglove SDK as protobuf MCAP (scene, robots, formation, events, plots), and served live.
 
+mod arena_disc;
 mod chunk_scan;
 mod contact_table;
 mod corral_messages;
