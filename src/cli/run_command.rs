@@ -51,6 +51,10 @@ pub(super) struct RunArgs {
     /// Port of the live server (with --live; 0 picks a free one).
     #[arg(long, default_value_t = 8765, requires = "live")]
     port: u16,
+    /// With --live: end as the run ends, instead of serving its final
+    /// state until Ctrl-C (for scripts).
+    #[arg(long, requires = "live")]
+    exit_at_end: bool,
     /// Live pace: simulated seconds per wall-clock second (with --live).
     #[arg(long, default_value_t = 1.0, requires = "live")]
     speed: f64,
@@ -176,6 +180,17 @@ pub(super) fn run_world(args: RunArgs) -> anyhow::Result<ExitCode> {
     let was_interrupted = interrupted.load(Ordering::SeqCst);
     if was_interrupted {
         simulation.interrupt();
+    }
+    if args.live && !was_interrupted && failure.is_none() && !args.exit_at_end {
+        if let Some(recorder) = recorder.as_mut() {
+            recorder.linger_after_the_end(Arc::clone(&interrupted));
+        }
+        outln!(
+            "live: the run is over at {:.2} s; its final state stays served until Ctrl-C",
+            simulation.time_s()
+        );
+        use std::io::Write;
+        let _ = std::io::stdout().flush();
     }
     let finished = recorder.map(|recorder| recorder.finish(&simulation, was_interrupted));
     if let Some(error) = failure {

@@ -53,4 +53,29 @@ impl RunRecorder {
             server.stop().wait_blocking();
         }
     }
+
+    /// Serve the final state after the run ends, until `flag` is set
+    /// (Ctrl-C), instead of closing the connection at once, which Foxglove
+    /// shows as "Player problem ws:connection-failed". Connected clients
+    /// get a status message saying the run is over.
+    pub fn linger_after_the_end(&mut self, flag: std::sync::Arc<std::sync::atomic::AtomicBool>) {
+        self.linger = Some(flag);
+    }
+
+    /// The lingering itself (from `finish`, once the log file is whole):
+    /// a no-op without a live server, a linger flag, or after an interrupt.
+    pub(super) fn linger_live(&mut self, end_s: f64, interrupted: bool) {
+        let (Some((server, _)), Some(flag)) = (&self.live, &self.linger) else {
+            return;
+        };
+        if interrupted {
+            return;
+        }
+        server.publish_status(foxglove::websocket::Status::info(format!(
+            "The run is over at {end_s:.2} s: this is its final state. Stop corral with Ctrl-C."
+        )));
+        while !flag.load(std::sync::atomic::Ordering::SeqCst) {
+            std::thread::sleep(std::time::Duration::from_millis(50));
+        }
+    }
 }

@@ -48,6 +48,9 @@ pub struct RunRecorder {
     steps_per_frame: u64,
     /// The span of CHUNK_SPAN_S the chunk being written began in.
     chunk_span: u64,
+    /// With a live server: keep serving after the run ends, until this
+    /// flag is set (Ctrl-C), instead of closing the connection.
+    pub(super) linger: Option<Arc<std::sync::atomic::AtomicBool>>,
 }
 
 /// A chunk is closed at least this often, simulated s, so a run killed
@@ -175,6 +178,7 @@ impl RunRecorder {
             logger,
             steps_per_frame,
             chunk_span: 0,
+            linger: None,
         };
         recorder.send(LogItem::Frame(Box::new(Frame::capture(sim))))?;
         Ok(recorder)
@@ -271,8 +275,9 @@ impl RunRecorder {
         closing.insert("sim_time_s".to_owned(), now_s.to_string());
         closing.insert("steps".to_owned(), sim.steps().to_string());
         closing.insert("interrupted".to_owned(), interrupted.to_string());
-        self.stop_live();
         let Some(mcap) = self.mcap.take().map(sole_handle) else {
+            self.linger_live(now_s, interrupted);
+            self.stop_live();
             return Ok(None);
         };
         let name = self.name();
@@ -287,8 +292,8 @@ impl RunRecorder {
         self.check_io()?;
         let mut writer = closed.map_err(|e| error(e.to_string()))?;
         writer.flush().map_err(|e| error(e.to_string()))?;
-        match writer.into_inner() {
-            LogTarget::Memory(bytes) => Ok(Some(bytes.into_inner())),
+        let finished = match writer.into_inner() {
+            LogTarget::Memory(bytes) => Some(bytes.into_inner()),
             LogTarget::File(file) => {
                 drop(file);
                 if let Some(paths) = self.paths.take() {
@@ -299,9 +304,13 @@ impl RunRecorder {
                         }
                     })?;
                 }
-                Ok(None)
+                None
             }
-        }
+        };
+        // The file is whole before a live view lingers on it.
+        self.linger_live(now_s, interrupted);
+        self.stop_live();
+        Ok(finished)
     }
 }
 

@@ -206,3 +206,62 @@ fn a_live_port_in_use_is_refused_with_exit_2() {
     assert!(stderr.contains(&port), "{stderr}");
     assert!(!stderr.contains("panicked"), "{stderr}");
 }
+
+#[test]
+fn a_live_run_that_ends_says_so_and_keeps_serving_until_ctrl_c() {
+    // Before, the server closed as the run ended, and Foxglove showed
+    // "Player problem ws:connection-failed".
+    let log = temp_dir().join("ended.mcap");
+    let out = log.to_str().unwrap();
+    let (mut child, port) = start_live(&["--speed", "10", "--duration", "1", "--out", out]);
+    let mut socket = connect(port);
+    let deadline = Instant::now() + Duration::from_secs(30);
+    let status = loop {
+        assert!(Instant::now() < deadline, "no status message");
+        let Message::Text(text) = socket.read().unwrap() else {
+            continue;
+        };
+        let message: serde_json::Value = serde_json::from_str(&text).unwrap();
+        if message["op"] == "status" {
+            break message;
+        }
+    };
+    assert!(
+        status["message"]
+            .as_str()
+            .unwrap()
+            .contains("The run is over at 1.00 s"),
+        "{status}"
+    );
+    // The log is whole while the view lingers, the server still takes a
+    // new client, and the process waits for Ctrl-C.
+    corral::logging::LogFile::open(&log)
+        .unwrap()
+        .overview()
+        .unwrap();
+    let _late = connect(port);
+    std::thread::sleep(Duration::from_millis(500));
+    assert!(child.try_wait().unwrap().is_none(), "ended before Ctrl-C");
+    assert_eq!(interrupt(&mut child), Some(0), "a finished run ends with 0");
+    // For scripts, --exit-at-end ends with the run.
+    let started = Instant::now();
+    let status = corral()
+        .args([
+            "run",
+            "worlds/tiny.toml",
+            "--live",
+            "--port",
+            "0",
+            "--speed",
+            "20",
+            "--duration",
+            "1",
+            "--no-log",
+            "--exit-at-end",
+        ])
+        .stdout(Stdio::null())
+        .status()
+        .unwrap();
+    assert!(status.success());
+    assert!(started.elapsed() < Duration::from_secs(20));
+}
