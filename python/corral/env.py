@@ -223,8 +223,11 @@ class CorralParallelEnv(ParallelEnv):
         return self._core.control_period_s()
 
     def render(self):
-        """With ``render_mode="mcap"``: the path of this episode's log."""
+        """With ``render_mode="mcap"``: the path of this episode's log (after
+        ``reset()``: before it there is no episode and no log)."""
         if self.render_mode == "mcap":
+            if not self._was_reset:
+                raise RuntimeError("render: call reset() first; no episode, no log yet")
             return f"{self._log_stem}-seed{self._seed}.mcap"
         return None
 

@@ -185,6 +185,9 @@ def test_every_bad_input_is_a_value_or_type_error_naming_it():
     env = corral.parallel_env(world=TINY, controlled="hunters")
     with pytest.raises(RuntimeError, match="reset"):
         env.step({})
+    # Before reset there is no log to name (it named a file that did not exist).
+    with pytest.raises(RuntimeError, match="reset"):
+        corral.parallel_env(world=TINY, render_mode="mcap").render()
     env.reset(seed=1)
     agent = env.agents[0]
     for bad in (np.inf, np.nan):
