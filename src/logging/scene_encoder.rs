@@ -163,6 +163,11 @@ pub fn label_id(id: u32) -> String {
     format!("label_{id}")
 }
 
+/// Height of the robots' labels, m: above the walls and obstacles (0.1 m)
+/// and every body, which hid them at the bodies' own height (a robot by a
+/// wall showed only "H", labels sat half under their neighbours).
+const LABEL_Z_M: f64 = 0.12;
+
 /// One robot's label ("H3", "T10") on `/labels`, locked to its tf frame
 /// behind the robot, as tall as the robot is wide, clear of its body.
 /// Labels are a topic of their own so that a view can switch them off
@@ -179,7 +184,7 @@ pub fn robot_label(time_ns: u64, robot: &RobotState, radius_cm: f64) -> SceneEnt
     // Text in metres (not scale invariant), so it keeps its distance from
     // the body at every zoom.
     entity.texts.push(TextPrimitive {
-        pose: planar(-(radius_cm * CM + 0.9 * font_m), 0.0, ROBOT_HEIGHT_M, 0.0),
+        pose: planar(-(radius_cm * CM + 0.9 * font_m), 0.0, LABEL_Z_M, 0.0),
         billboard: true,
         font_size: font_m,
         scale_invariant: false,
@@ -288,5 +293,35 @@ pub fn event(event: &MissionEvent, time_ns: u64) -> Log {
             .map_or_else(|| "corral".to_owned(), |r| format!("robot_{r}")),
         file: event.kind.name().to_owned(),
         line: 0,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn labels_are_drawn_above_every_wall_obstacle_and_body() {
+        // At the bodies' own height a wall hid the label of a robot beside
+        // it ("H" of "H3" showed) and neighbours covered each other's.
+        let spec = WorldSpec::load(std::path::Path::new("worlds/obstacles.toml")).unwrap();
+        let scenery = arena(&spec, 0);
+        let tops = scenery.entities.iter().flat_map(|e| {
+            let cubes = e.cubes.iter().map(|c| (c.pose.as_ref(), c.size.as_ref()));
+            let cylinders = e
+                .cylinders
+                .iter()
+                .map(|c| (c.pose.as_ref(), c.size.as_ref()));
+            cubes.chain(cylinders).map(|(pose, size)| {
+                pose.and_then(|p| p.position.as_ref()).map_or(0.0, |p| p.z)
+                    + 0.5 * size.map_or(0.0, |s| s.z)
+            })
+        });
+        let highest = tops.fold(ROBOT_HEIGHT_M, f64::max);
+        assert!(highest >= 0.1 - 1e-9, "{highest}");
+        assert!(
+            LABEL_Z_M > highest,
+            "labels at {LABEL_Z_M} m, scenery up to {highest} m"
+        );
     }
 }
