@@ -186,7 +186,7 @@ pub(super) fn run_world(args: RunArgs) -> anyhow::Result<ExitCode> {
             recorder.linger_after_the_end(Arc::clone(&interrupted));
         }
         outln!(
-            "live: the run is over at {:.2} s; its final state stays served until Ctrl-C",
+            "live: the run is over at {:.2} s; the connection stays open, with its final state in the viewers connected now, until Ctrl-C",
             simulation.time_s()
         );
         use std::io::Write;

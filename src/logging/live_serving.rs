@@ -54,10 +54,10 @@ impl RunRecorder {
         }
     }
 
-    /// Serve the final state after the run ends, until `flag` is set
-    /// (Ctrl-C), instead of closing the connection at once, which Foxglove
-    /// shows as "Player problem ws:connection-failed". Connected clients
-    /// get a status message saying the run is over.
+    /// Keep the connection open after the run ends, until `flag` is set
+    /// (Ctrl-C), instead of closing it at once, which Foxglove shows as
+    /// "Player problem ws:connection-failed". Connected clients get a
+    /// status message saying the run is over and keep its final state.
     pub fn linger_after_the_end(&mut self, flag: std::sync::Arc<std::sync::atomic::AtomicBool>) {
         self.linger = Some(flag);
     }
