@@ -25,6 +25,17 @@ def integer(value, name: str, low: int, high: int) -> int:
     return value
 
 
+#: The most of each kind an observation can list (``k_hunters`` and the rest).
+MAX_OBSERVED = 1024
+
+
+def observation_sizes(**sizes) -> None:
+    """``k_hunters``, ``k_targets``, ``k_surfaces`` and ``k_messages``, each
+    an integer in ``0..MAX_OBSERVED`` (2**62 once panicked in Rust)."""
+    for name, value in sizes.items():
+        integer(value, name, 0, MAX_OBSERVED)
+
+
 def seed(value, name: str = "seed", count: int = 1) -> int:
     """A seed, with room for ``count`` consecutive ones (no wrapping)."""
     return integer(value, name, 0, MAX_SEED - (count - 1))

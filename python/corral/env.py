@@ -115,9 +115,9 @@ class CorralParallelEnv(ParallelEnv):
         )
         world = checks.path(world, "world")
         log_stem = checks.path(log_stem, "log_stem")
-        for name, value in (("k_hunters", k_hunters), ("k_targets", k_targets),
-                            ("k_surfaces", k_surfaces), ("k_messages", k_messages)):
-            checks.integer(value, name, 0, 1024)
+        checks.observation_sizes(
+            k_hunters=k_hunters, k_targets=k_targets, k_surfaces=k_surfaces, k_messages=k_messages
+        )
         if seed is not None:
             seed = checks.seed(seed)
         self._owner = checks.OwnerThread()

@@ -47,9 +47,9 @@ class VectorEnv:
         )
         world = checks.path(world, "world")
         self.num_envs = checks.integer(num_envs, "num_envs", 1, 10**7)
-        for name, value in (("k_hunters", k_hunters), ("k_targets", k_targets),
-                            ("k_surfaces", k_surfaces), ("k_messages", k_messages)):
-            checks.integer(value, name, 0, 1024)
+        checks.observation_sizes(
+            k_hunters=k_hunters, k_targets=k_targets, k_surfaces=k_surfaces, k_messages=k_messages
+        )
         self._owner = checks.OwnerThread()
         self._core = CoreVectorEnv(
             world, self.num_envs, controlled, algorithm, k_hunters, k_targets, k_surfaces,

@@ -194,8 +194,7 @@ impl Episode {
         {
             if left {
                 // A captured target, a failed or an exhausted hunter acts
-                // no more: it stands where it left.
-                slot.lock().expect("not poisoned").twist = Twist::default();
+                // no more: `mark_leavers` zeroed its twist as it left.
                 continue;
             }
             let clamp = |a: f32| {

@@ -51,8 +51,8 @@ pub(super) struct RunArgs {
     /// Port of the live server (with --live; 0 picks a free one).
     #[arg(long, default_value_t = 8765, requires = "live")]
     port: u16,
-    /// With --live: end as the run ends, instead of serving its final
-    /// state until Ctrl-C (for scripts).
+    /// With --live: end as the run ends, instead of keeping the connection
+    /// open until Ctrl-C (for scripts).
     #[arg(long, requires = "live")]
     exit_at_end: bool,
     /// Live pace: simulated seconds per wall-clock second (with --live).

@@ -39,22 +39,18 @@ pub enum Judgement {
 }
 
 impl ConvergedQuantity {
-    /// How far the world's step is from the finest step (`None` when one
-    /// of them has no value and the other has).
-    pub fn moved(&self) -> Option<f64> {
-        match (self.values.first()?, self.values.last()?) {
-            (Some(coarse), Some(fine)) => Some((coarse - fine).abs()),
-            (None, None) => Some(0.0),
-            _ => None,
-        }
+    /// The value at the world's own step and at the finest step (`None`
+    /// where that run has none).
+    pub fn ends(&self) -> (Option<f64>, Option<f64>) {
+        (
+            self.values.first().copied().flatten(),
+            self.values.last().copied().flatten(),
+        )
     }
 
     /// The world's step against the finest, relative to the finest value.
     pub fn judgement(&self) -> Judgement {
-        let (Some(first), Some(last)) = (self.values.first(), self.values.last()) else {
-            return Judgement::Unjudged;
-        };
-        match (first, last) {
+        match self.ends() {
             (None, None) => Judgement::Unjudged,
             (Some(_), None) | (None, Some(_)) => Judgement::NotConverged,
             (Some(coarse), Some(fine)) => {
@@ -140,9 +136,7 @@ impl ConvergenceReport {
             }
             // The world's step against the finest, signed, as a share of
             // the finest value where it is large enough.
-            let first = quantity.values.first().copied().flatten();
-            let fine = quantity.values.last().copied().flatten();
-            let moved = match (first, fine) {
+            let moved = match quantity.ends() {
                 (Some(coarse), Some(fine)) if fine.abs() >= quantity.floor => {
                     format!("{:+.1}%", 100.0 * (coarse - fine) / fine.abs())
                 }

@@ -460,15 +460,16 @@ fn a_second_writer_into_one_output_directory_is_refused() {
     // here by the test as a first writer would.
     let first_writer = std::fs::File::open(&dir).unwrap();
     first_writer.try_lock().unwrap();
+    let compare = [
+        "compare",
+        "worlds/tiny.toml",
+        "--trials",
+        "1",
+        "--jobs",
+        "1",
+    ];
     for command in [
-        vec![
-            "compare",
-            "worlds/tiny.toml",
-            "--trials",
-            "1",
-            "--jobs",
-            "1",
-        ],
+        compare.to_vec(),
         vec![
             "sweep",
             "worlds/tiny.toml",
@@ -493,15 +494,8 @@ fn a_second_writer_into_one_output_directory_is_refused() {
     drop(first_writer);
     common::run_ok(
         common::corral_command()
-            .args([
-                "compare",
-                "worlds/tiny.toml",
-                "--trials",
-                "1",
-                "--jobs",
-                "1",
-                "--out",
-            ])
+            .args(compare)
+            .arg("--out")
             .arg(&dir),
     );
     let _ = std::fs::remove_dir_all(&dir);
