@@ -5,13 +5,17 @@
 //! `step.rs` advances it by one step through its named stages (listed in
 //! order in docs/architecture.md), `faults.rs` starts and ends faults,
 //! `judging.rs` is the referee, the outcome and the summary, and
-//! `run_threads.rs` the threads a run may use inside a step.
+//! `run_threads.rs` the threads a run may use inside a step, and
+//! `stage_clock.rs` names the stages and times them for the benches.
 
 mod construction;
 mod faults;
 mod judging;
 mod run_threads;
+mod stage_clock;
 mod step;
+
+pub use stage_clock::{NoClock, Stage, StageClock, StageTimes};
 
 use std::time::Instant;
 

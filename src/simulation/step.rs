@@ -3,6 +3,7 @@
 use nalgebra::Point2;
 use rand::Rng;
 
+use super::stage_clock::{NoClock, Stage, StageClock};
 use super::{NoLog, RunLog, Simulation};
 use crate::control::{Command, DecisionContext};
 use crate::error::Result;
@@ -32,6 +33,17 @@ impl Simulation {
     /// at control ticks only; the rest every step. Returns the outcome once
     /// the run has ended; errors come only from the log.
     pub fn step_with(&mut self, log: &mut dyn RunLog) -> Result<Option<Outcome>> {
+        self.step_timed(log, &mut NoClock)
+    }
+
+    /// [`Simulation::step_with`], telling `clock` as each stage ends (the
+    /// per-stage benches time stages this way). The clock only watches: a
+    /// step gives the same results with any clock.
+    pub fn step_timed(
+        &mut self,
+        log: &mut dyn RunLog,
+        clock: &mut impl StageClock,
+    ) -> Result<Option<Outcome>> {
         if let Some((outcome, _)) = self.outcome {
             return Ok(Some(outcome));
         }
@@ -39,22 +51,34 @@ impl Simulation {
         let time_s = self.time_s();
         let control_tick = self.step_index.is_multiple_of(self.steps_per_control);
         self.apply_faults(time_s);
+        clock.lap(Stage::Faults);
         if control_tick {
             self.deliver(time_s);
+            clock.lap(Stage::Deliver);
             self.sense(time_s);
+            clock.lap(Stage::Sense);
             self.decide();
+            clock.lap(Stage::Decide);
             self.transmit(time_s);
+            clock.lap(Stage::Transmit);
         }
         self.take_timed_commands(time_s);
+        clock.lap(Stage::TimedCommands);
         self.actuate();
+        clock.lap(Stage::Actuate);
         self.advance_physics();
+        clock.lap(Stage::Physics);
         let time_after_s = self.time_s();
         self.measure(time_after_s);
+        clock.lap(Stage::Measure);
         if control_tick {
             self.referee(time_after_s);
+            clock.lap(Stage::Referee);
         }
         self.outcome = self.judge(time_after_s);
+        clock.lap(Stage::Judge);
         log.record(self)?;
+        clock.lap(Stage::Log);
         Ok(self.outcome.map(|(outcome, _)| outcome))
     }
 

@@ -1,6 +1,7 @@
 //! docs/architecture.md's stage table names each stage's file and method:
-//! each method is defined in that file, and `Simulation::step_with` calls
-//! them in the table's order.
+//! each method is defined in that file, `Simulation::step_with` (through
+//! `step_timed`) calls them in the table's order, and the stage clock is
+//! told of each stage, under the table's name, as it ends.
 
 use std::fs;
 
@@ -23,12 +24,17 @@ fn stage_rows() -> Vec<(String, String, String)> {
         .collect()
 }
 
-/// The body of `pub fn step_with` in src/simulation/step.rs.
+/// The body of `pub fn step_timed` in src/simulation/step.rs, which
+/// `step_with` calls with a clock that notes nothing.
 fn step_with_body() -> String {
     let code = fs::read_to_string("src/simulation/step.rs").expect("src/simulation/step.rs");
+    assert!(
+        code.contains("self.step_timed(log, &mut NoClock)"),
+        "step_with is step_timed with no clock"
+    );
     let start = code
-        .find("pub fn step_with")
-        .expect("step_with is in step.rs");
+        .find("pub fn step_timed")
+        .expect("step_timed is in step.rs");
     let end = start + code[start..].find("\n    }\n").expect("step_with ends");
     code[start..end].to_owned()
 }
@@ -59,11 +65,18 @@ fn step_with_calls_the_stages_in_the_tables_order() {
     let body = step_with_body();
     let lines = body.lines().count();
     assert!(
-        lines <= 40,
-        "step_with is {lines} lines: it should read as its stages"
+        lines <= 50,
+        "step_timed is {lines} lines: it should read as its stages"
     );
+    let rows = stage_rows();
+    assert_eq!(rows.len(), corral::simulation::Stage::ALL.len());
     let mut from = 0;
-    for (stage, _, method) in stage_rows() {
+    for ((stage, _, method), named) in rows.iter().zip(corral::simulation::Stage::ALL) {
+        assert_eq!(
+            stage,
+            &named.name().replace('_', " "),
+            "the table and Stage::ALL name the stages alike, in order"
+        );
         let call = if stage == "log" {
             format!("log.{method}(self)")
         } else {
@@ -73,5 +86,10 @@ fn step_with_calls_the_stages_in_the_tables_order() {
             .find(&call)
             .unwrap_or_else(|| panic!("step_with does not call {call} after the stage before"));
         from += at + call.len();
+        let lap = format!("clock.lap(Stage::{named:?});");
+        let at = body[from..]
+            .find(&lap)
+            .unwrap_or_else(|| panic!("no {lap} after {call}"));
+        from += at + lap.len();
     }
 }
