@@ -17,6 +17,12 @@
 //! - `/events`, `/contacts`: when they happen; `/contact_markers` when a
 //!   contact starts, with every contact that started in the last second.
 //!
+//! The plotted topics, `/metrics` and `/contacts`, are held back while a
+//! file is written and sent together at the end of each chunk, so that
+//! they fill chunks of their own: Foxglove's plots then read those chunks
+//! alone, not the chunks of `/robot_states`, which hold most of a swarm's
+//! log. A live run sends them at once.
+//!
 //! After a seek Foxglove draws each scene topic's latest message alone, so
 //! every `/robots` and `/robot_points` message carries every robot and
 //! every `/formation` message every formation: the scene is whole at any
@@ -82,8 +88,17 @@ pub enum LogItem {
     /// Send the scenery and every robot with the next frame (a viewer connected).
     Refresh,
     /// Close the MCAP chunk being written, so everything logged so far is
-    /// on disk and recoverable (the logger thread hands it to the writer).
+    /// on disk and recoverable (the logger thread hands it to the writer),
+    /// then write the held plotted messages into a chunk of their own.
     EndChunk,
+    /// A live server started: send the plotted topics at once from now on.
+    Live,
+}
+
+/// A plotted message held for the plot chunk, with its log time.
+enum HeldPlot {
+    Metrics(Metrics, u64),
+    Contact(Contact, u64),
 }
 
 /// Per-run state of the messages: channels and what was last sent.
@@ -104,14 +119,20 @@ pub struct FrameLogger {
     /// Centimetres per pixel at the fitted camera (see
     /// [`scene_encoder::fitted_cm_per_px`]).
     cm_per_px: f64,
+    /// Plotted messages held until the chunk ends; `None` sends them at
+    /// once (a live run, or no file).
+    held_plots: Option<Vec<HeldPlot>>,
 }
 
 impl FrameLogger {
+    /// `plot_chunks`: hold the plotted topics for chunks of their own
+    /// (see [`FrameLogger::release_plots`]).
     pub fn new(
         context: &Arc<Context>,
         arena: SceneUpdate,
         robot_count: usize,
         arena_width_cm: f64,
+        plot_chunks: bool,
     ) -> Self {
         let drawing = if robot_points::drawn_as_points(robot_count) {
             RobotDrawing::Points {
@@ -147,7 +168,26 @@ impl FrameLogger {
             marker_diameter_m: 0.0,
             min_drawn_radius_cm: scene_encoder::min_drawn_radius_cm(arena_width_cm),
             cm_per_px: scene_encoder::fitted_cm_per_px(arena_width_cm),
+            held_plots: plot_chunks.then(Vec::new),
         }
+    }
+
+    /// Send the held plotted messages, in the order they came; true when
+    /// there were any (the caller then ends the chunk they are in).
+    pub fn release_plots(&mut self) -> bool {
+        let Some(held) = self.held_plots.as_mut() else {
+            return false;
+        };
+        if held.is_empty() {
+            return false;
+        }
+        for plot in held.drain(..) {
+            match plot {
+                HeldPlot::Metrics(metrics, t) => self.channels.metrics.log(&metrics, t),
+                HeldPlot::Contact(contact, t) => self.channels.contacts.log(&contact, t),
+            }
+        }
+        true
     }
 
     pub fn log(&mut self, item: LogItem) {
@@ -156,7 +196,11 @@ impl FrameLogger {
             LogItem::Events(events) => self.events(&events),
             LogItem::Contacts(contacts) => self.contacts(&contacts),
             LogItem::Refresh => self.next_refresh_ns = 0,
-            // The logger queue's thread ends chunks itself; nothing to send.
+            LogItem::Live => {
+                self.release_plots();
+                self.held_plots = None;
+            }
+            // The logger queue's thread ends chunks and releases the plots.
             LogItem::EndChunk => {}
         }
     }
@@ -184,7 +228,10 @@ impl FrameLogger {
             channels.formation.log(&formation, t);
         }
         channels.robot_states.log(&frame.states, t);
-        channels.metrics.log(&frame.metrics, t);
+        match &mut self.held_plots {
+            Some(held) => held.push(HeldPlot::Metrics(frame.metrics.clone(), t)),
+            None => channels.metrics.log(&frame.metrics, t),
+        }
     }
 
     /// The robots' drawing for this frame: points every frame, or tf every
@@ -205,7 +252,10 @@ impl FrameLogger {
     fn contacts(&mut self, contacts: &[(u64, Contact)]) {
         for (t, contact) in contacts {
             let t = *t;
-            self.channels.contacts.log(contact, t);
+            match &mut self.held_plots {
+                Some(held) => held.push(HeldPlot::Contact(contact.clone(), t)),
+                None => self.channels.contacts.log(contact, t),
+            }
             if contact.phase == ContactPhase::Start {
                 self.recent_contacts.retain(|(start, _)| {
                     start.saturating_add(scene_encoder::CONTACT_MARKER_NS) > t

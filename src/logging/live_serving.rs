@@ -41,6 +41,7 @@ impl RunRecorder {
             }
         };
         self.live = Some((handle, relay));
+        self.send(LogItem::Live)?;
         // A client that connects now sees the scene at once.
         self.send(LogItem::Refresh)?;
         Ok(bound)

@@ -30,7 +30,9 @@ pub(super) struct LoggerQueue {
 impl LoggerQueue {
     /// Start a thread that logs every item through `logger`, in order, and
     /// calls `end_chunk` for each [`LogItem::EndChunk`] (after every item
-    /// queued before it).
+    /// queued before it), and again after the plotted messages the logger
+    /// held, so that they make a chunk of their own. When the queue stops,
+    /// the last held messages are sent (the writer closes their chunk).
     pub(super) fn spawn(
         mut logger: FrameLogger,
         end_chunk: Option<Box<dyn Fn() + Send>>,
@@ -42,11 +44,20 @@ impl LoggerQueue {
                 for batch in queue {
                     for item in batch {
                         match (&item, &end_chunk) {
-                            (LogItem::EndChunk, Some(end_chunk)) => end_chunk(),
+                            (LogItem::EndChunk, Some(end_chunk)) => {
+                                end_chunk();
+                                if logger.release_plots() {
+                                    end_chunk();
+                                }
+                            }
                             _ => logger.log(item),
                         }
                     }
                 }
+                if let Some(end_chunk) = &end_chunk {
+                    end_chunk();
+                }
+                logger.release_plots();
             })?;
         Ok(Self {
             thread: Some((sender, thread)),

@@ -153,6 +153,7 @@ impl RunRecorder {
             scene_encoder::arena(&sim.spec, 0),
             sim.robot_count(),
             sim.spec.file.arena.width_cm,
+            mcap.is_some(),
         );
         let end_chunk = mcap.as_ref().map(|handle| {
             let handle = Arc::clone(handle);
