@@ -9,7 +9,8 @@
 //!   per robot, locked to its tf frame), every robot in one message, when a
 //!   role changes (at most every [`ROBOTS_MIN_INTERVAL_NS`], so a change
 //!   waits at most that long) and once a second; `/labels` (one label per
-//!   robot, locked to its tf frame) once a second;
+//!   robot, in the world frame, placed clear of every body and label and
+//!   inside the arena) every frame;
 //! - robots drawn as points (a swarm): `/robot_points`, every robot, every
 //!   frame (see [`robot_points`](crate::logging::robot_points));
 //! - `/arena` (floor, walls, obstacles, the legend of role colours): once a
@@ -277,26 +278,20 @@ impl FrameLogger {
 }
 
 impl BodyDrawing {
-    /// Labels on a refresh; every body on a refresh or a role change (at
-    /// most every [`ROBOTS_MIN_INTERVAL_NS`]); tf every frame. Robots are
-    /// drawn at least `min_drawn_radius_cm` wide.
+    /// Labels every frame (placed anew round the bodies); every body on a
+    /// refresh or a role change (at most every [`ROBOTS_MIN_INTERVAL_NS`]);
+    /// tf every frame. Robots are drawn at least `min_drawn_radius_cm` wide.
     fn log(&mut self, frame: &Frame, refresh: bool, min_drawn_radius_cm: f64) {
         let t = frame.time_ns;
         let robots = &frame.states.robots;
         let drawn_radius = |radius: &f64| radius.max(min_drawn_radius_cm);
-        if refresh {
-            let update = SceneUpdate {
-                deletions: Vec::new(),
-                entities: robots
-                    .iter()
-                    .zip(&frame.radii_cm)
-                    .map(|(robot, radius)| {
-                        scene_encoder::robot_label(t, robot, drawn_radius(radius))
-                    })
-                    .collect(),
-            };
-            self.labels.log(&update, t);
-        }
+        let drawn_radii: Vec<f64> = frame.radii_cm.iter().map(drawn_radius).collect();
+        // As tall as the smallest robot is wide.
+        let font_cm = 2.0 * drawn_radii.iter().copied().fold(f64::INFINITY, f64::min);
+        self.labels.log(
+            &scene_encoder::robot_labels(t, robots, &drawn_radii, font_cm, frame.arena_cm),
+            t,
+        );
         let role_changed = robots
             .iter()
             .zip(&self.shown_roles)

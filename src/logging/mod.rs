@@ -9,6 +9,7 @@ mod encoded_channel;
 mod formation_scene;
 mod frame;
 mod frame_logger;
+mod label_placement;
 mod layout;
 mod live_serving;
 mod log_diff;

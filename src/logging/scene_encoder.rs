@@ -8,10 +8,10 @@ use foxglove::schemas::{
 
 use crate::logging::corral_messages::{Contact, Kind, RobotState};
 use crate::logging::frame::{Frame, quantize};
-use crate::logging::role_legend;
 use crate::logging::scene_primitives::{
     CM, ROBOT_HEIGHT_M, entity, planar, rgba, role_color, timestamp, vector, yaw,
 };
+use crate::logging::{label_placement, role_legend};
 use crate::mission::{EventKind, MissionEvent};
 use crate::world::{ObstacleShape, WorldSpec};
 
@@ -168,30 +168,53 @@ pub fn label_id(id: u32) -> String {
 /// wall showed only "H", labels sat half under their neighbours).
 const LABEL_Z_M: f64 = 0.12;
 
-/// One robot's label ("H3", "T10") on `/labels`, locked to its tf frame
-/// behind the robot, as tall as the robot is wide, clear of its body.
-/// Labels are a topic of their own so that a view can switch them off
-/// (the 3D panel's topic list), as the swarm layout does.
-pub fn robot_label(time_ns: u64, robot: &RobotState, radius_cm: f64) -> SceneEntity {
-    let mut entity = entity(time_ns, label_id(robot.id));
-    entity.frame_id = robot_frame(robot.id);
-    entity.frame_locked = true;
-    let font_m = 2.0 * radius_cm * CM;
+/// A robot's label text: "H3", "T10".
+pub fn label_text(robot: &RobotState) -> String {
     let letter = match robot.kind {
         Kind::Hunter => 'H',
         Kind::Target => 'T',
     };
-    // Text in metres (not scale invariant), so it keeps its distance from
-    // the body at every zoom.
-    entity.texts.push(TextPrimitive {
-        pose: planar(-(radius_cm * CM + 0.9 * font_m), 0.0, LABEL_Z_M, 0.0),
-        billboard: true,
-        font_size: font_m,
-        scale_invariant: false,
-        color: rgba(0.1, 0.1, 0.1, 1.0),
-        text: format!("{letter}{}", robot.id),
-    });
-    entity
+    format!("{letter}{}", robot.id)
+}
+
+/// Every robot's label on `/labels`, in the world frame where
+/// [`place_labels`](crate::logging::label_placement::place_labels) puts it:
+/// beside its body, inside the arena, clear of every body and label; as
+/// tall as `font_cm`. Labels are a topic of their own so that a view can
+/// switch them off (the 3D panel's topic list), as the swarm layout does.
+pub fn robot_labels(
+    time_ns: u64,
+    robots: &[RobotState],
+    radii_cm: &[f64],
+    font_cm: f64,
+    arena_cm: (f64, f64),
+) -> SceneUpdate {
+    let texts: Vec<String> = robots.iter().map(label_text).collect();
+    let chars: Vec<usize> = texts.iter().map(|t| t.chars().count()).collect();
+    let boxes = label_placement::place_labels(robots, radii_cm, &chars, font_cm, arena_cm);
+    let entities = robots
+        .iter()
+        .zip(texts)
+        .zip(boxes)
+        .map(|((robot, text), place)| {
+            let mut entity = entity(time_ns, label_id(robot.id));
+            // Text in metres (not scale invariant), so it keeps its
+            // distance from the body at every zoom.
+            entity.texts.push(TextPrimitive {
+                pose: planar(place.x_cm * CM, place.y_cm * CM, LABEL_Z_M, 0.0),
+                billboard: true,
+                font_size: font_cm * CM,
+                scale_invariant: false,
+                color: rgba(0.1, 0.1, 0.1, 1.0),
+                text,
+            });
+            entity
+        })
+        .collect();
+    SceneUpdate {
+        deletions: Vec::new(),
+        entities,
+    }
 }
 
 /// How long a contact's marker stays in the 3D view, ns.

@@ -7,6 +7,7 @@
 mod common;
 
 mod foxglove_scene_is_whole_after_a_seek;
+mod labels_stay_clear_of_bodies_and_walls;
 mod live_view_serves_foxglove_websocket;
 mod mcap_log_round_trip;
 mod plotted_topics_fill_chunks_of_their_own;
