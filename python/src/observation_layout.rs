@@ -40,6 +40,7 @@ pub fn message_kind(body: &MessageBody) -> f32 {
         MessageBody::Ack { .. } => 5.0,
         MessageBody::Claim { .. } => 6.0,
         MessageBody::Dismiss { .. } => 7.0,
+        MessageBody::Leave => 8.0,
     }
 }
 

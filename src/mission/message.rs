@@ -98,6 +98,11 @@ pub enum MessageBody {
         /// The target (robot index).
         target: usize,
     },
+    /// The sender's energy is spent and it is out of the hunt: its last
+    /// message, broadcast once by its battery monitor as the drive shuts
+    /// down (a robot stopped by a fault sends nothing). Its leader frees
+    /// its slot at once, and its followers stop waiting for it.
+    Leave,
 }
 
 impl MessageBody {
@@ -111,6 +116,7 @@ impl MessageBody {
             MessageBody::Ack { .. } => "ack",
             MessageBody::Claim { .. } => "claim",
             MessageBody::Dismiss { .. } => "dismiss",
+            MessageBody::Leave => "leave",
         }
     }
 }

@@ -94,6 +94,7 @@ impl Simulation {
             collisions_at_capture: None,
             faults,
             failed: vec![false; count],
+            sent_leave: vec![false; count],
             target_indices,
             timed_controllers,
             events: Vec::new(),

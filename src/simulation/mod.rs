@@ -81,6 +81,9 @@ pub struct Simulation {
     faults: FaultSchedule,
     /// Robots stopped dead by a fault: no decisions, no radio, brakes on.
     failed: Vec<bool>,
+    /// Hunters whose energy ran out that have sent their last message
+    /// ([`MessageBody::Leave`](crate::mission::MessageBody::Leave)).
+    sent_leave: Vec<bool>,
     /// Robot index of each target, in target order.
     target_indices: Vec<usize>,
     /// Robots whose controllers command by time between control ticks

@@ -8,7 +8,7 @@ use super::{NoLog, RunLog, Simulation};
 use crate::control::{Command, DecisionContext};
 use crate::error::Result;
 use crate::metrics::Outcome;
-use crate::mission::{EventKind, MissionEvent};
+use crate::mission::{EventKind, Message, MessageBody, MissionEvent};
 use crate::physics::{CollisionCounts, ContactParty, RobotKind};
 use crate::sensing::{Observation, line_is_clear};
 
@@ -85,13 +85,27 @@ impl Simulation {
     /// Deliver: reads the radio's messages in flight; writes the inboxes of
     /// those due by `time_s`. The radio of a robot out of the hunt (failed
     /// or exhausted) is silent: its inbox and outbox are emptied here, the
-    /// one place that handles them.
+    /// one place that handles them, but for the one [`MessageBody::Leave`]
+    /// a hunter whose energy ran out since the last tick sends as it stops.
     fn deliver(&mut self, time_s: f64) {
         self.radio.deliver(time_s, &mut self.mailboxes);
         for i in 0..self.mailboxes.len() {
             if self.is_out_of_hunt(i) {
                 self.mailboxes[i].inbox.clear();
                 self.mailboxes[i].outbox.clear();
+                if self.stats[i].exhausted_at_s.is_some()
+                    && self.observations[i].kind == RobotKind::Hunter
+                    && !self.sent_leave[i]
+                {
+                    self.sent_leave[i] = true;
+                    self.mailboxes[i].outbox.push(Message {
+                        from: i,
+                        to: None,
+                        sent_s: time_s,
+                        body: MessageBody::Leave,
+                        sender_position_cm: Point2::origin(),
+                    });
+                }
             }
         }
     }

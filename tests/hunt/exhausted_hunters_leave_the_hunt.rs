@@ -6,6 +6,7 @@
 use std::path::Path;
 
 use corral::logging::{LogFile, Role, RunRecorder};
+use corral::physics::RobotKind;
 use corral::{Simulation, WorldSpec};
 
 /// worlds/two_targets.toml: hunters there run out of energy from 43 s on,
@@ -20,7 +21,8 @@ fn an_exhausted_hunter_is_out_of_the_hunt_in_the_simulation_and_the_summary() {
     let mut sim = Simulation::new(&spec, None, None).unwrap();
     let mut exhausted_seen = 0;
     while sim.step().is_none() {
-        for i in 0..sim.robot_count() {
+        // Targets run out too; a target's role is its capture's.
+        for i in (0..sim.robot_count()).filter(|&i| sim.scene.robots[i].kind == RobotKind::Hunter) {
             let Some(at_s) = sim.stats(i).exhausted_at_s else {
                 continue;
             };
@@ -52,7 +54,7 @@ fn an_exhausted_hunter_is_out_of_the_hunt_in_the_simulation_and_the_summary() {
     let exhausted: Vec<_> = summary
         .robots
         .iter()
-        .filter(|r| r.energy_exhausted_at_s.is_some())
+        .filter(|r| r.kind == "hunter" && r.energy_exhausted_at_s.is_some())
         .collect();
     assert!(exhausted.len() >= 2, "{exhausted:?}");
     for robot in &exhausted {
@@ -104,4 +106,55 @@ fn the_log_draws_exhausted_hunters_as_exhausted_and_caps_their_energy() {
         }
     }
     assert!(after_exhaustion > 0);
+}
+
+#[test]
+fn a_leader_frees_an_exhausted_members_slot_within_a_message_not_a_silence() {
+    // The exhausted hunter's last message reaches its leader within the
+    // radio's latency and two control ticks; before it sent one, the leader
+    // kept the member, and its slot, for the 5 s a silent member is waited for.
+    let spec = two_targets();
+    let allowed_s = spec.file.communication.latency_s + 2.5 * spec.file.timing.control_period_s;
+    let mut sim = Simulation::new(&spec, None, None).unwrap();
+    let leaders_listing = |sim: &Simulation, member: usize| -> Vec<usize> {
+        (0..sim.robot_count())
+            .filter(|&leader| {
+                sim.controller(leader).formation_view().is_some_and(|view| {
+                    view.members.contains(&member)
+                        || view.slots.iter().any(|(_, holder)| *holder == Some(member))
+                })
+            })
+            .collect()
+    };
+    // Members when they ran out, and when.
+    let mut watched: Vec<(usize, f64)> = Vec::new();
+    let mut freed = 0;
+    let mut listed_before = vec![false; sim.robot_count()];
+    while sim.step().is_none() && sim.time_s() < 120.0 {
+        for i in 0..sim.robot_count() {
+            match sim.stats(i).exhausted_at_s {
+                None => listed_before[i] = !leaders_listing(&sim, i).is_empty(),
+                Some(at_s) if listed_before[i] && !watched.iter().any(|(w, _)| *w == i) => {
+                    watched.push((i, at_s));
+                }
+                Some(_) => {}
+            }
+        }
+        for &(member, at_s) in &watched {
+            let listing = leaders_listing(&sim, member);
+            if sim.time_s() > at_s + allowed_s {
+                assert!(
+                    listing.is_empty(),
+                    "at {:.2} s, {:.2} s after hunter {member} ran out, leaders {listing:?} still list it",
+                    sim.time_s(),
+                    sim.time_s() - at_s
+                );
+            }
+        }
+        freed = watched.len();
+    }
+    assert!(
+        freed >= 2,
+        "members ran out of energy in this world while in a team: {watched:?}"
+    );
 }

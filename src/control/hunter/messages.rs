@@ -1,4 +1,4 @@
-//! How a hunter handles what it hears: sightings, recruitments (relayed), joins, tables, acks, claims, dismissals.
+//! How a hunter handles what it hears: sightings, recruitments (relayed), joins, tables, acks, claims, dismissals, a teammate leaving.
 
 use crate::control::controller::DecisionContext;
 use crate::control::formation::Formation;
@@ -232,6 +232,22 @@ impl<F: Formation> Hunter<F> {
                     self.dismissed = Some((target, now + self.settings.lost_after_s));
                 }
             }
+            MessageBody::Leave => match &mut self.role {
+                Role::Leader(state) => {
+                    state.members.retain(|m| m.id != message.from);
+                    for entry in state.table.iter_mut() {
+                        if entry.1 == Some(message.from) {
+                            entry.1 = None;
+                        }
+                    }
+                }
+                // As if silent for good: the follower takes over the target
+                // if it sees it, or goes back to patrol.
+                Role::Follower(state) if state.leader == message.from => {
+                    state.last_heard_s = f64::NEG_INFINITY;
+                }
+                _ => {}
+            },
         }
     }
 }
