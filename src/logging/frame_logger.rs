@@ -9,8 +9,9 @@
 //!   per robot, locked to its tf frame), every robot in one message, when a
 //!   role changes (at most every [`ROBOTS_MIN_INTERVAL_NS`], so a change
 //!   waits at most that long) and once a second; `/labels` (one label per
-//!   robot, in the world frame, placed clear of every body and label and
-//!   inside the arena) every frame;
+//!   robot, locked to its own tf frame `label_<id>`, which `/tf` moves every
+//!   frame to a place clear of every body and label and inside the arena)
+//!   once a second;
 //! - robots drawn as points (a swarm): `/robot_points`, every robot, every
 //!   frame (see [`robot_points`](crate::logging::robot_points));
 //! - `/arena` (floor, walls, obstacles, the legend of role colours): once a
@@ -66,6 +67,8 @@ struct BodyDrawing {
     robots_sent_ns: Option<u64>,
     /// `robot_<id>`, built once.
     frame_ids: Vec<String>,
+    /// `label_<id>`, built once.
+    label_frame_ids: Vec<String>,
 }
 
 /// The run's channels, all on its own context.
@@ -148,6 +151,9 @@ impl FrameLogger {
                 robots_sent_ns: None,
                 frame_ids: (0..robot_count as u32)
                     .map(scene_encoder::robot_frame)
+                    .collect(),
+                label_frame_ids: (0..robot_count as u32)
+                    .map(scene_encoder::label_frame)
                     .collect(),
             })
         };
@@ -278,9 +284,10 @@ impl FrameLogger {
 }
 
 impl BodyDrawing {
-    /// Labels every frame (placed anew round the bodies); every body on a
-    /// refresh or a role change (at most every [`ROBOTS_MIN_INTERVAL_NS`]);
-    /// tf every frame. Robots are drawn at least `min_drawn_radius_cm` wide.
+    /// Labels on a refresh; every body on a refresh or a role change (at
+    /// most every [`ROBOTS_MIN_INTERVAL_NS`]); tf every frame, with each
+    /// label's frame where it is placed this frame. Robots are drawn at
+    /// least `min_drawn_radius_cm` wide.
     fn log(&mut self, frame: &Frame, refresh: bool, min_drawn_radius_cm: f64) {
         let t = frame.time_ns;
         let robots = &frame.states.robots;
@@ -288,10 +295,10 @@ impl BodyDrawing {
         let drawn_radii: Vec<f64> = frame.radii_cm.iter().map(drawn_radius).collect();
         // As tall as the smallest robot is wide.
         let font_cm = 2.0 * drawn_radii.iter().copied().fold(f64::INFINITY, f64::min);
-        self.labels.log(
-            &scene_encoder::robot_labels(t, robots, &drawn_radii, font_cm, frame.arena_cm),
-            t,
-        );
+        if refresh {
+            self.labels
+                .log(&scene_encoder::robot_labels(t, robots, font_cm), t);
+        }
         let role_changed = robots
             .iter()
             .zip(&self.shown_roles)
@@ -316,7 +323,14 @@ impl BodyDrawing {
             self.robots.log(&update, t);
             self.robots_sent_ns = Some(t);
         }
-        self.tf
-            .log(&scene_encoder::transforms(frame, &self.frame_ids), t);
+        let places = scene_encoder::label_places(frame, &drawn_radii, font_cm);
+        self.tf.log(
+            &scene_encoder::transforms(
+                frame,
+                &self.frame_ids,
+                Some((&self.label_frame_ids, &places)),
+            ),
+            t,
+        );
     }
 }

@@ -8,10 +8,11 @@ use foxglove::schemas::{
 
 use crate::logging::corral_messages::{Contact, Kind, RobotState};
 use crate::logging::frame::{Frame, quantize};
+use crate::logging::label_placement::{self, LabelBox};
+use crate::logging::role_legend;
 use crate::logging::scene_primitives::{
     CM, ROBOT_HEIGHT_M, entity, planar, rgba, role_color, timestamp, vector, yaw,
 };
-use crate::logging::{label_placement, role_legend};
 use crate::mission::{EventKind, MissionEvent};
 use crate::world::{ObstacleShape, WorldSpec};
 
@@ -177,36 +178,34 @@ pub fn label_text(robot: &RobotState) -> String {
     format!("{letter}{}", robot.id)
 }
 
-/// Every robot's label on `/labels`, in the world frame where
-/// [`place_labels`](crate::logging::label_placement::place_labels) puts it:
-/// beside its body, inside the arena, clear of every body and label; as
+/// The tf frame a robot's label rides on: `label_<id>`, under `world`,
+/// moved every frame to where the label is placed.
+pub fn label_frame(id: u32) -> String {
+    format!("label_{id}")
+}
+
+/// Every robot's label on `/labels`, each locked to its `label_<id>` tf
+/// frame, which [`transforms`] puts where
+/// [`place_labels`](crate::logging::label_placement::place_labels) placed
+/// it: beside its body, inside the arena, clear of every body and label. As
 /// tall as `font_cm`. Labels are a topic of their own so that a view can
 /// switch them off (the 3D panel's topic list), as the swarm layout does.
-pub fn robot_labels(
-    time_ns: u64,
-    robots: &[RobotState],
-    radii_cm: &[f64],
-    font_cm: f64,
-    arena_cm: (f64, f64),
-) -> SceneUpdate {
-    let texts: Vec<String> = robots.iter().map(label_text).collect();
-    let chars: Vec<usize> = texts.iter().map(|t| t.chars().count()).collect();
-    let boxes = label_placement::place_labels(robots, radii_cm, &chars, font_cm, arena_cm);
+pub fn robot_labels(time_ns: u64, robots: &[RobotState], font_cm: f64) -> SceneUpdate {
     let entities = robots
         .iter()
-        .zip(texts)
-        .zip(boxes)
-        .map(|((robot, text), place)| {
+        .map(|robot| {
             let mut entity = entity(time_ns, label_id(robot.id));
+            entity.frame_id = label_frame(robot.id);
+            entity.frame_locked = true;
             // Text in metres (not scale invariant), so it keeps its
             // distance from the body at every zoom.
             entity.texts.push(TextPrimitive {
-                pose: planar(place.x_cm * CM, place.y_cm * CM, LABEL_Z_M, 0.0),
+                pose: planar(0.0, 0.0, LABEL_Z_M, 0.0),
                 billboard: true,
                 font_size: font_cm * CM,
                 scale_invariant: false,
                 color: rgba(0.1, 0.1, 0.1, 1.0),
-                text,
+                text: label_text(robot),
             });
             entity
         })
@@ -215,6 +214,18 @@ pub fn robot_labels(
         deletions: Vec::new(),
         entities,
     }
+}
+
+/// Where each robot's label goes this frame (see
+/// [`place_labels`](crate::logging::label_placement::place_labels)), for
+/// labels `font_cm` tall beside bodies of `radii_cm`.
+pub fn label_places(frame: &Frame, radii_cm: &[f64], font_cm: f64) -> Vec<LabelBox> {
+    let robots = &frame.states.robots;
+    let chars: Vec<usize> = robots
+        .iter()
+        .map(|r| label_text(r).chars().count())
+        .collect();
+    label_placement::place_labels(robots, radii_cm, &chars, font_cm, frame.arena_cm)
 }
 
 /// How long a contact's marker stays in the 3D view, ns.
@@ -263,34 +274,52 @@ pub fn contact_markers(recent: &[(u64, Contact)], diameter_m: f64) -> SceneUpdat
 const TF_TRANSLATION_BITS: i32 = 16;
 const TF_ROTATION_BITS: i32 = 20;
 
-/// `/tf`: a frame `robot_<id>` per robot under `world`, in metres.
-pub fn transforms(frame: &Frame, frame_ids: &[String]) -> FrameTransforms {
+/// `/tf`: a frame `robot_<id>` per robot under `world`, in metres, and
+/// (given `labels`: each robot's label frame id and place) a frame
+/// `label_<id>` per robot, unrotated, at its label's place.
+pub fn transforms(
+    frame: &Frame,
+    frame_ids: &[String],
+    labels: Option<(&[String], &[LabelBox])>,
+) -> FrameTransforms {
     let stamp = timestamp(frame.time_ns);
+    let translation = |x_cm: f64, y_cm: f64| {
+        vector(
+            quantize(x_cm * CM, TF_TRANSLATION_BITS),
+            quantize(y_cm * CM, TF_TRANSLATION_BITS),
+            0.0,
+        )
+    };
+    let robots = frame
+        .states
+        .robots
+        .iter()
+        .zip(frame_ids)
+        .map(|(robot, child)| FrameTransform {
+            timestamp: Some(stamp),
+            parent_frame_id: "world".to_owned(),
+            child_frame_id: child.clone(),
+            translation: translation(f64::from(robot.x_cm), f64::from(robot.y_cm)),
+            rotation: Some({
+                let q = yaw(f64::from(robot.heading_rad));
+                Quaternion {
+                    z: quantize(q.z, TF_ROTATION_BITS),
+                    w: quantize(q.w, TF_ROTATION_BITS),
+                    ..q
+                }
+            }),
+        });
+    let labels = labels.into_iter().flat_map(|(ids, places)| {
+        ids.iter().zip(places).map(|(child, place)| FrameTransform {
+            timestamp: Some(stamp),
+            parent_frame_id: "world".to_owned(),
+            child_frame_id: child.clone(),
+            translation: translation(place.x_cm, place.y_cm),
+            rotation: Some(yaw(0.0)),
+        })
+    });
     FrameTransforms {
-        transforms: frame
-            .states
-            .robots
-            .iter()
-            .zip(frame_ids)
-            .map(|(robot, child)| FrameTransform {
-                timestamp: Some(stamp),
-                parent_frame_id: "world".to_owned(),
-                child_frame_id: child.clone(),
-                translation: vector(
-                    quantize(f64::from(robot.x_cm) * CM, TF_TRANSLATION_BITS),
-                    quantize(f64::from(robot.y_cm) * CM, TF_TRANSLATION_BITS),
-                    0.0,
-                ),
-                rotation: Some({
-                    let q = yaw(f64::from(robot.heading_rad));
-                    Quaternion {
-                        z: quantize(q.z, TF_ROTATION_BITS),
-                        w: quantize(q.w, TF_ROTATION_BITS),
-                        ..q
-                    }
-                }),
-            })
-            .collect(),
+        transforms: robots.chain(labels).collect(),
     }
 }
 

@@ -138,7 +138,11 @@ fn a_websocket_client_subscribes_and_receives_tf_paced_by_speed() {
         );
     }
     let (first_ns, first_at, transforms) = next_tf(&mut socket, tf);
-    assert_eq!(transforms.transforms.len(), 11, "one transform per robot");
+    assert_eq!(
+        transforms.transforms.len(),
+        22,
+        "one transform per robot and one per label"
+    );
     assert_eq!(transforms.transforms[0].child_frame_id, "robot_0");
     std::thread::sleep(Duration::from_millis(1500));
     // Skip what queued while this test slept: the newest message shows the pace.
@@ -175,7 +179,11 @@ fn a_client_offering_only_the_foxglove_1x_name_receives_tf() {
     let (tf, topics) = subscribe_all(&mut legacy);
     assert!(topics.iter().any(|t| t == "/robots"), "{topics:?}");
     let (first_ns, _, transforms) = next_tf(&mut legacy, tf);
-    assert_eq!(transforms.transforms.len(), 11, "one transform per robot");
+    assert_eq!(
+        transforms.transforms.len(),
+        22,
+        "one transform per robot and one per label"
+    );
     let (later_ns, _, _) = next_tf(&mut legacy, tf);
     assert!(later_ns > first_ns, "the legacy client keeps receiving");
     let (sdk_tf, _) = subscribe_all(&mut sdk);

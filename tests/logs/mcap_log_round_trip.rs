@@ -179,7 +179,11 @@ fn memory_and_file_logs_are_the_same_bytes() {
     assert_eq!(entities[0]["frame_locked"], true);
     let tf = log.messages_json("/tf").unwrap();
     assert_eq!(tf.len(), 151);
-    assert_eq!(tf[10].1["transforms"].as_array().unwrap().len(), 5);
+    assert_eq!(
+        tf[10].1["transforms"].as_array().unwrap().len(),
+        10,
+        "a robot frame and a label frame each"
+    );
     let outcome = &log.overview().unwrap().metadata["corral.outcome"];
     assert!(outcome.contains_key("outcome"));
 }

@@ -62,14 +62,22 @@ fn check(world: &str, duration_s: f64) {
         "{world}: {plot_chunks} plot chunks in {end_s} s"
     );
     let log = LogFile::from_bytes(world, bytes);
-    let metrics: Vec<u64> = log.messages("/metrics").unwrap().iter().map(|(t, _)| *t).collect();
+    let metrics: Vec<u64> = log
+        .messages("/metrics")
+        .unwrap()
+        .iter()
+        .map(|(t, _)| *t)
+        .collect();
     let frames: Vec<u64> = log
         .messages("/robot_states")
         .unwrap()
         .iter()
         .map(|(t, _)| *t)
         .collect();
-    assert_eq!(metrics, frames, "{world}: a /metrics message for every frame, in order");
+    assert_eq!(
+        metrics, frames,
+        "{world}: a /metrics message for every frame, in order"
+    );
 }
 
 #[test]
