@@ -106,6 +106,32 @@ pub struct RobotState {
     pub leader: Option<u32>,
 }
 
+#[cfg(test)]
+impl RobotState {
+    /// A hunter standing still at (x, y), facing +x, with nothing used:
+    /// the unit tests' robot.
+    pub(crate) fn resting_hunter(id: u32, role: Role, x_cm: f32, y_cm: f32) -> Self {
+        RobotState {
+            id,
+            kind: Kind::Hunter,
+            role,
+            x_cm,
+            y_cm,
+            heading_rad: 0.0,
+            speed_cm_s: 0.0,
+            omega_rad_s: 0.0,
+            cmd_v_cm_s: None,
+            cmd_omega_rad_s: None,
+            wheel_left_cm_s: 0.0,
+            wheel_right_cm_s: 0.0,
+            energy_used: 0.0,
+            energy_drawn_j: 0.0,
+            target: None,
+            leader: None,
+        }
+    }
+}
+
 /// `/robot_states`: every robot at one logged instant (plot one with
 /// `/robot_states.robots[:]{id==3}.energy_used`).
 #[derive(Debug, Clone, PartialEq, Encode)]

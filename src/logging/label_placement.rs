@@ -163,26 +163,24 @@ fn away_from_neighbours(robots: &[RobotState], radii_cm: &[f64], i: usize) -> f6
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::logging::corral_messages::{Kind, Role};
+    use crate::logging::corral_messages::Role;
 
     fn robot(id: u32, x_cm: f32, y_cm: f32) -> RobotState {
-        RobotState {
-            id,
-            kind: Kind::Hunter,
-            role: Role::Patrolling,
-            x_cm,
-            y_cm,
-            heading_rad: 0.0,
-            speed_cm_s: 0.0,
-            omega_rad_s: 0.0,
-            cmd_v_cm_s: None,
-            cmd_omega_rad_s: None,
-            wheel_left_cm_s: 0.0,
-            wheel_right_cm_s: 0.0,
-            energy_used: 0.0,
-            energy_drawn_j: 0.0,
-            target: None,
-            leader: None,
+        RobotState::resting_hunter(id, Role::Patrolling, x_cm, y_cm)
+    }
+
+    /// No two labels overlap and no label covers a body.
+    fn assert_clear(robots: &[RobotState], radii: &[f64], boxes: &[LabelBox]) {
+        assert_eq!(overlapping_pairs(boxes), 0, "{boxes:?}");
+        for label in boxes {
+            for (r, radius) in robots.iter().zip(radii) {
+                assert_eq!(
+                    label.covers_disc(f64::from(r.x_cm), f64::from(r.y_cm), *radius),
+                    0.0,
+                    "{label:?} covers robot {}",
+                    r.id
+                );
+            }
         }
     }
 
@@ -212,17 +210,7 @@ mod tests {
         let radii = vec![5.0; robots.len()];
         let chars = vec![3; robots.len()];
         let boxes = place_labels(&robots, &radii, &chars, 10.0, (600.0, 280.0));
-        assert_eq!(overlapping_pairs(&boxes), 0, "{boxes:?}");
-        for label in &boxes {
-            for (r, radius) in robots.iter().zip(&radii) {
-                assert_eq!(
-                    label.covers_disc(f64::from(r.x_cm), f64::from(r.y_cm), *radius),
-                    0.0,
-                    "{label:?} covers robot {}",
-                    r.id
-                );
-            }
-        }
+        assert_clear(&robots, &radii, &boxes);
     }
 
     #[test]
@@ -239,17 +227,7 @@ mod tests {
         let radii = vec![5.0; robots.len()];
         let chars: Vec<usize> = robots.iter().map(|r| 1 + r.id.to_string().len()).collect();
         let boxes = place_labels(&robots, &radii, &chars, 10.0, (600.0, 280.0));
-        assert_eq!(overlapping_pairs(&boxes), 0, "{boxes:?}");
-        for label in &boxes {
-            for (r, radius) in robots.iter().zip(&radii) {
-                assert_eq!(
-                    label.covers_disc(f64::from(r.x_cm), f64::from(r.y_cm), *radius),
-                    0.0,
-                    "{label:?} covers robot {}",
-                    r.id
-                );
-            }
-        }
+        assert_clear(&robots, &radii, &boxes);
     }
 
     #[test]

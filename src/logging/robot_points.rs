@@ -75,27 +75,10 @@ pub fn robot_points(time_ns: u64, robots: &[RobotState]) -> PointCloud {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::logging::corral_messages::{Kind, Role};
+    use crate::logging::corral_messages::Role;
 
     fn robot(id: u32, role: Role, x_cm: f32, y_cm: f32) -> RobotState {
-        RobotState {
-            id,
-            kind: Kind::Hunter,
-            role,
-            x_cm,
-            y_cm,
-            heading_rad: 0.0,
-            speed_cm_s: 0.0,
-            omega_rad_s: 0.0,
-            cmd_v_cm_s: None,
-            cmd_omega_rad_s: None,
-            wheel_left_cm_s: 0.0,
-            wheel_right_cm_s: 0.0,
-            energy_used: 0.0,
-            energy_drawn_j: 0.0,
-            target: None,
-            leader: None,
-        }
+        RobotState::resting_hunter(id, role, x_cm, y_cm)
     }
 
     #[test]
