@@ -131,10 +131,10 @@ fn a_leader_frees_an_exhausted_members_slot_within_a_message_not_a_silence() {
     let mut freed = 0;
     let mut listed_before = vec![false; sim.robot_count()];
     while sim.step().is_none() && sim.time_s() < 120.0 {
-        for i in 0..sim.robot_count() {
+        for (i, listed) in listed_before.iter_mut().enumerate() {
             match sim.stats(i).exhausted_at_s {
-                None => listed_before[i] = !leaders_listing(&sim, i).is_empty(),
-                Some(at_s) if listed_before[i] && !watched.iter().any(|(w, _)| *w == i) => {
+                None => *listed = !leaders_listing(&sim, i).is_empty(),
+                Some(at_s) if *listed && !watched.iter().any(|(w, _)| *w == i) => {
                     watched.push((i, at_s));
                 }
                 Some(_) => {}
