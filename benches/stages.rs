@@ -35,8 +35,7 @@ fn endless(file: &str) -> WorldSpec {
     spec
 }
 
-/// Step `sim` `steps` times with a fresh clock; the clock and the wall
-/// time of the whole steps, ns.
+/// Step `sim` `steps` times with a fresh clock, which it returns.
 fn timed_steps(sim: &mut Simulation, steps: u64) -> StageTimes {
     let mut times = StageTimes::default();
     for _ in 0..steps {
@@ -51,6 +50,7 @@ fn bench_world(c: &mut Criterion, name: &str, file: &str) {
     let spec = endless(file);
     let mut sim = Simulation::new(&spec, None, None).expect("world builds");
     let warm = (WARM_UP_S / spec.dt_s()).round() as u64;
+    let steps_per_tick = ((spec.file.timing.control_period_s / spec.dt_s()).round() as u64).max(1);
     timed_steps(&mut sim, warm);
     let shares = timed_steps(&mut sim, SHARE_STEPS as u64);
     let step_ns: u64 = Stage::ALL.iter().map(|s| shares.total_ns(*s)).sum();
@@ -64,7 +64,14 @@ fn bench_world(c: &mut Criterion, name: &str, file: &str) {
         group.measurement_time(window);
         group.bench_function(stage.name(), |b| {
             b.iter_custom(|steps| {
-                Duration::from_nanos(timed_steps(&mut sim, steps).total_ns(stage))
+                // Whole control periods, so every window holds its share of
+                // ticks (a tick stage takes no time between ticks), scaled
+                // back to the steps asked for.
+                let stepped = steps.div_ceil(steps_per_tick) * steps_per_tick;
+                let total_ns = timed_steps(&mut sim, stepped).total_ns(stage);
+                Duration::from_nanos(
+                    (total_ns as u128 * u128::from(steps) / u128::from(stepped)) as u64,
+                )
             })
         });
     }
