@@ -30,8 +30,9 @@ from the robot's own sensing and radio at the last control tick
   ``present``, ``dx_m``, ``dy_m``, ``is_boundary_wall``.
 - ``message{k}.*`` for the ``k_messages`` latest radio messages it heard:
   ``present``, ``kind`` (1 sighting, 2 recruit, 3 join, 4 assign, 5 ack,
-  6 claim, 7 dismiss), ``sender_dx_m``, ``sender_dy_m`` (where the sender
-  was, own frame), ``age_s``.
+  6 claim, 7 dismiss, 8 leave: the sender ran out of energy),
+  ``sender_dx_m``, ``sender_dy_m`` (where the sender was, own frame),
+  ``age_s``.
 - ``proximity{k}.distance_m``, one per infrared sensor of the controlled
   robots' model (a platform preset's ring; none for corral's own robot):
   the distance from the sensor to the nearest wall, obstacle or robot along
