@@ -153,7 +153,7 @@ impl FrameLogger {
                     .map(scene_encoder::robot_frame)
                     .collect(),
                 label_frame_ids: (0..robot_count as u32)
-                    .map(scene_encoder::label_frame)
+                    .map(scene_encoder::label_id)
                     .collect(),
             })
         };
@@ -325,11 +325,7 @@ impl BodyDrawing {
         }
         let places = scene_encoder::label_places(frame, &drawn_radii, font_cm);
         self.tf.log(
-            &scene_encoder::transforms(
-                frame,
-                &self.frame_ids,
-                Some((&self.label_frame_ids, &places)),
-            ),
+            &scene_encoder::transforms(frame, &self.frame_ids, &self.label_frame_ids, &places),
             t,
         );
     }

@@ -159,7 +159,9 @@ pub fn robot_entity(time_ns: u64, robot: &RobotState, radius_cm: f64) -> SceneEn
     entity
 }
 
-/// The entity id of a robot's label.
+/// The entity id of a robot's label, and the tf frame it rides on
+/// (`label_<id>`, under `world`, moved every frame to where the label is
+/// placed).
 pub fn label_id(id: u32) -> String {
     format!("label_{id}")
 }
@@ -178,12 +180,6 @@ pub fn label_text(robot: &RobotState) -> String {
     format!("{letter}{}", robot.id)
 }
 
-/// The tf frame a robot's label rides on: `label_<id>`, under `world`,
-/// moved every frame to where the label is placed.
-pub fn label_frame(id: u32) -> String {
-    format!("label_{id}")
-}
-
 /// Every robot's label on `/labels`, each locked to its `label_<id>` tf
 /// frame, which [`transforms`] puts where
 /// [`place_labels`](crate::logging::label_placement::place_labels) placed
@@ -195,7 +191,7 @@ pub fn robot_labels(time_ns: u64, robots: &[RobotState], font_cm: f64) -> SceneU
         .iter()
         .map(|robot| {
             let mut entity = entity(time_ns, label_id(robot.id));
-            entity.frame_id = label_frame(robot.id);
+            entity.frame_id = label_id(robot.id);
             entity.frame_locked = true;
             // Text in metres (not scale invariant), so it keeps its
             // distance from the body at every zoom.
@@ -274,13 +270,14 @@ pub fn contact_markers(recent: &[(u64, Contact)], diameter_m: f64) -> SceneUpdat
 const TF_TRANSLATION_BITS: i32 = 16;
 const TF_ROTATION_BITS: i32 = 20;
 
-/// `/tf`: a frame `robot_<id>` per robot under `world`, in metres, and
-/// (given `labels`: each robot's label frame id and place) a frame
-/// `label_<id>` per robot, unrotated, at its label's place.
+/// `/tf`: a frame `robot_<id>` per robot under `world`, in metres, and a
+/// frame `label_<id>` per robot (`label_frame_ids`), unrotated, at its
+/// label's place (`label_places`).
 pub fn transforms(
     frame: &Frame,
     frame_ids: &[String],
-    labels: Option<(&[String], &[LabelBox])>,
+    label_frame_ids: &[String],
+    label_places: &[LabelBox],
 ) -> FrameTransforms {
     let stamp = timestamp(frame.time_ns);
     let translation = |x_cm: f64, y_cm: f64| {
@@ -309,15 +306,16 @@ pub fn transforms(
                 }
             }),
         });
-    let labels = labels.into_iter().flat_map(|(ids, places)| {
-        ids.iter().zip(places).map(|(child, place)| FrameTransform {
+    let labels = label_frame_ids
+        .iter()
+        .zip(label_places)
+        .map(|(child, place)| FrameTransform {
             timestamp: Some(stamp),
             parent_frame_id: "world".to_owned(),
             child_frame_id: child.clone(),
             translation: translation(place.x_cm, place.y_cm),
             rotation: Some(yaw(0.0)),
-        })
-    });
+        });
     FrameTransforms {
         transforms: robots.chain(labels).collect(),
     }

@@ -94,7 +94,7 @@ impl Simulation {
                 self.mailboxes[i].inbox.clear();
                 self.mailboxes[i].outbox.clear();
                 if self.stats[i].exhausted_at_s.is_some()
-                    && self.observations[i].kind == RobotKind::Hunter
+                    && self.scene.robots[i].kind == RobotKind::Hunter
                     && !self.sent_leave[i]
                 {
                     self.sent_leave[i] = true;

@@ -128,7 +128,6 @@ fn a_leader_frees_an_exhausted_members_slot_within_a_message_not_a_silence() {
     };
     // Members when they ran out, and when.
     let mut watched: Vec<(usize, f64)> = Vec::new();
-    let mut freed = 0;
     let mut listed_before = vec![false; sim.robot_count()];
     while sim.step().is_none() && sim.time_s() < 120.0 {
         for (i, listed) in listed_before.iter_mut().enumerate() {
@@ -151,10 +150,9 @@ fn a_leader_frees_an_exhausted_members_slot_within_a_message_not_a_silence() {
                 );
             }
         }
-        freed = watched.len();
     }
     assert!(
-        freed >= 2,
+        watched.len() >= 2,
         "members ran out of energy in this world while in a team: {watched:?}"
     );
 }
