@@ -20,6 +20,14 @@ pub struct AdaptiveFormation;
 /// Extra clearance a real slot keeps from walls, cm.
 const SLOT_CLEARANCE_CM: f64 = 1.0;
 
+/// How much narrower than the target's body a gap between a slot's hunter
+/// and a wall may be and still count as a passage, cm: a hunter settles a
+/// few millimetres from its slot, so a gap that misses the body by less
+/// than this opened (a still target 15.5 cm from a wall was never
+/// enclosed in 5 of 5 seeds, its two side hunters 10.2 and 10.7 cm clear
+/// of the wall).
+const PASSAGE_MARGIN_CM: f64 = 1.0;
+
 /// How far a blocked slot slides along the ring per try, rad (0.5°): fine
 /// enough to fit a hunter within a millimetre of where it must be, and
 /// coarse enough that a formation centre drifting by less than that leaves
@@ -70,12 +78,16 @@ fn fits(position_cm: Point2<f64>, layout: &FormationLayout, map: &StaticMap) -> 
 
 /// Make real every blocked slot that the environment does not close: one
 /// next to a real slot whose hunter leaves the target room to pass between
-/// it and a wall (a clearance of at least the target's diameter). Such a
-/// slot slides along the ring towards that neighbour, in
-/// [`SLIDE_STEP_RAD`] steps, to the first angle where its hunter fits and
-/// does not overlap the neighbour's; it stays virtual if there is none. A
-/// slot made real can make its own blocked neighbour real in turn; slots
-/// are visited in index order, so the result is deterministic.
+/// it and a wall (a clearance of at least the target's diameter, less
+/// [`PASSAGE_MARGIN_CM`]). Such a slot slides along the ring towards that
+/// neighbour, in [`SLIDE_STEP_RAD`] steps, to the first angle where its
+/// hunter fits and does not overlap the neighbour's; it stays virtual if
+/// there is none. A slot made real can make its own blocked neighbour real
+/// in turn; slots are visited in index order, so the result is
+/// deterministic. A real slot that still leaves a passage beside a virtual
+/// neighbour (the ring is too tight there for a hunter between it and the
+/// wall) then slides itself towards that neighbour, until its own hunter
+/// closes the passage (`narrow_wall_passages`).
 fn close_wall_gaps(
     slots: &mut [Slot],
     center_cm: Point2<f64>,
@@ -86,7 +98,7 @@ fn close_wall_gaps(
     if n < 3 {
         return;
     }
-    let passable_cm = 2.0 * layout.target_radius_cm;
+    let passable_cm = 2.0 * layout.target_radius_cm - PASSAGE_MARGIN_CM;
     let leaves_a_passage = |slot: &Slot| {
         let reach_cm = layout.hunter_radius_cm + passable_cm;
         map.clearance_up_to_cm(slot.position_cm, reach_cm) - layout.hunter_radius_cm >= passable_cm
@@ -110,7 +122,42 @@ fn close_wall_gaps(
             }
         }
         if !changed {
-            return;
+            break;
+        }
+    }
+    narrow_wall_passages(slots, center_cm, layout, map, &leaves_a_passage);
+}
+
+/// Slide each real slot whose hunter leaves a passage to a wall beside a
+/// virtual neighbour towards that neighbour, to the first angle where its
+/// hunter fits and leaves none; it stays if there is no such angle.
+fn narrow_wall_passages(
+    slots: &mut [Slot],
+    center_cm: Point2<f64>,
+    layout: &FormationLayout,
+    map: &StaticMap,
+    leaves_a_passage: &dyn Fn(&Slot) -> bool,
+) {
+    let n = slots.len();
+    for k in 0..n {
+        if slots[k].is_virtual || !leaves_a_passage(&slots[k]) {
+            continue;
+        }
+        for j in [(k + 1) % n, (k + n - 1) % n] {
+            if !slots[j].is_virtual {
+                continue;
+            }
+            let apart_rad = wrap_angle(slots[j].angle_rad - slots[k].angle_rad);
+            let steps = (apart_rad.abs() / SLIDE_STEP_RAD).floor() as usize;
+            let closing = (1..steps)
+                .map(|m| slots[k].angle_rad + apart_rad.signum() * m as f64 * SLIDE_STEP_RAD)
+                .map(|angle| slot_at(center_cm, layout.radius_cm, angle, false))
+                .take_while(|slot| fits(slot.position_cm, layout, map))
+                .find(|slot| !leaves_a_passage(slot));
+            if let Some(slot) = closing {
+                slots[k] = slot;
+                break;
+            }
         }
     }
 }

@@ -1,12 +1,12 @@
 //! The default escape policy: head for the widest way out that neither a hunter nor a wall or obstacle blocks.
 
-use std::f64::consts::TAU;
+use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
 use nalgebra::{Point2, Vector2};
 
 use crate::control::controller::{Controller, DecisionContext};
 use crate::control::escape::Escape;
-use crate::control::tracking::follow_velocity;
+use crate::control::tracking::{follow_velocity, wrap_angle};
 use crate::control::twist::Command;
 use crate::sensing::Observation;
 
@@ -46,6 +46,9 @@ const HUNTER_MARGIN_CM: f64 = 0.1;
 /// In a wide open sector the target turns towards the direction away from
 /// the hunters, keeping this far inside the sector's edges, rad.
 const EDGE_MARGIN_RAD: f64 = 0.35;
+
+/// A way out within this of straight behind is a half turn either way, rad.
+const HALF_TURN_TIE_RAD: f64 = 0.05;
 
 /// The index of the tried direction nearest `angle_rad`.
 fn direction_index(angle_rad: f64) -> usize {
@@ -222,8 +225,24 @@ impl Controller for WallAwareEscape {
         // until it faces open space. Otherwise which way the turn happens to
         // sweep (into the hunters, or into the wall) would decide the
         // escape, and mirror-image worlds would not escape alike.
-        if !open[direction_index(observation.pose_in_world.heading_rad)] {
+        let heading = observation.pose_in_world.heading_rad;
+        if !open[direction_index(heading)] {
             twist.v_cm_s = 0.0;
+            // A way out straight behind can be turned to either way, and
+            // rounding alone picked the way (mirror-image worlds turned the
+            // same way, not mirrored ways): the turn sweeps the nose
+            // through the side with more room from walls and obstacles.
+            if wrap_angle(angle - heading).abs() > PI - HALF_TURN_TIE_RAD {
+                let side_room = |side: f64| {
+                    let toward = heading + side * FRAC_PI_2;
+                    let point = me
+                        + Vector2::new(crate::math::cos(toward), crate::math::sin(toward))
+                            * (2.0 * radius);
+                    context.map.static_map.clearance_up_to_cm(point, 4.0 * radius)
+                };
+                let left = side_room(1.0) >= side_room(-1.0);
+                twist.omega_rad_s = twist.omega_rad_s.abs() * if left { 1.0 } else { -1.0 };
+            }
         }
         Command::Drive(twist)
     }

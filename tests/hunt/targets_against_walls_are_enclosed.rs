@@ -53,8 +53,18 @@ fn capture_times(toml: &str) -> Vec<Result<f64, u64>> {
 /// Every seed at every clearance is captured within `limit_s`; `place`
 /// puts the target at a clearance (cm) from the wall or walls.
 fn enclosed_at_every_clearance(place: impl Fn(f64) -> (f64, f64), region: [f64; 4], limit_s: f64) {
+    enclosed_at(&CLEARANCES_CM, place, region, limit_s);
+}
+
+/// [`enclosed_at_every_clearance`] at `clearances_cm`.
+fn enclosed_at(
+    clearances_cm: &[f64],
+    place: impl Fn(f64) -> (f64, f64),
+    region: [f64; 4],
+    limit_s: f64,
+) {
     let target_radius_cm = 5.0;
-    for clearance in CLEARANCES_CM {
+    for &clearance in clearances_cm {
         let target = place(target_radius_cm + clearance);
         for (k, result) in capture_times(&still_target_world(target, region))
             .into_iter()
@@ -88,4 +98,14 @@ fn a_target_flush_against_a_side_wall_is_enclosed() {
 #[test]
 fn a_target_flush_in_a_corner_is_enclosed() {
     enclosed_at_every_clearance(|c| (c, c), [30.0, 30.0, 150.0, 120.0], 60.0);
+}
+
+#[test]
+fn a_target_a_hunter_width_from_the_bottom_wall_is_enclosed() {
+    // 9.9 and 10.5 cm between the target's body and the wall: the hunters
+    // beside it along the wall, on their slots, leave 9.9 and 10.5 cm to
+    // the wall, and a few millimetres off their slots the target fits
+    // through. Before such near-passages were closed, 3 and 5 of these 5
+    // seeds timed out.
+    enclosed_at(&[9.9, 10.5], |y| (300.0, y), [150.0, 60.0, 450.0, 200.0], 120.0);
 }
