@@ -221,7 +221,14 @@ impl ContactTracker {
         }
     }
 
-    /// Take in the step that ended at `time_after_s`; returns the starts counted.
+    /// Forget the last step's starts and ends: a new step begins (its
+    /// substeps, when it is split, add to one list).
+    pub fn begin_step(&mut self) {
+        self.changes.started.clear();
+        self.changes.ended.clear();
+    }
+
+    /// Take in the rapier step that ended at `time_after_s`; returns the starts counted.
     pub fn after_step(
         &mut self,
         world: &PhysicsWorld,
@@ -229,8 +236,6 @@ impl ContactTracker {
         time_after_s: f64,
     ) -> CollisionCounts {
         let events = std::mem::take(&mut *self.events.lock().expect("contact event lock"));
-        self.changes.started.clear();
-        self.changes.ended.clear();
         let mut counts = CollisionCounts::default();
         let dt = f64::from(world.integration_parameters.dt);
         for &(a, b, id) in self.open.values() {

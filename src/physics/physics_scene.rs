@@ -3,10 +3,7 @@
 use rapier2d::prelude::*;
 
 use crate::physics::collider_role::ColliderRole;
-use crate::physics::contact_record::ContactRecord;
-use crate::physics::contact_tracker::{
-    CollisionCounts, ContactChanges, ContactTotals, ContactTracker,
-};
+use crate::physics::contact_tracker::{CollisionCounts, ContactTracker};
 use crate::physics::diff_drive::{DiffDrive, GripSolve};
 use crate::physics::drive_limits::DriveLimits;
 use crate::physics::robot_body::RobotBody;
@@ -43,7 +40,7 @@ pub struct PhysicsScene {
     pub grip_policy: GripPolicy,
     /// The floor: a fixed body the tyres grip.
     floor: RigidBodyHandle,
-    contacts: ContactTracker,
+    pub(super) contacts: ContactTracker,
     /// Whether [`PhysicsScene::actuate_all`] has remembered every robot's
     /// velocity for the coming step.
     velocities_remembered: bool,
@@ -242,6 +239,31 @@ impl PhysicsScene {
         &self.world.bodies[self.robots[index].body]
     }
 
+    /// The length of the coming rapier step, s: the world's step, or a part
+    /// of it when the step is split; the drives, rapier and the energy meter
+    /// all read it.
+    ///
+    /// Rapier ends each step by predicting, from each body's velocity, the
+    /// box it sweeps over a step of the same length, and finds the next
+    /// step's contacts in those boxes. After a part, that is a part's
+    /// travel: a robot at 90 cm/s met a wall one whole step later than it
+    /// should and sank 1 cm into it. So going back up to a whole step, every
+    /// robot's collider is marked as changed (its offset from its body set
+    /// to what it is), and rapier sweeps its box over the whole step again
+    /// before it looks for contacts.
+    pub fn set_part_dt(&mut self, dt_s: f32) {
+        let longer = dt_s > self.world.integration_parameters.dt;
+        self.world.integration_parameters.dt = dt_s;
+        if longer {
+            for robot in &self.robots {
+                if let Some(collider) = self.world.colliders.get_mut(robot.collider) {
+                    let offset = collider.position_wrt_parent().copied().unwrap_or_default();
+                    collider.set_position_wrt_parent(offset);
+                }
+            }
+        }
+    }
+
     /// Apply every robot's drive for this step, robot `i` with
     /// `command_of(i)` (`None`: motors off), and remember each robot's
     /// velocity before the step for the contacts, in the same pass over the
@@ -321,53 +343,21 @@ impl PhysicsScene {
         }
     }
 
-    /// Advance rapier by one step to `time_after_s`; record the contacts
-    /// that start, go on and end in it, and count the starts.
-    pub fn step_physics(&mut self, time_after_s: f64) -> CollisionCounts {
+    /// Advance rapier by its step ([`PhysicsScene::set_part_dt`]) to
+    /// `time_after_s`: a whole step, or one part of a split one (the first
+    /// part of a step has `first_part`). Records
+    /// the contacts that start, go on and end in it, and counts the starts;
+    /// [`PhysicsScene::contact_changes`] holds every part's.
+    pub fn step_physics(&mut self, time_after_s: f64, first_part: bool) -> CollisionCounts {
+        if first_part {
+            self.contacts.begin_step();
+        }
         if !std::mem::take(&mut self.velocities_remembered) {
             self.contacts.before_step(&self.world, &self.robots);
         }
         self.world.step_with_events(&(), &self.contacts);
         self.contacts
             .after_step(&self.world, &self.robots, time_after_s)
-    }
-
-    /// The contacts that started and ended in the last step.
-    pub fn contact_changes(&self) -> &ContactChanges {
-        self.contacts.changes()
-    }
-
-    /// Contacts still open, with their numbers.
-    pub fn open_contacts(&self) -> impl Iterator<Item = (usize, &ContactRecord)> {
-        self.contacts.open_contacts()
-    }
-
-    /// How deep each open contact's bodies overlap now, cm: (robot, what
-    /// it touches, depth).
-    pub fn open_depths(
-        &self,
-    ) -> impl Iterator<Item = (usize, crate::physics::ContactParty, f64)> + '_ {
-        self.contacts.open_depths(&self.world)
-    }
-
-    /// Robot `index`'s contact totals so far.
-    pub fn contact_totals(&self, index: usize) -> ContactTotals {
-        self.contacts.totals(index)
-    }
-
-    /// Contacts started so far.
-    pub fn contact_count(&self) -> usize {
-        self.contacts.count()
-    }
-
-    /// Keep every contact record from now on ([`PhysicsScene::contact_history`]).
-    pub fn keep_contact_history(&mut self) {
-        self.contacts.keep_history();
-    }
-
-    /// Every contact so far, in the order they started, if kept.
-    pub fn contact_history(&self) -> Option<Vec<ContactRecord>> {
-        self.contacts.history()
     }
 
     /// Energy the robot's motors drew in the last step (internal units),

@@ -17,7 +17,7 @@ use crate::error::Result;
 use crate::metrics::{CollisionSummary, RobotStats};
 use crate::mission::{CaptureReferee, FaultSchedule, Mailbox, Radio, SpatialGrid, StaticMap};
 use crate::physics::units::JOULES_PER_INTERNAL_ENERGY;
-use crate::physics::{PhysicsScene, RobotKind};
+use crate::physics::{ImpactForecast, PhysicsScene, RobotKind};
 use crate::sensing::{ProximityRing, RobotStates, Sensor};
 use crate::world::{Algorithm, RobotModelFile, TargetPolicy, WorldSpec, plan_spawn};
 
@@ -95,6 +95,10 @@ impl Simulation {
             faults,
             failed: vec![false; count],
             sent_leave: vec![false; count],
+            impact_forecast: ImpactForecast::new(
+                file.physics.impact_substeps,
+                file.physics.impact_speed_cm_s,
+            ),
             target_indices,
             timed_controllers,
             events: Vec::new(),

@@ -25,7 +25,7 @@ use crate::control::{Command, Controller, MapKnowledge};
 use crate::error::Result;
 use crate::metrics::{CollisionSummary, Outcome, RobotStats, RunSummary};
 use crate::mission::{CaptureReferee, FaultSchedule, Mailbox, MissionEvent, Radio, SpatialGrid};
-use crate::physics::{PhysicsScene, RobotKind};
+use crate::physics::{ImpactForecast, PhysicsScene, RobotKind};
 use crate::sensing::{Observation, RobotStates, Sensor};
 use crate::world::{Algorithm, CapturedTarget, WorldSpec};
 
@@ -84,6 +84,8 @@ pub struct Simulation {
     /// Hunters whose energy ran out that have sent their last message
     /// ([`MessageBody::Leave`](crate::mission::MessageBody::Leave)).
     sent_leave: Vec<bool>,
+    /// Which steps hold an impact and are split into substeps.
+    impact_forecast: ImpactForecast,
     /// Robot index of each target, in target order.
     target_indices: Vec<usize>,
     /// Robots whose controllers command by time between control ticks

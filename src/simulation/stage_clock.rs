@@ -18,6 +18,8 @@ pub enum Stage {
     Transmit,
     /// Scripted and imposed commands take over.
     TimedCommands,
+    /// The step is split into parts if it holds an impact.
+    Split,
     /// The drives turn commands into wheel forces.
     Actuate,
     /// Rapier's step.
@@ -34,13 +36,14 @@ pub enum Stage {
 
 impl Stage {
     /// Every stage, in step order.
-    pub const ALL: [Stage; 12] = [
+    pub const ALL: [Stage; 13] = [
         Stage::Faults,
         Stage::Deliver,
         Stage::Sense,
         Stage::Decide,
         Stage::Transmit,
         Stage::TimedCommands,
+        Stage::Split,
         Stage::Actuate,
         Stage::Physics,
         Stage::Measure,
@@ -58,6 +61,7 @@ impl Stage {
             Stage::Decide => "decide",
             Stage::Transmit => "transmit",
             Stage::TimedCommands => "timed_commands",
+            Stage::Split => "split",
             Stage::Actuate => "actuate",
             Stage::Physics => "physics",
             Stage::Measure => "measure",

@@ -1,4 +1,4 @@
-//! One physics step of a run as its stages in order: faults, deliver, sense, decide, transmit, timed commands, actuate, physics, measure, referee, judge, log.
+//! One physics step of a run as its stages in order: faults, deliver, sense, decide, transmit, timed commands, split, actuate, physics, measure (once per part of a split step), referee, judge, log.
 
 use nalgebra::Point2;
 use rand::Rng;
@@ -64,13 +64,17 @@ impl Simulation {
         }
         self.take_timed_commands(time_s);
         clock.lap(Stage::TimedCommands);
-        self.actuate();
-        clock.lap(Stage::Actuate);
-        self.advance_physics();
-        clock.lap(Stage::Physics);
-        let time_after_s = self.time_s();
-        self.measure(time_after_s);
-        clock.lap(Stage::Measure);
+        let parts = self.split_for_impacts();
+        clock.lap(Stage::Split);
+        let time_after_s = self.step_end_s();
+        for part in 0..parts {
+            self.actuate(parts);
+            clock.lap(Stage::Actuate);
+            self.advance_physics(part, parts);
+            clock.lap(Stage::Physics);
+            self.measure(time_after_s);
+            clock.lap(Stage::Measure);
+        }
         if control_tick {
             self.referee(time_after_s);
             clock.lap(Stage::Referee);
@@ -249,9 +253,21 @@ impl Simulation {
         }
     }
 
+    /// Split: reads the bodies rapier tracks in pairs; writes how many
+    /// equal parts this step is run in: more than one when two robots meet
+    /// or bounce apart in it (an impact, [`ImpactForecast`](crate::physics::ImpactForecast)), 1 otherwise.
+    fn split_for_impacts(&mut self) -> usize {
+        let dt = self.spec.dt_s() as f32;
+        self.impact_forecast.parts_for_step(&self.scene, dt)
+    }
+
     /// Actuate: reads the commands; the drive turns each into bounded wheel
-    /// impulses on its body (none for a robot whose energy is spent).
-    fn actuate(&mut self) {
+    /// impulses on its body (none for a robot whose energy is spent), over
+    /// one of the step's `parts`.
+    fn actuate(&mut self, parts: usize) {
+        let dt = self.spec.dt_s();
+        self.scene
+            .set_part_dt(if parts == 1 { dt } else { dt / parts as f64 } as f32);
         let (stats, commands) = (&self.stats, &self.commands);
         self.scene.actuate_all(|i| {
             if stats[i].exhausted_at_s.is_some() {
@@ -262,25 +278,39 @@ impl Simulation {
         });
     }
 
-    /// Physics: advances the clock by one step and rapier's world with it
-    /// (on the run's physics thread), then adds the contacts that started to
-    /// the run's counts.
-    fn advance_physics(&mut self) {
-        self.step_index += 1;
-        let time_s = self.time_s();
-        let scene = &mut self.scene;
-        let contacts = self.threads.physics(|| scene.step_physics(time_s));
-        self.count_collisions(contacts);
+    /// When the step being taken ends, s: what its contacts, measures and
+    /// judgements are stamped with, whatever its parts.
+    fn step_end_s(&self) -> f64 {
+        (self.step_index + 1) as f64 * self.spec.dt_s()
     }
 
-    /// Physics, the counts: adds the last step's contact starts to the
-    /// run's counts, robot pairs split by the robots' kinds.
-    fn count_collisions(&mut self, contacts: CollisionCounts) {
+    /// Physics: advances rapier's world by part `part` of the step's
+    /// `parts` (on the run's physics thread), the clock with the last part,
+    /// then adds the contacts that started to the run's counts. A contact
+    /// that starts in any part is stamped with the step's end, as the log
+    /// records it.
+    fn advance_physics(&mut self, part: usize, parts: usize) {
+        let time_s = self.step_end_s();
+        if part + 1 == parts {
+            self.step_index += 1;
+        }
+        let scene = &mut self.scene;
+        let counted = scene.contact_changes().started.len();
+        let contacts = self
+            .threads
+            .physics(|| scene.step_physics(time_s, part == 0));
+        self.count_collisions(contacts, if part == 0 { 0 } else { counted });
+    }
+
+    /// Physics, the counts: adds the last part's contact starts (those of
+    /// the step's changes from `from`) to the run's counts, robot pairs
+    /// split by the robots' kinds.
+    fn count_collisions(&mut self, contacts: CollisionCounts, from: usize) {
         let c = &mut self.collisions;
         c.robot_robot += contacts.robot_robot;
         c.robot_wall += contacts.robot_wall;
         c.robot_obstacle += contacts.robot_obstacle;
-        for (_, record) in &self.scene.contact_changes().started {
+        for (_, record) in &self.scene.contact_changes().started[from..] {
             if let ContactParty::Robot(j) = record.other {
                 let kinds = (
                     self.scene.robots[record.robot].kind,

@@ -211,6 +211,14 @@ pub struct PhysicsFile {
     pub contact_frequency_hz: f64,
     /// Damping ratio of that spring (rapier: 10).
     pub contact_damping_ratio: f64,
+    /// Equal substeps a step is split into when it holds a robot-robot
+    /// impact, each with its own actuation, physics and metering (1: never
+    /// split). At 8, a side strike at the default step slides within 2% of
+    /// its converged slide (docs/physics.md).
+    pub impact_substeps: usize,
+    /// Closing speed above which two robots meeting is an impact whose step
+    /// is split, cm/s.
+    pub impact_speed_cm_s: f64,
 }
 
 impl Default for PhysicsFile {
@@ -220,6 +228,8 @@ impl Default for PhysicsFile {
             solver_iterations: 1,
             contact_frequency_hz: 60.0,
             contact_damping_ratio: 10.0,
+            impact_substeps: 8,
+            impact_speed_cm_s: 5.0,
         }
     }
 }

@@ -251,6 +251,7 @@ impl WorldSpec {
         for (key, value) in [
             ("physics.substeps", w.physics.substeps),
             ("physics.solver_iterations", w.physics.solver_iterations),
+            ("physics.impact_substeps", w.physics.impact_substeps),
         ] {
             if value == 0 {
                 return Err(self.invalid(key, "must be at least 1"));
@@ -268,6 +269,12 @@ impl WorldSpec {
             w.physics.contact_damping_ratio,
             0.0,
             1e3,
+        )?;
+        self.in_range(
+            "physics.impact_speed_cm_s",
+            w.physics.impact_speed_cm_s,
+            0.0,
+            1e4,
         )?;
         self.positive("logging.rate_hz", w.logging.rate_hz)?;
         let scripted_used = w.algorithm == Algorithm::Scripted

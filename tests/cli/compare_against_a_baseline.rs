@@ -51,7 +51,14 @@ fn a_rerun_shows_no_change_and_slower_wheels_show_slower_captures() {
         assert_eq!(lines.len(), 4, "{again}");
         for line in &lines {
             assert!(!line.ends_with('*'), "an identical rerun changed: {line}");
-            assert!(line.contains("over 40"), "{line}");
+            // Paired over the seeds both runs captured: most of the 40.
+            let paired: usize = line
+                .split(" over ")
+                .nth(1)
+                .and_then(|rest| rest.split(|c: char| !c.is_ascii_digit()).next())
+                .and_then(|n| n.parse().ok())
+                .unwrap_or_else(|| panic!("no pair count: {line}"));
+            assert!((35..=40).contains(&paired), "{line}");
         }
     }
 

@@ -87,12 +87,13 @@ fn a_ring_with_six_cm_gaps_that_presses_in_holds_a_full_force_push() {
 
 #[test]
 fn a_weak_ring_of_braked_light_hunters_lets_the_target_out_and_says_when() {
-    // Braked 0.1 kg hunters with 9 cm between bodies: the 10 cm target
-    // wedges through.
+    // Braked 0.15 kg hunters with 9 cm between bodies: the 10 cm target
+    // wedges through. (At 0.1 kg its first strike throws them apart before
+    // the capture is judged, and it is out before it was ever captured.)
     let mut sim = ring(
         19.0,
         "[{ duration_s = 100.0, v_cm_s = 0.0 }]",
-        "model.mass_kg = 0.1",
+        "model.mass_kg = 0.15",
     );
     let outcome = sim.run_for(60.0);
     assert_eq!(outcome, Some(Outcome::Captured));

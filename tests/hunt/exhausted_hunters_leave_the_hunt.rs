@@ -116,8 +116,11 @@ fn a_leader_frees_an_exhausted_members_slot_within_a_message_not_a_silence() {
     let spec = two_targets();
     let allowed_s = spec.file.communication.latency_s + 2.5 * spec.file.timing.control_period_s;
     let mut sim = Simulation::new(&spec, None, None).unwrap();
+    // Leaders still in the hunt: one whose own energy ran out leads
+    // nothing (the log draws no formation for it), whatever its last view.
     let leaders_listing = |sim: &Simulation, member: usize| -> Vec<usize> {
         (0..sim.robot_count())
+            .filter(|&leader| !sim.is_out_of_hunt(leader))
             .filter(|&leader| {
                 sim.controller(leader).formation_view().is_some_and(|view| {
                     view.members.contains(&member)

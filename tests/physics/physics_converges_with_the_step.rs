@@ -43,13 +43,15 @@ fn a_struck_target_slides_within_ten_percent_of_its_converged_slide_at_the_defau
     );
 }
 
-/// The median speed of the pushed target 0.3-0.8 s into `push_above_grip.toml`.
+/// The median speed of the pushed target 1-2 s into `push_above_grip.toml`,
+/// the steady push (the hunter strikes the target at 0.35 s, and the pair
+/// is still speeding up from the impact until about 0.8 s).
 fn pair_speed_cm_s(dt_s: f64) -> f64 {
     let mut sim = Simulation::new(&at_step(&golden("push_above_grip"), dt_s), None, None).unwrap();
     let mut speeds = Vec::new();
-    while sim.time_s() < 0.8 - 1e-9 {
+    while sim.time_s() < 2.0 - 1e-9 {
         sim.step();
-        if sim.time_s() > 0.3 + 1e-9 {
+        if sim.time_s() > 1.0 + 1e-9 {
             speeds.push(f64::from(sim.scene.body(1).linvel().length()));
         }
     }
@@ -272,36 +274,84 @@ fn the_golden_impact_worlds_converge_at_their_own_step() {
     }
 }
 
-/// A default hunter at 30 cm/s strikes the side of a still default target
-/// (#47's world): the target slides about 0.5 cm at 1/60 and 1.06 at 1/960.
-const SIDE_STRIKE: &str = r#"
-algorithm = "scripted"
-[arena]
-width_cm = 600.0
-height_cm = 400.0
-[hunters]
-count = 1
-spawn.poses = [[285.0, 200.0, 0.0]]
-[targets]
-count = 1
-policy = "still"
-spawn.poses = [[300.0, 200.0, 90.0]]
-[capture]
-hold_s = 100.0
-[timing]
-max_time_s = 5.0
-[scripted]
-segments = [{ duration_s = 5.0, v_cm_s = 30.0 }]
-"#;
+
+/// The golden side strike (#47's world) with its impact steps left whole,
+/// as every step was before impacts were split: the target slides about
+/// 0.5 cm at 1/60 and 1.06 cm at 1/960.
+fn side_strike_unsplit() -> String {
+    let world = std::fs::read_to_string("worlds/golden/side_strike.toml").unwrap();
+    format!("{world}\n[physics]\nimpact_substeps = 1\n")
+}
+
+/// How far robot 1 of `spec` ends from where it started at `dt_s`, cm.
+fn struck_slide_cm(spec: &WorldSpec, dt_s: f64) -> f64 {
+    let mut sim = Simulation::new(&at_step(spec, dt_s), None, None).unwrap();
+    let start = sim.scene.body(1).translation();
+    sim.run_to_end(None);
+    f64::from((sim.scene.body(1).translation() - start).length())
+}
+
+#[test]
+fn side_and_heavy_strikes_slide_within_ten_percent_of_their_converged_slides_at_the_default_step()
+{
+    for (name, at_least_cm) in [("side_strike", 0.8), ("heavy_strike", 0.2)] {
+        let spec = golden(name);
+        let default = struck_slide_cm(&spec, 1.0 / 60.0);
+        let converged = struck_slide_cm(&spec, 1.0 / 960.0);
+        assert!(converged > at_least_cm, "{name}: the target slides {converged} cm");
+        let off = (default - converged).abs() / converged;
+        assert!(
+            off <= 0.10,
+            "{name}: slide {default:.4} cm at dt 1/60 against {converged:.4} cm at 1/960 ({:.1}% off)",
+            off * 100.0
+        );
+    }
+    // Left whole, the side strike's impact step is not resolved: the split
+    // is what converges it.
+    let whole = struck_slide_cm(&common::world(&side_strike_unsplit()), 1.0 / 60.0);
+    let converged = struck_slide_cm(&golden("side_strike"), 1.0 / 960.0);
+    assert!(
+        whole < 0.7 * converged,
+        "unsplit {whole:.4} cm against {converged:.4} cm"
+    );
+}
+
+#[test]
+fn steps_without_an_impact_are_not_split() {
+    // A patrol of the paper world whose hunters never touch one another
+    // runs bit for bit alike with impacts split or never split.
+    let run = |substeps: usize| {
+        let mut spec = WorldSpec::load(Path::new("worlds/paper.toml")).unwrap();
+        spec.file.algorithm = corral::world::Algorithm::Patrol;
+        spec.file.targets.count = 0;
+        spec.file.timing.max_time_s = 10.0;
+        spec.file.physics.impact_substeps = substeps;
+        let spec = WorldSpec::from_file(Path::new("worlds/paper.toml"), spec.file).unwrap();
+        let mut sim = Simulation::new(&spec, Some(2), None).unwrap();
+        sim.run_to_end(None);
+        let hunter_contacts = sim.collisions().hunter_hunter;
+        let poses: Vec<[u32; 3]> = (0..sim.robot_count())
+            .map(|i| {
+                let body = sim.scene.body(i);
+                let p = body.translation();
+                [p.x.to_bits(), p.y.to_bits(), body.rotation().angle().to_bits()]
+            })
+            .collect();
+        (hunter_contacts, poses)
+    };
+    let (contacts, split) = run(8);
+    assert_eq!(contacts, 0, "the patrol's hunters never touch");
+    assert_eq!(split, run(1).1);
+}
 
 #[test]
 fn a_slide_smaller_than_the_old_position_tolerance_is_judged_relative_to_itself() {
-    // The struck target's slide moves 0.5 cm with the step, as much as the
-    // whole slide and as much as the 0.5 cm tolerance `converge` once had:
-    // judged against itself it is far from converged. The hunter's 10 cm
-    // of driving does not hide it: the robot that moves most relative to
-    // itself is the one judged.
-    let report = step_convergence(&common::world(SIDE_STRIKE), None, None, 3).unwrap();
+    // Left unsplit, the struck target's slide moves 0.5 cm with the step,
+    // as much as the whole slide and as much as the 0.5 cm tolerance
+    // `converge` once had: judged against itself it is far from converged.
+    // The hunter's 10 cm of driving does not hide it: the robot that moves
+    // most relative to itself is the one judged.
+    let report = step_convergence(&common::world(&side_strike_unsplit()), None, None, 3).unwrap();
     let slide = report
         .quantities
         .iter()
