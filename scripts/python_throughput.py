@@ -4,7 +4,7 @@
 Both run the same world on the same seed and algorithm for the same
 simulated time with nobody driven from Python (`controlled="none"`), so
 both step the identical simulation: `corral run --no-log --duration D`
-(its printed wall time, the run loop alone) and `corral.VectorEnv` with
+(the wall time its summary records, the run loop alone) and `corral.VectorEnv` with
 one world (the step loop alone, timed in Python). Rounds alternate the two;
 the table gives simulated seconds per wall second, the median of rounds,
 and the ratio per round. Pin it to one core as the issue measures it:
@@ -14,9 +14,11 @@ and the ratio per round. Pin it to one core as the issue measures it:
 Needs the package installed (`pip install ./python`) and target/release/corral.
 """
 import argparse
-import re
+import json
+import os
 import statistics
 import subprocess
+import tempfile
 import time
 
 import numpy as np
@@ -25,14 +27,18 @@ import corral
 
 
 def corral_run(world, seed, algorithm, duration_s):
-    out = subprocess.run(
-        ["target/release/corral", "run", world, "--no-log", "--seed", str(seed),
-         "--algorithm", algorithm, "--duration", str(duration_s)],
-        check=True, capture_output=True, text=True,
-    ).stdout
-    simulated = float(re.search(r"simulated ([0-9.]+) s", out).group(1))
-    wall = float(re.search(r"wall ([0-9.]+) s", out).group(1))
-    return simulated / wall
+    # The summary's wall time, in full: the printed one has 3 decimals, a 3%
+    # step on a 0.03 s run.
+    with tempfile.TemporaryDirectory() as scratch:
+        summary = os.path.join(scratch, "summary.json")
+        subprocess.run(
+            ["target/release/corral", "run", world, "--no-log", "--seed", str(seed),
+             "--algorithm", algorithm, "--duration", str(duration_s), "--summary-json", summary],
+            check=True, capture_output=True, text=True,
+        )
+        with open(summary) as f:
+            s = json.load(f)
+    return s["sim_time_s"] / s["wall_time_s"]
 
 
 def vector_env(world, seed, algorithm, duration_s):

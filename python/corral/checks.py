@@ -76,16 +76,6 @@ def action(value, name: str) -> np.ndarray:
     return array
 
 
-def actions_array(value, name: str, shape) -> np.ndarray:
-    """A batch of actions of ``shape``, every entry finite."""
-    array = np.ascontiguousarray(value, dtype=np.float32)
-    if array.shape != tuple(shape):
-        raise ValueError(f"{name}: shape {array.shape}, expected {tuple(shape)}")
-    if not np.isfinite(array).all():
-        raise ValueError(f"{name}: holds NaN or infinity")
-    return array
-
-
 class OwnerThread:
     """The thread that made an env: its Rust core may only be used there."""
 

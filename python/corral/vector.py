@@ -143,17 +143,21 @@ class VectorEnv(GymnasiumVectorEnv):
         self._owner.check("step")
         if not self._started:
             raise RuntimeError("step() before reset(): call reset() first")
-        actions = checks.actions_array(actions, "actions", (self.num_envs, self.num_agents, 2))
-        observations, agent_rewards, terminated, truncated, final = self._core.step(actions)
+        actions = np.ascontiguousarray(actions, dtype=np.float32)
+        shape = (self.num_envs, self.num_agents, 2)
+        if actions.shape != shape:
+            raise ValueError(f"actions: shape {actions.shape}, expected {shape}")
+        # The core checks that every entry is finite.
+        observations, agent_rewards, rewards, terminated, truncated, final = self._core.step(actions)
         infos = {"agent_rewards": agent_rewards, "_agent_rewards": self._every_env}
-        if len(final):
+        if final is not None:
             ended = terminated | truncated
             final_obs = np.full(self.num_envs, None, dtype=object)
             for k, e in enumerate(np.flatnonzero(ended)):
                 final_obs[e] = final[k]
             infos["final_obs"] = final_obs
             infos["_final_obs"] = ended
-        return observations, agent_rewards.sum(axis=1), terminated, truncated, infos
+        return observations, rewards, terminated, truncated, infos
 
     def close_extras(self, **kwargs):
         pass

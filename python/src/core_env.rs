@@ -409,10 +409,14 @@ impl CoreVectorEnv {
     }
 
     /// Step every environment one control period with `actions`
-    /// (num_envs, agents, 2). Returns observations, rewards (num_envs,
-    /// agents), terminated and truncated (num_envs), and the observations
-    /// the ended episodes finished on, in environment order (ended,
-    /// agents, obs_dim), before their environments were reset.
+    /// (num_envs, agents, 2), every entry finite. Returns observations,
+    /// rewards (num_envs, agents), each environment's reward summed over
+    /// its agents (num_envs), terminated and truncated (num_envs), and the
+    /// observations the ended episodes finished on, in environment order
+    /// (ended, agents, obs_dim), before their environments were reset
+    /// (None when none ended). (The check and the sums are done here: numpy's `isfinite().all()`
+    /// and `sum(axis=1)` on arrays this small were a tenth of a paper-world
+    /// step.)
     #[allow(clippy::type_complexity)]
     fn step<'py>(
         &mut self,
@@ -421,9 +425,10 @@ impl CoreVectorEnv {
     ) -> PyResult<(
         Bound<'py, PyArray3<f32>>,
         Bound<'py, PyArray2<f64>>,
+        Bound<'py, PyArray1<f64>>,
         Bound<'py, PyArray1<bool>>,
         Bound<'py, PyArray1<bool>>,
-        Bound<'py, PyArray3<f32>>,
+        Option<Bound<'py, PyArray3<f32>>>,
     )> {
         let view = actions.as_array();
         let (envs, agents) = (self.episodes.len(), self.agents);
@@ -432,6 +437,9 @@ impl CoreVectorEnv {
                 "actions: shape {:?}, expected ({envs}, {agents}, 2)",
                 view.shape()
             )));
+        }
+        if !view.iter().all(|a| a.is_finite()) {
+            return Err(PyValueError::new_err("actions: holds NaN or infinity"));
         }
         let per_env: Vec<Vec<[f32; 2]>> = view
             .outer_iter()
@@ -456,45 +464,58 @@ impl CoreVectorEnv {
         };
         let steps = steps.map_err(runtime)?;
         let mut rewards = Array2::<f64>::zeros((envs, agents));
+        let mut reward_sums = Array1::<f64>::zeros(envs);
         let mut ended = Vec::new();
         let mut final_flat = Vec::new();
         for (e, step) in steps.iter().enumerate() {
             for (a, agent) in step.agents.iter().enumerate() {
                 rewards[[e, a]] = agent.reward;
+                reward_sums[e] += agent.reward;
             }
             if step.terminated || step.truncated {
                 self.episodes[e].observations(&mut final_flat);
                 ended.push(e);
             }
         }
-        let final_observations =
-            Array3::from_shape_vec((ended.len(), agents, self.dim), final_flat)
-                .expect("ended x agents x dim values");
+        let final_observations = if ended.is_empty() {
+            None
+        } else {
+            Some(
+                Array3::from_shape_vec((ended.len(), agents, self.dim), final_flat)
+                    .expect("ended x agents x dim values")
+                    .into_pyarray(py),
+            )
+        };
         // Reset the ended ones, each with the next seed, in index order.
-        let seeds: Vec<(usize, u64)> = ended
-            .iter()
-            .enumerate()
-            .map(|(k, &e)| (e, self.next_seed + k as u64))
-            .collect();
-        self.next_seed += ended.len() as u64;
-        let settings = self.settings.clone();
-        let fresh: Result<Vec<(usize, Episode)>, String> = py.detach(|| {
-            seeds
-                .par_iter()
-                .map(|&(e, seed)| Episode::start(&settings, seed).map(|ep| (e, ep)))
-                .collect()
-        });
-        for (e, episode) in fresh.map_err(runtime)? {
-            self.episodes[e] = episode;
+        // (Only when one ended: handing even an empty list to the pool
+        // costs a thread wake-up.)
+        if !ended.is_empty() {
+            let seeds: Vec<(usize, u64)> = ended
+                .iter()
+                .enumerate()
+                .map(|(k, &e)| (e, self.next_seed + k as u64))
+                .collect();
+            self.next_seed += ended.len() as u64;
+            let settings = self.settings.clone();
+            let fresh: Result<Vec<(usize, Episode)>, String> = py.detach(|| {
+                seeds
+                    .par_iter()
+                    .map(|&(e, seed)| Episode::start(&settings, seed).map(|ep| (e, ep)))
+                    .collect()
+            });
+            for (e, episode) in fresh.map_err(runtime)? {
+                self.episodes[e] = episode;
+            }
         }
         let terminated: Array1<bool> = steps.iter().map(|s| s.terminated).collect();
         let truncated: Array1<bool> = steps.iter().map(|s| s.truncated).collect();
         Ok((
             self.observations().into_pyarray(py),
             rewards.into_pyarray(py),
+            reward_sums.into_pyarray(py),
             terminated.into_pyarray(py),
             truncated.into_pyarray(py),
-            final_observations.into_pyarray(py),
+            final_observations,
         ))
     }
 
