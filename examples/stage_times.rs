@@ -7,8 +7,12 @@ use corral::simulation::{Stage, StageTimes};
 
 fn main() {
     let mut arguments = std::env::args().skip(1);
-    let world = arguments.next().unwrap_or_else(|| "worlds/swarm_hunt.toml".into());
-    let seconds: f64 = arguments.next().map_or(20.0, |s| s.parse().expect("seconds"));
+    let world = arguments
+        .next()
+        .unwrap_or_else(|| "worlds/swarm_hunt.toml".into());
+    let seconds: f64 = arguments
+        .next()
+        .map_or(20.0, |s| s.parse().expect("seconds"));
     let spec = corral::WorldSpec::load(Path::new(&world)).expect("world");
     let mut sim = corral::Simulation::new(&spec, None, None).expect("simulation");
     let steps = (seconds / spec.file.timing.physics_dt_s).round() as usize;
@@ -24,7 +28,10 @@ fn main() {
         }
     }
     let total_ms = started.elapsed().as_secs_f64() * 1e3;
-    println!("{world}: {:.4} ms per step over {steps} steps", total_ms / steps as f64);
+    println!(
+        "{world}: {:.4} ms per step over {steps} steps",
+        total_ms / steps as f64
+    );
     for stage in Stage::ALL {
         let ms = times.total_ns(stage) as f64 / 1e6;
         println!(

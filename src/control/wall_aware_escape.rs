@@ -238,7 +238,10 @@ impl Controller for WallAwareEscape {
                     let point = me
                         + Vector2::new(crate::math::cos(toward), crate::math::sin(toward))
                             * (2.0 * radius);
-                    context.map.static_map.clearance_up_to_cm(point, 4.0 * radius)
+                    context
+                        .map
+                        .static_map
+                        .clearance_up_to_cm(point, 4.0 * radius)
                 };
                 let left = side_room(1.0) >= side_room(-1.0);
                 twist.omega_rad_s = twist.omega_rad_s.abs() * if left { 1.0 } else { -1.0 };

@@ -74,7 +74,8 @@ impl ImpactForecast {
             if distance <= 0.0 {
                 return false;
             }
-            let radii = scene.robots[i].drive.limits.radius_cm + scene.robots[j].drive.limits.radius_cm;
+            let radii =
+                scene.robots[i].drive.limits.radius_cm + scene.robots[j].drive.limits.radius_cm;
             let gap_cm = distance - radii;
             // Positive when the two move apart.
             let normal_speed = (b.linvel() - a.linvel()).dot(between / distance);

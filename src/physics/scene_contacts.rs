@@ -17,9 +17,7 @@ impl PhysicsScene {
 
     /// How deep each open contact's bodies overlap now, cm: (robot, what
     /// it touches, depth).
-    pub fn open_depths(
-        &self,
-    ) -> impl Iterator<Item = (usize, ContactParty, f64)> + '_ {
+    pub fn open_depths(&self) -> impl Iterator<Item = (usize, ContactParty, f64)> + '_ {
         self.contacts.open_depths(&self.world)
     }
 

@@ -72,7 +72,10 @@ fn a_trial_row_counts_up_to_the_capture_and_the_hold_apart() {
             assert!(energy > 0.0, "{at}: holding the ring costs energy");
             hold_contacts += watched.hold_contacts.expect("the hold's contacts");
         }
-        assert!(captured >= 5, "{algorithm:?} captured {captured} of 6 seeds");
+        assert!(
+            captured >= 5,
+            "{algorithm:?} captured {captured} of 6 seeds"
+        );
     }
     assert!(hold_contacts > 0, "hunters pressing the target touch it");
 }

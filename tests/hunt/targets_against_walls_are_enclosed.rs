@@ -107,5 +107,10 @@ fn a_target_a_hunter_width_from_the_bottom_wall_is_enclosed() {
     // the wall, and a few millimetres off their slots the target fits
     // through. Before such near-passages were closed, 3 and 5 of these 5
     // seeds timed out.
-    enclosed_at(&[9.9, 10.5], |y| (300.0, y), [150.0, 60.0, 450.0, 200.0], 120.0);
+    enclosed_at(
+        &[9.9, 10.5],
+        |y| (300.0, y),
+        [150.0, 60.0, 450.0, 200.0],
+        120.0,
+    );
 }

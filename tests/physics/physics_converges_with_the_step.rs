@@ -274,7 +274,6 @@ fn the_golden_impact_worlds_converge_at_their_own_step() {
     }
 }
 
-
 /// The golden side strike (#47's world) with its impact steps left whole,
 /// as every step was before impacts were split: the target slides about
 /// 0.5 cm at 1/60 and 1.06 cm at 1/960.
@@ -292,13 +291,15 @@ fn struck_slide_cm(spec: &WorldSpec, dt_s: f64) -> f64 {
 }
 
 #[test]
-fn side_and_heavy_strikes_slide_within_ten_percent_of_their_converged_slides_at_the_default_step()
-{
+fn side_and_heavy_strikes_slide_within_ten_percent_of_their_converged_slides_at_the_default_step() {
     for (name, at_least_cm) in [("side_strike", 0.8), ("heavy_strike", 0.2)] {
         let spec = golden(name);
         let default = struck_slide_cm(&spec, 1.0 / 60.0);
         let converged = struck_slide_cm(&spec, 1.0 / 960.0);
-        assert!(converged > at_least_cm, "{name}: the target slides {converged} cm");
+        assert!(
+            converged > at_least_cm,
+            "{name}: the target slides {converged} cm"
+        );
         let off = (default - converged).abs() / converged;
         assert!(
             off <= 0.10,
@@ -334,7 +335,11 @@ fn steps_without_an_impact_are_not_split() {
             .map(|i| {
                 let body = sim.scene.body(i);
                 let p = body.translation();
-                [p.x.to_bits(), p.y.to_bits(), body.rotation().angle().to_bits()]
+                [
+                    p.x.to_bits(),
+                    p.y.to_bits(),
+                    body.rotation().angle().to_bits(),
+                ]
             })
             .collect();
         (hunter_contacts, poses)
