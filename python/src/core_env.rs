@@ -414,9 +414,9 @@ impl CoreVectorEnv {
     /// its agents (num_envs), terminated and truncated (num_envs), and the
     /// observations the ended episodes finished on, in environment order
     /// (ended, agents, obs_dim), before their environments were reset
-    /// (None when none ended). (The check and the sums are done here: numpy's `isfinite().all()`
-    /// and `sum(axis=1)` on arrays this small were a tenth of a paper-world
-    /// step.)
+    /// (None when none ended). The check and the sums are done here:
+    /// numpy's `isfinite().all()` and `sum(axis=1)` on arrays this small
+    /// were a tenth of a paper-world step.
     #[allow(clippy::type_complexity)]
     fn step<'py>(
         &mut self,

@@ -147,11 +147,7 @@ fn narrow_wall_passages(
             if !slots[j].is_virtual {
                 continue;
             }
-            let apart_rad = wrap_angle(slots[j].angle_rad - slots[k].angle_rad);
-            let steps = (apart_rad.abs() / SLIDE_STEP_RAD).floor() as usize;
-            let closing = (1..steps)
-                .map(|m| slots[k].angle_rad + apart_rad.signum() * m as f64 * SLIDE_STEP_RAD)
-                .map(|angle| slot_at(center_cm, layout.radius_cm, angle, false))
+            let closing = ring_slots_between(&slots[k], &slots[j], center_cm, layout)
                 .take_while(|slot| fits(slot.position_cm, layout, map))
                 .find(|slot| !leaves_a_passage(slot));
             if let Some(slot) = closing {
@@ -171,15 +167,25 @@ fn slide_towards(
     layout: &FormationLayout,
     map: &StaticMap,
 ) -> Option<Slot> {
-    let apart_rad = wrap_angle(neighbour.angle_rad - blocked.angle_rad);
+    ring_slots_between(blocked, neighbour, center_cm, layout).find(|slot| {
+        (slot.position_cm - neighbour.position_cm).norm() >= 2.0 * layout.hunter_radius_cm
+            && fits(slot.position_cm, layout, map)
+    })
+}
+
+/// The real slots on the ring from `from` towards `to`, one
+/// [`SLIDE_STEP_RAD`] apart, short of both.
+fn ring_slots_between<'a>(
+    from: &'a Slot,
+    to: &Slot,
+    center_cm: Point2<f64>,
+    layout: &'a FormationLayout,
+) -> impl Iterator<Item = Slot> + 'a {
+    let apart_rad = wrap_angle(to.angle_rad - from.angle_rad);
     let steps = (apart_rad.abs() / SLIDE_STEP_RAD).floor() as usize;
     (1..steps)
-        .map(|m| blocked.angle_rad + apart_rad.signum() * m as f64 * SLIDE_STEP_RAD)
-        .map(|angle| slot_at(center_cm, layout.radius_cm, angle, false))
-        .find(|slot| {
-            (slot.position_cm - neighbour.position_cm).norm() >= 2.0 * layout.hunter_radius_cm
-                && fits(slot.position_cm, layout, map)
-        })
+        .map(move |m| from.angle_rad + apart_rad.signum() * m as f64 * SLIDE_STEP_RAD)
+        .map(move |angle| slot_at(center_cm, layout.radius_cm, angle, false))
 }
 
 #[cfg(test)]

@@ -68,9 +68,9 @@ impl Simulation {
         clock.lap(Stage::Split);
         let time_after_s = self.step_end_s();
         for part in 0..parts {
-            self.actuate(parts);
+            self.actuate();
             clock.lap(Stage::Actuate);
-            self.advance_physics(part, parts);
+            self.advance_physics(part, parts, time_after_s);
             clock.lap(Stage::Physics);
             self.measure(time_after_s);
             clock.lap(Stage::Measure);
@@ -254,20 +254,22 @@ impl Simulation {
     }
 
     /// Split: reads the bodies rapier tracks in pairs; writes how many
-    /// equal parts this step is run in: more than one when two robots meet
-    /// or bounce apart in it (an impact, [`ImpactForecast`](crate::physics::ImpactForecast)), 1 otherwise.
+    /// equal parts this step is run in (more than one when two robots meet
+    /// or bounce apart in it, an impact:
+    /// [`ImpactForecast`](crate::physics::ImpactForecast); 1 otherwise) and
+    /// the scene's step length, one part's.
     fn split_for_impacts(&mut self) -> usize {
-        let dt = self.spec.dt_s() as f32;
-        self.impact_forecast.parts_for_step(&self.scene, dt)
+        let dt = self.spec.dt_s();
+        let parts = self.impact_forecast.parts_for_step(&self.scene, dt as f32);
+        self.scene
+            .set_part_dt(if parts == 1 { dt } else { dt / parts as f64 } as f32);
+        parts
     }
 
     /// Actuate: reads the commands; the drive turns each into bounded wheel
     /// impulses on its body (none for a robot whose energy is spent), over
-    /// one of the step's `parts`.
-    fn actuate(&mut self, parts: usize) {
-        let dt = self.spec.dt_s();
-        self.scene
-            .set_part_dt(if parts == 1 { dt } else { dt / parts as f64 } as f32);
+    /// one part of the step.
+    fn actuate(&mut self) {
         let (stats, commands) = (&self.stats, &self.commands);
         self.scene.actuate_all(|i| {
             if stats[i].exhausted_at_s.is_some() {
@@ -287,19 +289,23 @@ impl Simulation {
     /// Physics: advances rapier's world by part `part` of the step's
     /// `parts` (on the run's physics thread), the clock with the last part,
     /// then adds the contacts that started to the run's counts. A contact
-    /// that starts in any part is stamped with the step's end, as the log
-    /// records it.
-    fn advance_physics(&mut self, part: usize, parts: usize) {
-        let time_s = self.step_end_s();
+    /// that starts in any part is stamped `time_after_s`, the step's end,
+    /// as the log records it.
+    fn advance_physics(&mut self, part: usize, parts: usize, time_after_s: f64) {
         if part + 1 == parts {
             self.step_index += 1;
         }
         let scene = &mut self.scene;
-        let counted = scene.contact_changes().started.len();
+        // The first part starts the step's list of changes afresh.
+        let counted = if part == 0 {
+            0
+        } else {
+            scene.contact_changes().started.len()
+        };
         let contacts = self
             .threads
-            .physics(|| scene.step_physics(time_s, part == 0));
-        self.count_collisions(contacts, if part == 0 { 0 } else { counted });
+            .physics(|| scene.step_physics(time_after_s, part == 0));
+        self.count_collisions(contacts, counted);
     }
 
     /// Physics, the counts: adds the last part's contact starts (those of
