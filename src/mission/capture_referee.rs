@@ -1,9 +1,9 @@
 //! The capture referee: enclosed since when, captured when, and, for a target that keeps escaping, whether and where it broke out.
 
-use nalgebra::Point2;
 use serde::{Deserialize, Serialize};
 
-use crate::mission::exit_gap::{ExitGap, GapSide, side_of};
+use crate::mission::blockers_round::{BlockersRound, GapSide, PassedGap};
+use crate::mission::static_map::StaticMap;
 
 /// How a captured target got out: when the enclosure opened for good, and
 /// the gap it left through.
@@ -11,26 +11,34 @@ use crate::mission::exit_gap::{ExitGap, GapSide, side_of};
 pub struct BreakOut {
     /// When the enclosure opened (it then stayed open for the hold time), s.
     pub time_s: f64,
-    /// The blockers either side of the target's path out: as seen from
-    /// where it was when the enclosure opened, either side of where it went.
+    /// The blockers either side of the target's path out: the two whose
+    /// segment its centre crossed as the enclosure opened (see
+    /// [`CaptureReferee::watch`]).
     pub between: [GapSide; 2],
     /// The free width between those two blockers' surfaces when the
-    /// target's centre crossed the line between them, cm: interpolated
+    /// target's centre crossed the segment between them, cm: interpolated
     /// between the referee's ticks either side of the crossing (or, if it
-    /// had not crossed it by the break-out, their width then).
+    /// crossed none by the break-out, the widest opening round it when the
+    /// enclosure opened).
     pub gap_cm: f64,
 }
 
-/// A captured target's open enclosure: since when, from where, and the
-/// last look at the gap it is leaving through (where the target was, and
-/// the gap; kept once crossed).
+/// A captured target's open enclosure: since when, the widest opening
+/// round the target then, and the gap it passed through (kept once found).
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Opening {
     time_s: f64,
-    from_cm: Point2<f64>,
-    /// The widest opening round the target when its enclosure opened.
-    opened_through: ([GapSide; 2], f64),
-    last: Option<(Point2<f64>, ExitGap)>,
+    opened_through: PassedGap,
+    passed: Option<PassedGap>,
+}
+
+/// What the referee last saw round a captured target that keeps escaping:
+/// the blockers at the last tick, and the last gap it passed through while
+/// still enclosed, with when.
+#[derive(Debug, Clone, Default, PartialEq)]
+struct Watch {
+    last_look: Option<BlockersRound>,
+    passed_while_enclosed: Option<(f64, PassedGap)>,
 }
 
 /// Keeps the referee's view of each target.
@@ -44,6 +52,8 @@ pub struct CaptureReferee {
     /// Since when a captured target's enclosure has been open, from where,
     /// and the gap it is leaving through.
     open_since: Vec<Option<Opening>>,
+    /// The blockers round each captured target, tick to tick.
+    watches: Vec<Watch>,
     /// Each captured target's break-out, if it broke out.
     pub broke_out: Vec<Option<BreakOut>>,
 }
@@ -56,6 +66,7 @@ impl CaptureReferee {
             enclosed_since_s: vec![None; target_count],
             captured_at_s: vec![None; target_count],
             open_since: vec![None; target_count],
+            watches: vec![Watch::default(); target_count],
             broke_out: vec![None; target_count],
         }
     }
@@ -77,59 +88,59 @@ impl CaptureReferee {
         false
     }
 
-    /// Watch captured target `k` that keeps escaping, now at
-    /// `position_cm`: an enclosure open for the hold time (as long as a
-    /// capture needs) is a break-out, dated from when it opened. While it
-    /// is open, `exit` is asked each tick, until the target has crossed it,
-    /// for the gap it is leaving through from where it was when the
-    /// enclosure opened; the break-out names the first one crossed, with its
-    /// width at the crossing, or, if the target crossed none, the opening
-    /// `opening_now` found round it on the tick the enclosure opened.
-    /// Returns the break-out on the tick it is confirmed.
+    /// Watch captured target `k` that keeps escaping: an enclosure open
+    /// for the hold time (as long as a capture needs) is a break-out, dated
+    /// from when it opened. `look` is asked each tick for the blockers round
+    /// the target, to see which two of them it passes between. The
+    /// break-out names the gap it passed through on the tick the enclosure
+    /// opened, or the last one in the hold time before (a target that
+    /// squeezes between two hunters is enclosed until its centre is past
+    /// them), or else the first one after, with its width at the crossing;
+    /// if it passed none, the widest opening round it on the tick the
+    /// enclosure opened. Returns the break-out on the tick it is confirmed.
     pub fn watch(
         &mut self,
         k: usize,
         enclosed: bool,
         time_s: f64,
-        position_cm: Point2<f64>,
-        exit: impl FnOnce(Point2<f64>) -> Option<ExitGap>,
-        opening_now: impl FnOnce() -> ([GapSide; 2], f64),
+        look: impl FnOnce() -> BlockersRound,
+        map: &StaticMap,
     ) -> Option<BreakOut> {
         if self.captured_at_s[k].is_none() || self.broke_out[k].is_some() {
             return None;
         }
+        let watch = &mut self.watches[k];
+        let now = look();
+        let passed = watch
+            .last_look
+            .as_ref()
+            .and_then(|before| now.passed_since(before, map));
         if enclosed {
+            if let Some(gap) = passed {
+                watch.passed_while_enclosed = Some((time_s, gap));
+            }
+            watch.last_look = Some(now);
             self.open_since[k] = None;
             return None;
         }
-        let opening = self.open_since[k].get_or_insert_with(|| Opening {
-            time_s,
-            from_cm: position_cm,
-            opened_through: opening_now(),
-            last: None,
-        });
-        if !opening.last.is_some_and(|(_, e)| e.crossed)
-            && let Some(mut found) = exit(opening.from_cm)
-        {
-            if found.crossed
-                && let Some((before_cm, before)) = opening.last
-                && before.between == found.between
-                && let Some((a, b)) = found.line_cm
-            {
-                found.gap_cm =
-                    width_at_crossing(before_cm, before.gap_cm, position_cm, found.gap_cm, a, b);
+        let hold_s = self.hold_s;
+        let opening = self.open_since[k].get_or_insert_with(|| {
+            let recent = watch
+                .passed_while_enclosed
+                .filter(|(t, _)| time_s - t < hold_s + 1e-9)
+                .map(|(_, gap)| gap);
+            Opening {
+                time_s,
+                opened_through: now.widest_opening(map),
+                passed: passed.or(recent),
             }
-            opening.last = Some((position_cm, found));
-        }
-        if time_s - opening.time_s < self.hold_s - 1e-9 {
+        });
+        opening.passed = opening.passed.or(passed);
+        watch.last_look = Some(now);
+        if time_s - opening.time_s < hold_s - 1e-9 {
             return None;
         }
-        // Not crossed: the ring opened round a target that stayed put, and
-        // the break-out is the opening it had when the ring opened.
-        let (between, gap_cm) = match opening.last {
-            Some((_, e)) if e.crossed => (e.between, e.gap_cm),
-            _ => opening.opened_through,
-        };
+        let (between, gap_cm) = opening.passed.unwrap_or(opening.opened_through);
         let out = BreakOut {
             time_s: opening.time_s,
             between,
@@ -157,26 +168,10 @@ impl CaptureReferee {
     }
 }
 
-/// The width `before_cm`'s and `now_cm`'s looks gave a gap, interpolated to
-/// where the path between them crosses the line from `a` to `b`.
-fn width_at_crossing(
-    before_cm: Point2<f64>,
-    width_before_cm: f64,
-    now_cm: Point2<f64>,
-    width_now_cm: f64,
-    a: Point2<f64>,
-    b: Point2<f64>,
-) -> f64 {
-    let (d_before, d_now) = (side_of((a, b), before_cm), side_of((a, b), now_cm));
-    if (d_before - d_now).abs() < 1e-12 {
-        return width_now_cm;
-    }
-    let fraction = (d_before / (d_before - d_now)).clamp(0.0, 1.0);
-    width_before_cm + fraction * (width_now_cm - width_before_cm)
-}
-
 #[cfg(test)]
 mod tests {
+    use nalgebra::Point2;
+
     use super::*;
 
     #[test]
@@ -192,60 +187,112 @@ mod tests {
 
     #[test]
     fn a_break_out_is_an_opening_that_lasts_the_hold_time() {
+        let map = StaticMap::new(600.0, 280.0, 20.0, Vec::new());
         let mut referee = CaptureReferee::new(1, 1.0);
         referee.update(0, true, 0.0);
         assert!(referee.update(0, true, 1.0));
-        // Two hunters at (-10, 10) and (10, 10): the line y = 10. The
-        // target walks up from the origin.
-        let line = Some((Point2::new(-10.0, 10.0), Point2::new(10.0, 10.0)));
-        let exit = |gap_cm: f64, crossed: bool| {
-            move |_: Point2<f64>| {
-                Some(ExitGap {
-                    between: [GapSide::Hunter(1), GapSide::Hunter(2)],
-                    gap_cm,
-                    line_cm: line,
-                    crossed,
-                })
+        // Hunters 1 and 2 at x = 300 -+ `half`, on the line y = 150; the
+        // target walks up x = 300 from y = 140.
+        let map_ref = &map;
+        let look = |half: f64, y: f64| {
+            move || {
+                let hunters = [
+                    (1, Point2::new(300.0 - half, 150.0), 5.0),
+                    (2, Point2::new(300.0 + half, 150.0), 5.0),
+                ];
+                BlockersRound::look(Point2::new(300.0, y), &hunters, map_ref, 30.0)
             }
         };
-        let at = |y: f64| Point2::new(0.0, y);
-        let no_opening = || -> ([GapSide; 2], f64) { ([GapSide::Surface, GapSide::Surface], 99.0) };
         // A flicker is not a break-out.
         assert!(
             referee
-                .watch(0, false, 2.0, at(0.0), exit(12.0, false), no_opening)
+                .watch(0, false, 2.0, look(11.0, 140.0), &map)
                 .is_none()
         );
         assert!(
             referee
-                .watch(0, true, 2.1, at(0.0), exit(12.0, false), no_opening)
+                .watch(0, true, 2.1, look(11.0, 140.0), &map)
                 .is_none()
         );
         assert!(
             referee
-                .watch(0, false, 3.0, at(0.0), exit(12.0, false), no_opening)
+                .watch(0, false, 3.0, look(11.0, 140.0), &map)
                 .is_none()
         );
         assert_eq!(referee.contained(0, 10.0, 3.5), None);
         assert!(
             referee
-                .watch(0, false, 3.2, at(8.0), exit(12.0, false), no_opening)
+                .watch(0, false, 3.2, look(11.0, 148.0), &map)
                 .is_none()
         );
-        // Crossed between y = 8 and y = 12, halfway: the width then, half
-        // way from 12 to 8 cm. A later, wider look is not the exit.
+        // Crossed between y = 148 and y = 152, halfway, while the hunters
+        // closed from a 12 to an 8 cm gap: a 10 cm gap then. A later,
+        // wider look is not the exit.
         assert!(
             referee
-                .watch(0, false, 3.4, at(12.0), exit(8.0, true), no_opening)
+                .watch(0, false, 3.4, look(9.0, 152.0), &map)
                 .is_none()
         );
         let out = referee
-            .watch(0, false, 4.0, at(40.0), exit(30.0, true), no_opening)
+            .watch(0, false, 4.0, look(30.0, 180.0), &map)
             .expect("out after 1 s open");
         assert_eq!(out.time_s, 3.0);
-        assert!((out.gap_cm - 10.0).abs() < 1e-12, "{out:?}");
+        assert_eq!(out.between, [GapSide::Hunter(1), GapSide::Hunter(2)]);
+        assert!((out.gap_cm - 10.0).abs() < 1e-9, "{out:?}");
         assert_eq!(referee.contained(0, 10.0, 4.0), Some(false));
         // A break-out after the window still leaves the capture contained.
         assert_eq!(referee.contained(0, 1.5, 4.0), Some(true));
+    }
+
+    #[test]
+    fn a_ring_that_opens_round_a_still_target_names_its_widest_opening() {
+        let map = StaticMap::new(600.0, 280.0, 20.0, Vec::new());
+        let mut referee = CaptureReferee::new(1, 1.0);
+        referee.update(0, true, 0.0);
+        assert!(referee.update(0, true, 1.0));
+        // Three hunters round a still target; the one below has left.
+        let look = || {
+            let hunters = [
+                (0, Point2::new(320.0, 140.0), 5.0),
+                (1, Point2::new(300.0, 160.0), 5.0),
+                (2, Point2::new(280.0, 140.0), 5.0),
+            ];
+            BlockersRound::look(Point2::new(300.0, 140.0), &hunters, &map, 30.0)
+        };
+        assert!(referee.watch(0, false, 2.0, look, &map).is_none());
+        let out = referee.watch(0, false, 3.0, look, &map).expect("open 1 s");
+        assert_eq!(out.between, [GapSide::Hunter(2), GapSide::Hunter(0)]);
+        assert!((out.gap_cm - 30.0).abs() < 1e-9, "{out:?}");
+    }
+
+    #[test]
+    fn a_target_that_squeezed_out_while_enclosed_names_that_gap() {
+        let map = StaticMap::new(600.0, 280.0, 20.0, Vec::new());
+        let mut referee = CaptureReferee::new(1, 1.0);
+        referee.update(0, true, 0.0);
+        assert!(referee.update(0, true, 1.0));
+        // Hunters 1 and 2 pressed 9.99 cm apart on y = 150, a third far
+        // below; the target's centre crosses their line while the referee
+        // still counts it enclosed, and the ring opens two ticks later.
+        let map_ref = &map;
+        let look = |y: f64| {
+            move || {
+                let hunters = [
+                    (1, Point2::new(295.005, 150.0), 5.0),
+                    (2, Point2::new(314.995, 150.0), 5.0),
+                    (3, Point2::new(305.0, 120.0), 5.0),
+                ];
+                BlockersRound::look(Point2::new(305.0, y), &hunters, map_ref, 40.0)
+            }
+        };
+        assert!(referee.watch(0, true, 2.0, look(149.0), &map).is_none());
+        assert!(referee.watch(0, true, 2.1, look(151.0), &map).is_none());
+        assert!(referee.watch(0, false, 2.2, look(153.0), &map).is_none());
+        let out = referee
+            .watch(0, false, 3.2, look(160.0), &map)
+            .expect("out after 1 s open");
+        assert_eq!(out.time_s, 2.2);
+        assert_eq!(out.between, [GapSide::Hunter(1), GapSide::Hunter(2)]);
+        assert!((out.gap_cm - 9.99).abs() < 1e-9, "{out:?}");
     }
 }

@@ -1,8 +1,8 @@
 //! Mission logic: target location, messages and the radio, slot assignment, the capture referee.
 
+mod blockers_round;
 mod capture;
 mod capture_referee;
-mod exit_gap;
 mod fault_schedule;
 mod location;
 mod mailbox;
@@ -14,9 +14,9 @@ mod slot_assignment;
 mod spatial_grid;
 mod static_map;
 
+pub use blockers_round::{BlockersRound, GapSide, PassedGap};
 pub use capture::is_enclosed;
 pub use capture_referee::{BreakOut, CaptureReferee};
-pub use exit_gap::{ExitGap, GapSide, Line, escape_gap, exit_gap, widest_opening};
 pub use fault_schedule::{
     FaultSchedule, RadioConditions, ScheduledFault, describe as describe_fault,
 };

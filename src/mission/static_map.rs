@@ -87,9 +87,17 @@ impl StaticMap {
     /// The shapes nearer than `reach_cm` to `point_cm`, and perhaps a few
     /// more a little farther, in the map's order (walls first).
     pub fn shapes_near(&self, point_cm: Point2<f64>, reach_cm: f64) -> Vec<&(Pose, SharedShape)> {
+        self.shape_indices_near(point_cm, reach_cm)
+            .into_iter()
+            .map(|k| &self.shapes()[k])
+            .collect()
+    }
+
+    /// [`Self::shapes_near`] as indices into [`Self::shapes`], ascending.
+    pub fn shape_indices_near(&self, point_cm: Point2<f64>, reach_cm: f64) -> Vec<usize> {
         let mut near: Vec<usize> = self.shapes.near(to_f32(point_cm), reach_cm).collect();
         near.sort_unstable();
-        near.into_iter().map(|k| &self.shapes()[k]).collect()
+        near
     }
 
     /// Distance from a point to the nearest wall or obstacle (0 inside one).

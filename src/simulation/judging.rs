@@ -4,7 +4,7 @@ use nalgebra::Point2;
 
 use super::Simulation;
 use crate::metrics::{Outcome, RobotSummary, RunSummary, TargetSummary};
-use crate::mission::{EventKind, GapSide, MissionEvent, exit_gap, is_enclosed, widest_opening};
+use crate::mission::{BlockersRound, EventKind, GapSide, MissionEvent, is_enclosed};
 use crate::physics::RobotKind;
 use crate::world::CapturedTarget;
 
@@ -105,18 +105,14 @@ impl Simulation {
         let map = &self.hunter_map.static_map;
         let reach = self.spec.file.capture.distance_cm + 2.0 * self.radius_cm(index);
         let robots = &self.scene.robots;
-        let sides = || -> Vec<(usize, Point2<f64>, f64)> {
-            nearby
+        let look = || {
+            let sides: Vec<(usize, Point2<f64>, f64)> = nearby
                 .iter()
                 .map(|&i| (i, positions[i], f64::from(robots[i].drive.limits.radius_cm)))
-                .collect()
+                .collect();
+            BlockersRound::look(position, &sides, map, reach)
         };
-        let exit = |from_cm| exit_gap(from_cm, position, &sides(), map, reach);
-        let opening_now = || widest_opening(position, &sides(), map, reach);
-        let Some(out) = self
-            .referee
-            .watch(k, enclosed, time_s, position, exit, opening_now)
-        else {
+        let Some(out) = self.referee.watch(k, enclosed, time_s, look, map) else {
             return;
         };
         let side = |s: GapSide| match s {

@@ -8,6 +8,7 @@ use crate::common;
 use common::simulation;
 use corral::metrics::Outcome;
 use corral::mission::GapSide;
+use corral::world::Algorithm;
 
 /// Six hunters on a circle of `ring_radius_cm` round a target at (300,
 /// 140), facing it, all running `segments`; the target flees with the
@@ -135,3 +136,42 @@ fn a_target_that_stops_ends_the_run_at_its_capture_and_reports_no_containment() 
     assert_eq!(target.contained, None);
     assert!(target.break_out.is_none());
 }
+
+#[test]
+fn every_recorded_break_out_is_a_gap_the_target_fitted_through() {
+    // The paper world with the escaping target kept escaping once caught:
+    // rings that press in and drift with it, and break-outs between hunters
+    // and beside walls. The recorded gap is the one the target's centre
+    // crossed, as wide as it was then, so the target's body fitted: no
+    // narrower than its diameter, less what the contact solver lets two
+    // pressed bodies overlap. (Recording the gap ahead of the target when
+    // its ring opened, or the line between hunters that drifted past where
+    // it had been, gave 9.58 cm at rigid seed 2.)
+    let paper = std::fs::read_to_string("worlds/paper.toml").unwrap();
+    let world = paper.replace("policy = \"paper_escape\"", "policy = \"escape\"")
+        + "\n[capture]\ncaptured_target = \"keeps_escaping\"\n";
+    let spec = common::world(&world);
+    let diameter_cm = 2.0 * spec.file.targets.model.radius_cm;
+    let mut break_outs = 0;
+    for algorithm in [Algorithm::Rigid, Algorithm::Adaptive] {
+        for seed in 1..=12 {
+            let mut sim = corral::Simulation::new(&spec, Some(seed), Some(algorithm)).unwrap();
+            let summary = sim.run_to_end(None);
+            let Some(out) = summary.targets[0].break_out else {
+                continue;
+            };
+            break_outs += 1;
+            assert!(
+                out.gap_cm >= diameter_cm - SOLVER_OVERLAP_CM,
+                "{algorithm:?} seed {seed}: recorded a {} cm gap for a {diameter_cm} cm target: {out:?}",
+                out.gap_cm
+            );
+        }
+    }
+    assert!(break_outs >= 6, "only {break_outs} break-outs to judge");
+}
+
+/// How far two pressed bodies overlap at most in these hunts, both
+/// contacts together, cm (rapier keeps each within about 0.01 cm; pressing
+/// hunters push a little past it).
+const SOLVER_OVERLAP_CM: f64 = 0.05;
