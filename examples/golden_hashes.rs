@@ -5,7 +5,6 @@ use std::path::Path;
 
 use corral::metrics::TrajectoryHash;
 use corral::{Simulation, WorldSpec};
-use rayon::prelude::*;
 
 fn main() {
     let jobs: usize = std::env::args()
@@ -18,23 +17,15 @@ fn main() {
         .filter(|p| p.extension().is_some_and(|e| e == "toml"))
         .collect();
     worlds.sort();
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(jobs)
-        .build()
-        .unwrap();
-    let hashes: Vec<String> = pool.install(|| {
-        worlds
-            .par_iter()
-            .map(|world| {
-                let spec = WorldSpec::load(Path::new(world)).unwrap();
-                let mut sim = Simulation::new(&spec, None, None).unwrap();
-                let mut hash = TrajectoryHash::new(60);
-                let end = (spec.file.timing.max_time_s / spec.dt_s()).round() as u64;
-                while sim.steps() < end && sim.step_with(&mut hash).unwrap().is_none() {}
-                hash.hex()
-            })
-            .collect()
-    });
+    let hashes: Vec<String> = corral::experiments::run_side_by_side(jobs, &worlds, |world| {
+        let spec = WorldSpec::load(Path::new(world))?;
+        let mut sim = Simulation::new(&spec, None, None)?;
+        let mut hash = TrajectoryHash::new(60);
+        let end = (spec.file.timing.max_time_s / spec.dt_s()).round() as u64;
+        while sim.steps() < end && sim.step_with(&mut hash)?.is_none() {}
+        Ok(hash.hex())
+    })
+    .unwrap();
     println!("build {} on {jobs} threads", corral::logging::build_name());
     for (world, hash) in worlds.iter().zip(hashes) {
         println!(

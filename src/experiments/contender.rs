@@ -1,11 +1,9 @@
 //! Comparisons from Rust with your own hunter controller next to the built-in algorithms: the same seeds, the same physics, the same table.
 
-use rayon::prelude::*;
-
 use crate::control::NamedFactory;
 use crate::error::Result;
 use crate::experiments::contender_order::ContenderOrder;
-use crate::experiments::thread_pool::thread_pool;
+use crate::experiments::side_by_side::run_side_by_side;
 use crate::experiments::trial_result::TrialResult;
 use crate::simulation::Simulation;
 use crate::world::{Algorithm, WorldSpec};
@@ -69,9 +67,5 @@ pub fn run_contenders(
     let plan: Vec<(&Contender, u64)> = (0..trials as u64)
         .flat_map(|k| contenders.iter().map(move |c| (c, seed_base + k)))
         .collect();
-    thread_pool(jobs)?.install(|| {
-        plan.par_iter()
-            .map(|(contender, seed)| contender.run(spec, *seed))
-            .collect()
-    })
+    run_side_by_side(jobs, &plan, |(contender, seed)| contender.run(spec, *seed))
 }

@@ -16,6 +16,7 @@ mod reproduce_condition;
 mod reproduction;
 mod shard;
 mod shard_manifest;
+mod side_by_side;
 mod spread_comparison;
 mod statistics;
 mod survival;
@@ -23,7 +24,6 @@ mod survival_plot;
 mod survival_summary;
 mod sweep;
 mod sweep_summary;
-mod thread_pool;
 mod trial_plan;
 mod trial_result;
 
@@ -48,6 +48,7 @@ pub use reproduction::{
 };
 pub use shard::Shard;
 pub use shard_manifest::{MANIFEST_FILE, MAX_TRIALS, ShardManifest};
+pub use side_by_side::run_side_by_side;
 pub use spread_comparison::{
     BOOTSTRAP_RESAMPLES, SpreadComparison, brown_forsythe, compare_spread,
 };

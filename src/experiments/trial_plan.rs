@@ -1,12 +1,10 @@
 //! Planning and running a comparison's trials: which seeds and contenders, on how many threads, in canonical order.
 
-use rayon::prelude::*;
-
 use crate::error::Result;
 use crate::experiments::contender::Contender;
 use crate::experiments::contender_order::ContenderOrder;
 use crate::experiments::shard::Shard;
-use crate::experiments::thread_pool::thread_pool;
+use crate::experiments::side_by_side::run_side_by_side;
 use crate::experiments::trial_result::TrialResult;
 use crate::world::{Algorithm, WorldSpec};
 
@@ -51,15 +49,10 @@ pub fn run_trials(
     jobs: usize,
     tick: &(dyn Fn() + Sync),
 ) -> Result<Vec<TrialResult>> {
-    thread_pool(jobs)?.install(|| {
-        trials
-            .par_iter()
-            .map(|&trial| {
-                let result = run_trial(spec, trial);
-                tick();
-                result
-            })
-            .collect()
+    run_side_by_side(jobs, trials, |&trial| {
+        let result = run_trial(spec, trial);
+        tick();
+        result
     })
 }
 

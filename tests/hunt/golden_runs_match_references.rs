@@ -193,14 +193,8 @@ fn golden_hashes_do_not_depend_on_logging_or_threads() {
     let worlds = scenarios();
     let alone: Vec<Value> = worlds.iter().map(|w| run(w, false)).collect();
     let logged: Vec<Value> = worlds.iter().map(|w| run(w, true)).collect();
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(2)
-        .build()
-        .unwrap();
-    let parallel: Vec<Value> = pool.install(|| {
-        use rayon::prelude::*;
-        worlds.par_iter().map(|w| run(w, false)).collect()
-    });
+    let parallel: Vec<Value> =
+        corral::experiments::run_side_by_side(2, &worlds, |w| Ok(run(w, false))).unwrap();
     for ((a, b), c) in alone.iter().zip(&logged).zip(&parallel) {
         assert_eq!(a, b, "logging changed {}", a["scenario"]);
         assert_eq!(a, c, "two threads changed {}", a["scenario"]);

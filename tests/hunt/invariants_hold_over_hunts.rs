@@ -4,10 +4,10 @@
 
 use std::path::Path;
 
+use corral::experiments::run_side_by_side;
 use corral::metrics::InvariantCheck;
 use corral::world::Algorithm;
 use corral::{Simulation, WorldSpec};
-use rayon::prelude::*;
 
 fn violations(world: &str, seeds: u64) -> Vec<String> {
     let spec = WorldSpec::load(Path::new(world)).unwrap();
@@ -15,16 +15,19 @@ fn violations(world: &str, seeds: u64) -> Vec<String> {
         .into_iter()
         .flat_map(|a| (1..=seeds).map(move |s| (a, s)))
         .collect();
-    runs.par_iter()
-        .filter_map(|&(algorithm, seed)| {
-            let mut sim = Simulation::new(&spec, Some(seed), Some(algorithm)).unwrap();
-            let mut check = InvariantCheck::new();
-            while sim.step_with(&mut check).unwrap().is_none() && check.violation().is_none() {}
-            check
-                .violation()
-                .map(|v| format!("{world} {} seed {seed}: {v}", algorithm.name()))
-        })
-        .collect()
+    // Side by side on threads of their own, as `compare` runs them (a
+    // rayon pool here would nest runs on one stack with `--features
+    // parallel`).
+    let found = run_side_by_side(2, &runs, |&(algorithm, seed)| {
+        let mut sim = Simulation::new(&spec, Some(seed), Some(algorithm)).unwrap();
+        let mut check = InvariantCheck::new();
+        while sim.step_with(&mut check).unwrap().is_none() && check.violation().is_none() {}
+        Ok(check
+            .violation()
+            .map(|v| format!("{world} {} seed {seed}: {v}", algorithm.name())))
+    })
+    .unwrap();
+    found.into_iter().flatten().collect()
 }
 
 #[test]
