@@ -1,6 +1,7 @@
 //! The blockers round a target at one tick: the widest opening between them, and the gap the target passed through between two ticks.
 
 use nalgebra::{Point2, Vector2};
+use rapier2d::prelude::{Pose, SharedShape};
 use serde::{Deserialize, Serialize};
 
 use crate::mission::static_map::{StaticMap, to_f32};
@@ -36,6 +37,11 @@ impl Blocker {
     /// Whether `other` is the same blocker, seen at another tick.
     fn same_as(&self, other: &Blocker) -> bool {
         self.key() == other.key()
+    }
+
+    /// A wall's or obstacle's pose and shape in `map`.
+    fn surface<'m>(&self, map: &'m StaticMap) -> &'m (Pose, SharedShape) {
+        &map.shapes()[self.shape.expect("a surface has its shape")]
     }
 }
 
@@ -193,19 +199,18 @@ fn distance_from((a, b): (Point2<f64>, Point2<f64>), p: Point2<f64>) -> Option<f
 /// and a wall or obstacle, from the hunter's body to that surface; between
 /// two walls or obstacles, between their shapes.
 fn width_between(a: &Blocker, b: &Blocker, map: &StaticMap) -> f64 {
-    let to_surface = |centre: Point2<f64>, radius: f64, shape: Option<usize>| {
-        let (pose, shape) = &map.shapes()[shape.expect("a surface has its shape")];
-        f64::from(shape.distance_to_point(pose, to_f32(centre), true)) - radius
+    let hunter_to_surface = |hunter: &Blocker, radius: f64, surface: &Blocker| {
+        let (pose, shape) = surface.surface(map);
+        f64::from(shape.distance_to_point(pose, to_f32(hunter.point_cm), true)) - radius
     };
     let width = match (a.radius_cm, b.radius_cm) {
         (Some(ra), Some(rb)) => (b.point_cm - a.point_cm).norm() - ra - rb,
-        (Some(r), None) => to_surface(a.point_cm, r, b.shape),
-        (None, Some(r)) => to_surface(b.point_cm, r, a.shape),
+        (Some(r), None) => hunter_to_surface(a, r, b),
+        (None, Some(r)) => hunter_to_surface(b, r, a),
         // Two surfaces: as far apart as their shapes are (0 where walls
         // meet in a corner).
         (None, None) => {
-            let shape = |b: &Blocker| &map.shapes()[b.shape.expect("a surface has its shape")];
-            let ((pa, sa), (pb, sb)) = (shape(a), shape(b));
+            let ((pa, sa), (pb, sb)) = (a.surface(map), b.surface(map));
             rapier2d::parry::query::distance(pa, sa.as_ref(), pb, sb.as_ref())
                 .map_or(0.0, |d| f64::from(d.distance))
         }
